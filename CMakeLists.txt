@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(navigator VERSION 0.1.0 DESCRIPTION "Car positioning engine: heading EKF, dead reckoning, map matching" LANGUAGES CXX)
+
+option(NAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake" "/usr/share/cmake/geographiclib")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GeographicLib REQUIRED MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(NOT TARGET GeographicLib::GeographicLib)
+  add_library(GeographicLib::GeographicLib UNKNOWN IMPORTED)
+  set_target_properties(GeographicLib::GeographicLib PROPERTIES
+    IMPORTED_LOCATION "${GeographicLib_LIBRARIES}"
+    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}")
+endif()
+
+include(NavWarnings)
+
+add_subdirectory(core)
+add_subdirectory(gps)
+# add_subdirectory(fusion)
+add_subdirectory(apps)
+
+if(NAV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(NAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+configure_file(navigator/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+add_executable(navigator
+  navigator/main.cpp
+  navigator/args.cpp
+  navigator/cmd_inspect.cpp
+  navigator/cmd_pending.cpp)
+target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
+target_link_libraries(navigator PRIVATE nav::core nav::gps)
+nav_set_warnings(navigator)

@@ -1,0 +1,112 @@
+#include "args.hpp"
+
+#include <sstream>
+
+#include "nav/core/csv_line.hpp"
+
+namespace nav::cli {
+
+Args::Args(const std::string& command, std::vector<FlagSpec> specs,
+           const std::vector<std::string>& argv)
+    : command_(command), specs_(std::move(specs)) {
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0 || a == "--") {
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2);
+    std::optional<std::string> inline_value;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      inline_value = name.substr(eq + 1);
+      name.resize(eq);
+    }
+    const FlagSpec* spec = find(name);
+    if (!spec) {
+      throw UsageError("navigator " + command_ + ": unknown option --" + name +
+                       " (see navigator " + command_ + " --help)");
+    }
+    std::string v;
+    if (spec->value_name.empty()) {
+      if (inline_value) throw UsageError("option --" + name + " takes no value");
+      v = "1";
+    } else if (inline_value) {
+      v = *inline_value;
+    } else {
+      if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value " +
+                                                 spec->value_name);
+      v = argv[++i];
+    }
+    auto& slot = values_[name];
+    if (!slot.empty() && !spec->repeatable) {
+      throw UsageError("option --" + name + " given twice");
+    }
+    slot.push_back(v);
+  }
+}
+
+const FlagSpec* Args::find(const std::string& name) const {
+  for (const FlagSpec& s : specs_) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::optional<std::string> Args::value(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second.back();
+}
+
+std::vector<std::string> Args::values(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+std::string Args::required(const std::string& name) const {
+  auto v = value(name);
+  if (!v) {
+    throw UsageError("navigator " + command_ + ": --" + name + " is required (see navigator " +
+                     command_ + " --help)");
+  }
+  return *v;
+}
+
+std::optional<double> Args::number(const std::string& name) const {
+  auto v = value(name);
+  if (!v) return std::nullopt;
+  auto d = parseFiniteDouble(*v);
+  if (!d) throw UsageError("option --" + name + ": '" + *v + "' is not a number");
+  return d;
+}
+
+std::string Args::optionsHelp() const {
+  std::ostringstream os;
+  os << "Options:\n";
+  for (const FlagSpec& s : specs_) {
+    std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
+    if (left.size() < 28) left.resize(28, ' ');
+    else left += "\n" + std::string(28, ' ');
+    os << left << s.help << (s.repeatable ? " (may repeat)" : "") << '\n';
+  }
+  os << "  --help                    this text\n";
+  return os.str();
+}
+
+std::pair<double, double> parseRange(const std::string& flag, const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon != std::string::npos) {
+    auto a = parseFiniteDouble(std::string_view(text).substr(0, colon));
+    auto b = parseFiniteDouble(std::string_view(text).substr(colon + 1));
+    if (a && b && *a < *b) return {*a, *b};
+  }
+  throw UsageError("option --" + flag + ": '" + text + "' is not A:B with A < B (seconds)");
+}
+
+}  // namespace nav::cli

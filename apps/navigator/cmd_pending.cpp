@@ -1,0 +1,45 @@
+// Subcommands whose capability has not landed yet: they say so and exit 1, with no output.
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+
+namespace nav::cli {
+namespace {
+
+int pending(const char* name, const char* what, const Argv& args) {
+  const bool help = !args.empty() && (args[0] == "--help" || args[0] == "-h");
+  (help ? std::cout : std::cerr)
+      << "navigator " << name << ": " << what
+      << "\nThis command is not implemented yet in this version; see README.md (Status).\n";
+  return help ? 0 : 1;
+}
+
+}  // namespace
+
+int runImport(const Argv& a) {
+  return pending("import", "navigator import --osm IN --out MAP.gpkg: builds the road map", a);
+}
+int runMatch(const Argv& a) {
+  return pending("match",
+                 "navigator match --map MAP.gpkg --gps TRACE --route-out ROUTE.csv: map-matches a "
+                 "GPS trace",
+                 a);
+}
+int runEval(const Argv& a) {
+  return pending("eval", "navigator eval ...: scores results against ground truth", a);
+}
+int runSimulate(const Argv& a) {
+  return pending("simulate",
+                 "navigator simulate --map MAP.gpkg --out DRIVE.csv --duration S --seed N: makes a "
+                 "drive log with ground truth",
+                 a);
+}
+
+}  // namespace nav::cli
+
+namespace nav::cli {
+int runRun(const Argv& a) {
+  return pending("run", "navigator run --drive DRIVE.csv --out TRACK.csv: replays a drive", a);
+}
+}  // namespace nav::cli

@@ -1,0 +1,84 @@
+// navigator: command-line front end of the positioning engine.
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "nav/core/input_error.hpp"
+#include "version.hpp"
+
+namespace nav::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void onSignal(int) { g_interrupted.store(true); }
+
+constexpr const char* kMainHelp =
+    "navigator - car positioning engine: heading Kalman filter (gyro + compass), dead\n"
+    "reckoning, map matching and GPS correction.\n"
+    "\n"
+    "Usage: navigator COMMAND [OPTIONS]\n"
+    "\n"
+    "Commands:\n"
+    "  import    build a road map (GeoPackage) from OpenStreetMap\n"
+    "  inspect   summarise a drive log, a map or a GPS trace\n"
+    "  run       replay a recorded drive through the engine\n"
+    "  match     map-match a plain GPS trace\n"
+    "  eval      score results against ground truth\n"
+    "  simulate  make a drive log with ground truth\n"
+    "\n"
+    "Run 'navigator COMMAND --help' for a command's options.\n"
+    "Options: --help, --version\n"
+    "Exit status: 0 success, 1 failure, 2 bad usage or invalid input, 130 interrupted.\n";
+
+}  // namespace
+
+void installInterruptHandler() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+}
+
+bool interrupted() { return g_interrupted.load(std::memory_order_relaxed); }
+
+}  // namespace nav::cli
+
+int main(int argc, char** argv) {
+  using namespace nav::cli;
+  if (argc < 2) {
+    std::cerr << kMainHelp;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kMainHelp;
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::cout << "navigator " << NAVIGATOR_VERSION << '\n';
+    return 0;
+  }
+  const Argv rest(argv + 2, argv + argc);
+  try {
+    if (cmd == "inspect") return runInspect(rest);
+    if (cmd == "run") return runRun(rest);
+    if (cmd == "import") return runImport(rest);
+    if (cmd == "match") return runMatch(rest);
+    if (cmd == "eval") return runEval(rest);
+    if (cmd == "simulate") return runSimulate(rest);
+    std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "navigator: " << e.what() << '\n';
+    return 2;
+  } catch (const nav::InputError& e) {
+    std::cerr << "navigator: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "navigator: " << e.what() << '\n';
+    return 1;
+  }
+}

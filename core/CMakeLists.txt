@@ -1,0 +1,14 @@
+add_library(nav_core
+  src/angles.cpp
+  src/local_frame.cpp
+  src/csv_line.cpp
+  src/drive_log_reader.cpp
+  src/drive_log_writer.cpp
+  src/drive_log_summary.cpp
+  src/plausibility.cpp
+  src/drive_log_samples.cpp
+  src/atomic_file.cpp)
+add_library(nav::core ALIAS nav_core)
+target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nav_core PUBLIC GeographicLib::GeographicLib)
+nav_set_warnings(nav_core)

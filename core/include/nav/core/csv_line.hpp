@@ -1,0 +1,20 @@
+#pragma once
+/// @file csv_line.hpp
+/// Splitting one CSV record (RFC 4180 quoting) into cells, and strict number parsing.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nav {
+
+/// Splits `line` (no trailing newline) at commas into `cells`, honouring double quotes.
+/// Reuses the storage of `cells`. Returns an error text on broken quoting, else nullopt.
+std::optional<std::string> splitCsvLine(std::string_view line, std::vector<std::string>& cells);
+
+/// Parses a finite decimal number, allowing surrounding spaces. Rejects empty text, trailing
+/// garbage, `nan` and `inf`.
+std::optional<double> parseFiniteDouble(std::string_view text);
+
+}  // namespace nav

@@ -1,0 +1,33 @@
+#pragma once
+/// @file input_error.hpp
+/// The exception loaders throw for invalid input files: it names the file and the line.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace nav {
+
+/// A file that breaks its format. what() reads "FILE:LINE: PROBLEM" (or "FILE: PROBLEM" when
+/// the problem has no line). Command-line front ends map it to exit status 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, std::size_t line, const std::string& problem)
+      : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                           problem),
+        file_(file),
+        line_(line),
+        problem_(problem) {}
+
+  const std::string& file() const { return file_; }
+  /// Physical 1-based line number (comment lines count); 0 when not about a line.
+  std::size_t line() const { return line_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string file_;
+  std::size_t line_;
+  std::string problem_;
+};
+
+}  // namespace nav

@@ -1,0 +1,5 @@
+add_library(nav_gps src/fix_quality.cpp)
+add_library(nav::gps ALIAS nav_gps)
+target_include_directories(nav_gps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nav_gps PUBLIC nav::core)
+nav_set_warnings(nav_gps)

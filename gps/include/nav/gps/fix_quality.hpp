@@ -1,0 +1,25 @@
+#pragma once
+/// @file fix_quality.hpp
+/// From what a receiver reports about a fix to the uncertainty the filters use.
+
+#include "nav/core/samples.hpp"
+
+namespace nav::gps {
+
+/// How fix quality maps to a horizontal standard deviation.
+struct FixQualityConfig {
+  /// User equivalent range error: sigma = hdop * uere_m when only HDOP is given. Default 4 m.
+  double uere_m = 4.0;
+  /// Sigma when the fix carries neither gps_acc_m nor gps_hdop. Default 5 m.
+  double default_sigma_m = 5.0;
+  /// Floor on any sigma (receivers report optimistic accuracies). Default 1.5 m.
+  double min_sigma_m = 1.5;
+  /// Speed noise for gps_speed_mps, 1-sigma. Default 0.3 m/s.
+  double speed_sigma_mps = 0.3;
+};
+
+/// 1-sigma horizontal error of a fix, metres: gps_acc_m when present, else hdop * uere_m,
+/// else the default; never below min_sigma_m.
+double horizontalSigmaM(const GpsFix& fix, const FixQualityConfig& cfg);
+
+}  // namespace nav::gps

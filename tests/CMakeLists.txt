@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# nav_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary, registered with ctest.
+function(nav_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    NAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
+  nav_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+nav_add_test(test_core
+  SOURCES core/angles_test.cpp core/local_frame_test.cpp core/csv_line_test.cpp
+          core/drive_log_test.cpp core/drive_log_summary_test.cpp
+  LIBS nav::core)
+
+nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
+
+nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp LIBS nav::core)
+add_dependencies(test_cli navigator)

@@ -1,0 +1,73 @@
+// navigator inspect on the real RAV4 log and on broken files.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "run_command.hpp"
+
+namespace nav {
+namespace {
+using test::dataPath;
+using test::navigator;
+using test::runCommand;
+using test::TempDir;
+
+double rateOf(const std::string& out, const std::string& sensor) {
+  std::smatch m;
+  const std::regex re("\\n  " + sensor + " +([0-9]+) samples +([0-9.]+) Hz");
+  if (!std::regex_search(out, m, re)) return -1.0;
+  return std::stod(m[2]);
+}
+}  // namespace
+
+TEST(InspectRav4, GivenTheRealRav4LogWhenInspectedThenDurationAndSensorRatesMatchTheSource) {
+  const auto r = runCommand(navigator() + " inspect " + dataPath("rav4_i280.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("duration: ([0-9.]+) s")));
+  EXPECT_NEAR(std::stod(m[1]), 60.0, 0.5);
+  EXPECT_NEAR(rateOf(r.output, "gyro"), 104.0, 1.0);
+  EXPECT_NEAR(rateOf(r.output, "compass"), 10.0, 0.3);
+  EXPECT_NEAR(rateOf(r.output, "speed"), 83.0, 1.0);
+  EXPECT_NEAR(rateOf(r.output, "gps"), 10.0, 0.5);
+  EXPECT_NE(r.output.find("anomalies: 0"), std::string::npos);
+}
+
+struct CliBad {
+  const char* name;
+  const char* text;
+  int line;
+};
+
+class InspectBadFile : public ::testing::TestWithParam<CliBad> {};
+
+TEST_P(InspectBadFile, GivenABrokenDriveLogWhenInspectedThenExit2AndTheLineIsNamed) {
+  TempDir dir;
+  const std::string path = dir.write("bad.csv", GetParam().text);
+  const auto r = runCommand(navigator() + " inspect " + path);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(path + ":" + std::to_string(GetParam().line) + ":"), std::string::npos)
+      << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllCases, InspectBadFile,
+    ::testing::Values(CliBad{"no_time", "# drive-log v1\nspeed_mps\n1\n", 2},
+                      CliBad{"not_number", "time_s,speed_mps\n0,1\n1,fast\n", 3},
+                      CliBad{"nan", "# x\ntime_s,speed_mps\n0,1\n# y\n1,NaN\n", 5},
+                      CliBad{"inf", "time_s,speed_mps\n0,-inf\n", 2},
+                      CliBad{"backwards", "time_s,speed_mps\n5,1\n4,1\n", 3},
+                      CliBad{"cells", "time_s,speed_mps\n0\n", 2},
+                      CliBad{"quoting", "time_s,speed_mps\n0,\"1\"2\n", 2},
+                      CliBad{"half_pair", "time_s,gps_lat_deg,gps_lon_deg\n0,1,\n", 2}),
+    [](const ::testing::TestParamInfo<CliBad>& i) { return std::string(i.param.name); });
+
+TEST(Inspect, GivenUnknownColumnsWhenInspectedThenReportedAndIgnored) {
+  TempDir dir;
+  const auto path = dir.write("u.csv", "time_s,wiper,speed_mps\n0,1,2\n1,1,2\n");
+  const auto r = runCommand(navigator() + " inspect " + path);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("ignoring unknown columns: wiper"), std::string::npos) << r.output;
+}
+
+}  // namespace nav
