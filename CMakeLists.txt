@@ -23,7 +23,8 @@ include(NavWarnings)
 
 add_subdirectory(core)
 add_subdirectory(gps)
-# add_subdirectory(fusion)
+add_subdirectory(sim)
+add_subdirectory(fusion)
 add_subdirectory(apps)
 
 if(NAV_BUILD_TESTS)

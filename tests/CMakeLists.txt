@@ -22,3 +22,7 @@ nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
 
 nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp LIBS nav::core)
 add_dependencies(test_cli navigator)
+
+nav_add_test(test_fusion
+  SOURCES fusion/heading_paper_test.cpp
+  LIBS nav::fusion nav::sim)

@@ -13,8 +13,7 @@ namespace nav {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, std::size_t line, const std::string& problem)
-      : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                           problem),
+      : std::runtime_error(format(file, line, problem)),
         file_(file),
         line_(line),
         problem_(problem) {}
@@ -25,6 +24,17 @@ class InputError : public std::runtime_error {
   const std::string& problem() const { return problem_; }
 
  private:
+  static std::string format(const std::string& file, std::size_t line,
+                            const std::string& problem) {
+    std::string m = file;
+    if (line > 0) {
+      m.push_back(':');
+      m.append(std::to_string(line));
+    }
+    m.append(": ");
+    m.append(problem);
+    return m;
+  }
   std::string file_;
   std::size_t line_;
   std::string problem_;

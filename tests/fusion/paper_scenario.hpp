@@ -1,0 +1,86 @@
+#pragma once
+// The simulated drives of the paper's sections 4-5, run through the heading filter alone.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "nav/core/angles.hpp"
+#include "nav/fusion/heading_filter.hpp"
+#include "nav/sim/sensor_models.hpp"
+#include "nav/sim/urban_drive.hpp"
+
+namespace nav::test {
+
+struct PaperScenario {
+  double duration_s = 3000.0;
+  double dt_s = 0.1;  // 10 Hz
+  std::uint64_t seed = 1;
+  sim::GyroErrorModel gyro;          // noise 0.05 deg/s per sample
+  sim::CompassErrorModel compass;    // H = 30 uT, noise 0.3 uT
+  sim::UrbanDriveConfig drive;       // straights, 90-degree turns, stops, 8-16 m/s
+  fusion::HeadingFilterConfig filter;
+  PaperScenario() {
+    compass.declination_deg = -7.4;  // Tokyo
+    filter.declination_deg = -7.4;
+    filter.compass_noise_frac = 0.3 / 30.0;  // the sensor of the scenario
+  }
+};
+
+struct ScenarioTrace {
+  std::vector<double> t_s, err_deg, gyro_only_err_deg, compass_only_err_deg;
+  std::vector<double> off_x, off_y, amp_x, amp_y, bias_dps, true_bias_dps, sd_deg;
+  fusion::HeadingCounters counters;
+
+  std::size_t indexAt(double t) const {
+    return static_cast<std::size_t>(std::lower_bound(t_s.begin(), t_s.end(), t - 1e-9) -
+                                    t_s.begin());
+  }
+  static double rms(const std::vector<double>& v, std::size_t from) {
+    double s = 0.0;
+    for (std::size_t i = from; i < v.size(); ++i) s += v[i] * v[i];
+    return std::sqrt(s / static_cast<double>(v.size() - from));
+  }
+  static double maxAbs(const std::vector<double>& v, std::size_t from, std::size_t to) {
+    double m = 0.0;
+    for (std::size_t i = from; i < std::min(to, v.size()); ++i) m = std::max(m, std::abs(v[i]));
+    return m;
+  }
+  double rmsAfter(double t0) const { return rms(err_deg, indexAt(t0)); }
+  double maxAfter(double t0) const { return maxAbs(err_deg, indexAt(t0), err_deg.size()); }
+};
+
+inline ScenarioTrace runPaperScenario(const PaperScenario& sc) {
+  sim::UrbanDrive drive(sc.drive, sc.seed);
+  sim::GyroSimulator gyro(sc.gyro, sc.seed + 1);
+  sim::CompassSimulator compass(sc.compass, sc.duration_s, sc.seed + 2);
+  fusion::HeadingFilter f(sc.filter);
+  ScenarioTrace tr;
+  const auto n = static_cast<std::size_t>(sc.duration_s / sc.dt_s);
+  double gyro_only = drive.state().heading_deg;
+  for (std::size_t i = 0; i < n; ++i) {
+    const sim::TruthState& s = drive.step(sc.dt_s);
+    const double w = gyro.measure(s.time_s, sc.dt_s, s.yaw_rate_dps);
+    gyro_only += w * sc.dt_s;
+    f.predict(sc.dt_s, w, s.speed_mps == 0.0);
+    const CompassSample c = compass.measure(s.time_s, s.heading_deg);
+    f.updateCompass(c.time_s, c.mag_x, c.mag_y);
+    if (!f.initialized()) continue;
+    tr.t_s.push_back(s.time_s);
+    tr.err_deg.push_back(wrap180Deg(f.headingDeg() - s.heading_deg));
+    tr.gyro_only_err_deg.push_back(wrap180Deg(gyro_only - s.heading_deg));
+    const double compass_only =
+        radToDeg(std::atan2(c.mag_y, c.mag_x)) + sc.compass.declination_deg;
+    tr.compass_only_err_deg.push_back(wrap180Deg(compass_only - s.heading_deg));
+    tr.off_x.push_back(f.magOffX());
+    tr.off_y.push_back(f.magOffY());
+    tr.amp_x.push_back(f.magAmpX());
+    tr.amp_y.push_back(f.magAmpY());
+    tr.bias_dps.push_back(f.gyroBiasDps());
+    tr.true_bias_dps.push_back(gyro.biasDps());
+    tr.sd_deg.push_back(f.headingSdDeg());
+  }
+  tr.counters = f.counters();
+  return tr;
+}
+
+}  // namespace nav::test
