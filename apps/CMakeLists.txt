@@ -3,7 +3,10 @@ add_executable(navigator
   navigator/main.cpp
   navigator/args.cpp
   navigator/cmd_inspect.cpp
-  navigator/cmd_pending.cpp)
+  navigator/cmd_pending.cpp
+  navigator/cmd_run.cpp
+  navigator/run_options.cpp
+  navigator/track_export.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
-target_link_libraries(navigator PRIVATE nav::core nav::gps)
+target_link_libraries(navigator PRIVATE nav::core nav::gps nav::fusion)
 nav_set_warnings(navigator)

@@ -7,8 +7,12 @@ add_library(nav_core
   src/drive_log_summary.cpp
   src/plausibility.cpp
   src/drive_log_samples.cpp
+  src/magnetic_declination.cpp
+  src/track_score.cpp
+  src/track_writer.cpp
   src/atomic_file.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_core PUBLIC GeographicLib::GeographicLib)
 nav_set_warnings(nav_core)
+target_compile_definitions(nav_core PRIVATE NAV_MAGNETIC_DIR="${PROJECT_SOURCE_DIR}/data/magnetic")

@@ -38,8 +38,3 @@ int runSimulate(const Argv& a) {
 
 }  // namespace nav::cli
 
-namespace nav::cli {
-int runRun(const Argv& a) {
-  return pending("run", "navigator run --drive DRIVE.csv --out TRACK.csv: replays a drive", a);
-}
-}  // namespace nav::cli

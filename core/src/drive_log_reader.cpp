@@ -40,6 +40,9 @@ std::optional<DriveColumn> driveLogColumnFromName(std::string_view name) {
 
 DriveLogReader::DriveLogReader(const std::string& path) : path_(path), in_(path) {
   if (!in_) fail("cannot open the file: " + std::string(std::strerror(errno)));
+  in_.seekg(0, std::ios::end);
+  file_size_ = static_cast<std::uint64_t>(in_.tellg());
+  in_.seekg(0, std::ios::beg);
   if (!readLine(line_)) fail("the file is empty: no header row with time_s");
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
   header_cells_ = cells_.size();
@@ -74,6 +77,11 @@ bool DriveLogReader::hasColumn(DriveColumn c) const {
     if (h == c) return true;
   }
   return false;
+}
+
+std::uint64_t DriveLogReader::bytesRead() {
+  const auto pos = in_.tellg();
+  return pos < 0 ? file_size_ : static_cast<std::uint64_t>(pos);
 }
 
 void DriveLogReader::fail(const std::string& problem) const {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <bitset>
+#include <cstdint>
 #include <cstddef>
 #include <fstream>
 #include <optional>
@@ -89,6 +90,10 @@ class DriveLogReader {
   const std::string& path() const { return path_; }
   /// Physical line number of the last line read.
   std::size_t lineNumber() const { return line_number_; }
+  /// Byte offset reached in the file (for progress; not cheap: call now and then).
+  std::uint64_t bytesRead();
+  /// Size of the file in bytes.
+  std::uint64_t fileSize() const { return file_size_; }
 
  private:
   bool readLine(std::string& line);
@@ -104,6 +109,7 @@ class DriveLogReader {
   std::size_t header_cells_ = 0;
   double last_time_s_ = 0.0;
   bool have_time_ = false;
+  std::uint64_t file_size_ = 0;
 };
 
 /// Writes a drive log: `# drive-log v1`, the header row, then one row per call.

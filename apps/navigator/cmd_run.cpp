@@ -1,0 +1,234 @@
+// navigator run: replays a recorded drive through the engine (heading filter, dead reckoning,
+// GPS correction) and writes TRACK.csv, one row per gyro sample.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "nav/core/atomic_file.hpp"
+#include "nav/core/drive_log.hpp"
+#include "nav/core/drive_log_samples.hpp"
+#include "nav/core/magnetic_declination.hpp"
+#include "nav/core/track_score.hpp"
+#include "nav/core/track_writer.hpp"
+#include "nav/fusion/engine.hpp"
+#include "progress.hpp"
+#include "run_options.hpp"
+#include "track_export.hpp"
+
+namespace nav::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "Usage: navigator run --drive DRIVE.csv --out TRACK.csv [OPTIONS]\n"
+    "\n"
+    "Replays a recorded drive through the engine: the heading Kalman filter (gyro + compass,\n"
+    "GPS course), dead reckoning along that heading, and GPS fixes when present and trusted.\n"
+    "Writes one TRACK.csv row per gyro sample (columns in docs/INTERFACES.md) and prints a\n"
+    "summary; with truth columns in the log, it also prints heading and position errors and the\n"
+    "dead-reckoning drift over each --gps-outage.\n"
+    "Without GPS and without --start, heading still runs and the position columns stay empty.\n"
+    "\n";
+
+bool withheld(const RunOptions& o, double t) {
+  if (o.gps_off) return true;
+  for (const auto& [a, b] : o.gps_outages) {
+    if (t >= a && t < b) return true;
+  }
+  return false;
+}
+
+/// The first GPS fix of the log, for the magnetic model's position (reads until one is found).
+std::optional<GpsFix> firstFix(const std::string& path) {
+  DriveLogReader r(path);
+  DriveLogRow row;
+  while (r.next(row)) {
+    if (auto f = gpsFromRow(row); f && checkGpsFix(*f) == SampleCheck::kOk) return f;
+  }
+  return std::nullopt;
+}
+
+CompassSample mapAxes(const CompassSample& c, const CompassAxes& a) {
+  const double src[2] = {c.mag_x, c.mag_y};
+  return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
+}
+
+void printStats(const char* what, const ErrorStats& s, const char* unit) {
+  std::printf("  %s: RMS %.3f, median %.3f, 95th pct %.3f, max %.3f %s (%zu samples)\n", what,
+              s.rms, s.median, s.p95, s.max, unit, s.count);
+}
+
+}  // namespace
+
+int runRun(const Argv& argv) {
+  Args args("run", runFlagSpecs(), argv);
+  if (args.helpRequested()) {
+    std::cout << kHelp << args.optionsHelp();
+    return 0;
+  }
+  RunOptions opt = buildRunOptions(args);
+  if (opt.map_path) {
+    std::cerr << "navigator run: map matching (--map) is not implemented yet in this version; "
+                 "run without --map for heading and dead reckoning\n";
+    return 1;
+  }
+
+  // Declination: flag, else the World Magnetic Model at the start or the first GPS fix.
+  double declination = 0.0;
+  std::string declination_note = "from --declination-deg";
+  if (opt.declination_deg) {
+    declination = *opt.declination_deg;
+  } else {
+    std::optional<LatLon> where;
+    if (opt.start_lat) where = LatLon{*opt.start_lat, *opt.start_lon};
+    else if (auto f = firstFix(opt.drive_path)) where = LatLon{f->lat_deg, f->lon_deg};
+    if (where) {
+      double year = decimalYearToday();
+      if (opt.date) {
+        auto y = decimalYearFromIsoDate(*opt.date);
+        if (!y) throw UsageError("option --date: '" + *opt.date + "' is not YYYY-MM-DD");
+        year = *y;
+      }
+      const Declination d = worldMagneticDeclination(where->lat_deg, where->lon_deg, year);
+      declination = d.declination_deg;
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "%s at %.5f,%.5f, %s%s", d.model.c_str(), where->lat_deg,
+                    where->lon_deg, opt.date ? opt.date->c_str() : "today",
+                    d.extrapolated ? " (outside the model's years: extrapolated)" : "");
+      declination_note = buf;
+      if (d.extrapolated) std::cerr << "navigator run: warning: declination " << buf << '\n';
+    } else {
+      declination_note = "no position known: 0 assumed";
+      std::cerr << "navigator run: warning: no GPS fix and no --start: declination 0 assumed "
+                   "(give --declination-deg)\n";
+    }
+  }
+  opt.engine.heading.declination_deg = declination;
+
+  DriveLogReader reader(opt.drive_path);
+  if (!reader.unknownColumns().empty()) {
+    std::cerr << "navigator run: " << opt.drive_path << ": ignoring unknown columns:";
+    for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;
+    std::cerr << '\n';
+  }
+  fusion::Engine engine(opt.engine);
+  if (opt.start_lat) {
+    engine.setStart({*opt.start_lat, *opt.start_lon}, 10.0, opt.start_heading_deg, 5.0);
+  }
+
+  AtomicOutputFile out(opt.out_path);
+  TrackCsvWriter writer(out.stream());
+  TrackScorer scorer(opt.score_after_s, opt.gps_outages);
+  TrackExport exported;
+  const bool exporting = opt.geojson_path || opt.gpx_path;
+  double last_export_t = -1e300;
+  Progress progress("navigator run", opt.quiet);
+
+  DriveLogRow row;
+  std::size_t rows = 0, track_rows = 0, gps_withheld = 0;
+  bool reverse = false;
+  double first_t = 0.0, last_t = 0.0, heading_init_t = -1.0;
+  while (reader.next(row)) {
+    const double t = row.time_s();
+    if (rows++ == 0) first_t = t;
+    last_t = t;
+    if ((rows & 0xFFFF) == 0) {
+      if (interrupted()) return kExitInterrupted;  // `out` removes its temporary file
+      if (progress.enabled()) {
+        progress.update(static_cast<double>(reader.bytesRead()) /
+                        static_cast<double>(std::max<std::uint64_t>(reader.fileSize(), 1)));
+      }
+    }
+    // Predict to this instant with the gyro, then apply this instant's measurements.
+    const auto gyro = gyroFromRow(row);
+    if (gyro) engine.pushGyro(*gyro);
+    if (row.has(DriveColumn::kReverse)) reverse = row.value(DriveColumn::kReverse) != 0.0;
+    if (auto o = odometerFromRow(row, reverse)) engine.pushOdometer(*o);
+    if (auto s = speedFromRow(row, reverse)) engine.pushSpeed(*s);
+    if (auto c = compassFromRow(row)) engine.pushCompass(mapAxes(*c, opt.compass_axes));
+    if (auto f = gpsFromRow(row)) {
+      if (withheld(opt, t)) {
+        ++gps_withheld;
+      } else {
+        engine.pushGps(*f);
+        if (exporting && checkGpsFix(*f) == SampleCheck::kOk) exported.fixes.push_back({f->lat_deg, f->lon_deg});
+      }
+    }
+    const Estimate e = engine.estimate();
+    if (heading_init_t < 0.0 && engine.headingFilter().initialized()) heading_init_t = t;
+    if (gyro) {
+      writer.write(e);
+      ++track_rows;
+      if (exporting && std::isfinite(e.lat_deg) && t - last_export_t >= 1.0) {
+        exported.track.push_back({e.lat_deg, e.lon_deg});
+        last_export_t = t;
+      }
+    }
+    if (row.has(DriveColumn::kTrueHeading)) {
+      scorer.addHeading(t, e.heading_deg, row.value(DriveColumn::kTrueHeading));
+    }
+    if (row.has(DriveColumn::kTrueLat)) {
+      scorer.addPosition(t, {e.lat_deg, e.lon_deg},
+                         {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)});
+    }
+  }
+  progress.done();
+  out.commit();
+  if (opt.geojson_path) writeGeoJson(*opt.geojson_path, exported);
+  if (opt.gpx_path) writeGpx(*opt.gpx_path, exported);
+
+  // Summary.
+  const auto& hc = engine.headingFilter().counters();
+  const auto& pc = engine.positionFilter().counters();
+  const auto& ec = engine.counters();
+  const Estimate e = engine.estimate();
+  std::printf("navigator run: %s -> %s\n", opt.drive_path.c_str(), opt.out_path.c_str());
+  std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven\n", track_rows,
+              last_t - first_t, engine.distanceM());
+  std::printf("declination: %.2f deg (%s)\n", declination, declination_note.c_str());
+  std::printf("heading: started at %.2f s; compass calibrated %s\n",
+              heading_init_t < 0 ? -1.0 : heading_init_t - first_t,
+              hc.calibrated_at_s < 0 ? "never (not enough turning)"
+                                     : (std::to_string(hc.calibrated_at_s - first_t) + " s").c_str());
+  std::printf("compass readings: %zu: fused %zu, calibration only %zu, held (no turn) %zu, "
+              "rejected: gate %zu, magnitude %zu, disturbance %zu; magnetization changes %zu, "
+              "recalibrations %zu\n",
+              ec.compass, hc.compass_fused, hc.compass_calibration_only,
+              hc.compass_held_unobservable, hc.compass_rejected_gate,
+              hc.compass_rejected_magnitude, hc.compass_rejected_disturbance,
+              hc.compass_relearned, hc.compass_recalibrations);
+  std::printf("gps: %zu fixes used, %zu withheld, %zu outliers rejected, %zu resets; course "
+              "fused %zu, rejected %zu\n",
+              pc.gps_fused, gps_withheld, pc.gps_rejected_outlier, pc.gps_resets, hc.course_fused,
+              hc.course_rejected);
+  std::printf("calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes (%.3f, "
+              "%.3f), odometer scale %.5f\n",
+              e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
+  std::printf("skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
+              "odometer %zu; gps %zu); time jumps %zu\n",
+              ec.skipped(), ec.gyro_invalid, ec.gyro_out_of_order, ec.compass_invalid,
+              ec.speed_invalid, ec.odometer_invalid, ec.gps_invalid, ec.time_jumps);
+  if (ec.skipped() > 0) {
+    std::cerr << "navigator run: warning: " << ec.skipped() << " implausible samples skipped\n";
+  }
+  const ErrorStats hs = scorer.heading();
+  const ErrorStats ps = scorer.position();
+  if (hs.count > 0 || ps.count > 0) {
+    std::printf("against truth:\n");
+    if (hs.count > 0) {
+      std::printf("  (heading from %.0f s on)\n", opt.score_after_s);
+      printStats("heading error", hs, "deg");
+    }
+    if (ps.count > 0) printStats("position error", ps, "m");
+    for (const OutageDrift& d : scorer.outages()) {
+      std::printf("  gps outage %.1f-%.1f s: %.1f m driven, end error %.2f m (%.2f %% of "
+                  "distance), worst %.2f m\n",
+                  d.start_s, d.end_s, d.distance_m, d.end_error_m, 100.0 * d.driftFraction(),
+                  d.worst_error_m);
+    }
+  }
+  return 0;
+}
+
+}  // namespace nav::cli

@@ -1,0 +1,50 @@
+#pragma once
+/// @file run_options.hpp
+/// Options of `navigator run`: from the command line and an optional `--config FILE` of
+/// `key = value` lines (flags win over the file).
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "args.hpp"
+#include "nav/fusion/engine.hpp"
+
+namespace nav::cli {
+
+/// How the compass's file axes map to the vehicle's forward and left axes ("x,y" is identity,
+/// "x,-y" flips a right-pointing y axis, "y,x" swaps them).
+struct CompassAxes {
+  int forward_src = 0;  ///< 0: file x, 1: file y
+  double forward_sign = 1.0;
+  int left_src = 1;
+  double left_sign = 1.0;
+};
+/// Parses "x,-y" style text; nullopt if invalid.
+std::optional<CompassAxes> parseCompassAxes(const std::string& text);
+
+struct RunOptions {
+  std::string drive_path;
+  std::string out_path;
+  std::optional<std::string> map_path;
+  std::optional<std::string> geojson_path;
+  std::optional<std::string> gpx_path;
+  bool gps_off = false;
+  std::vector<std::pair<double, double>> gps_outages;
+  std::optional<double> start_lat, start_lon, start_heading_deg;
+  std::optional<double> declination_deg;
+  std::optional<std::string> date;
+  CompassAxes compass_axes;
+  double score_after_s = 120.0;
+  bool quiet = false;
+  fusion::EngineConfig engine;
+};
+
+/// The flag specs of `navigator run`.
+std::vector<FlagSpec> runFlagSpecs();
+/// Builds the options: the config file first (if any), then the flags. Throws UsageError for a
+/// bad flag value and InputError (file, line) for a bad config file.
+RunOptions buildRunOptions(const Args& args);
+
+}  // namespace nav::cli

@@ -1,0 +1,53 @@
+#include "track_export.hpp"
+
+#include <cstdio>
+
+#include "nav/core/atomic_file.hpp"
+
+namespace nav::cli {
+namespace {
+std::string coord(const LatLon& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "[%.8f,%.8f]", p.lon_deg, p.lat_deg);
+  return buf;
+}
+std::string coords(const std::vector<LatLon>& pts) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i) s += ',';
+    s += coord(pts[i]);
+  }
+  return s + "]";
+}
+}  // namespace
+
+void writeGeoJson(const std::string& path, const TrackExport& t) {
+  AtomicOutputFile f(path);
+  auto& o = f.stream();
+  o << "{\"type\":\"FeatureCollection\",\"features\":[";
+  o << "{\"type\":\"Feature\",\"properties\":{\"name\":\"estimated track\"},"
+       "\"geometry\":{\"type\":\"LineString\",\"coordinates\":"
+    << coords(t.track) << "}}";
+  o << ",{\"type\":\"Feature\",\"properties\":{\"name\":\"GPS fixes\"},"
+       "\"geometry\":{\"type\":\"MultiPoint\",\"coordinates\":"
+    << coords(t.fixes) << "}}";
+  o << "]}\n";
+  f.commit();
+}
+
+void writeGpx(const std::string& path, const TrackExport& t) {
+  AtomicOutputFile f(path);
+  auto& o = f.stream();
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+       "<gpx version=\"1.1\" creator=\"navigator\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
+       "<trk><name>estimated track</name><trkseg>\n";
+  char buf[96];
+  for (const LatLon& p : t.track) {
+    std::snprintf(buf, sizeof(buf), "<trkpt lat=\"%.8f\" lon=\"%.8f\"/>\n", p.lat_deg, p.lon_deg);
+    o << buf;
+  }
+  o << "</trkseg></trk>\n</gpx>\n";
+  f.commit();
+}
+
+}  // namespace nav::cli

@@ -1,0 +1,32 @@
+#pragma once
+/// @file magnetic_declination.hpp
+/// Magnetic declination (the paper's "variance") from the World Magnetic Model shipped with the
+/// navigator (data/magnetic), evaluated by GeographicLib::MagneticModel. Works offline.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace nav {
+
+struct Declination {
+  double declination_deg = 0.0;  ///< east positive: true = magnetic + declination
+  double horizontal_nt = 0.0;    ///< horizontal intensity, nT
+  std::string model;             ///< "wmm2020" or "wmm2025"
+  bool extrapolated = false;     ///< the date is outside the model's valid span
+};
+
+/// The folder holding the .wmm files: $NAVIGATOR_MAGNETIC_PATH if set, else the one built in.
+std::string defaultMagneticDir();
+
+/// Declination at a position (height 0) and decimal year. Throws InputError naming the file if
+/// the model cannot be read.
+Declination worldMagneticDeclination(double lat_deg, double lon_deg, double decimal_year,
+                                     const std::string& dir = defaultMagneticDir());
+
+/// "YYYY-MM-DD" to a decimal year (2026-07-02 is about 2026.5); nullopt if not a valid date.
+std::optional<double> decimalYearFromIsoDate(std::string_view date);
+/// Today's date (UTC) as a decimal year.
+double decimalYearToday();
+
+}  // namespace nav

@@ -1,0 +1,100 @@
+#pragma once
+/// @file engine.hpp
+/// The position engine's push API: gyro, compass, speed/odometer and GPS samples go in, in any
+/// interleaving, with timestamps; the current estimate comes out. The file replay of
+/// `navigator run` and any live use go through this one class.
+///
+/// Real-time rules: after construction no member function allocates or throws; each push is
+/// O(1). A sample that is NaN, out of range or out of order is counted and skipped.
+/// Thread-safety: none inside. One thread pushes; another may read estimate() only under the
+/// caller's own lock (or by copying the Estimate out on the pushing thread).
+
+#include <cstddef>
+#include <optional>
+
+#include "nav/core/local_frame.hpp"
+#include "nav/core/plausibility.hpp"
+#include "nav/core/samples.hpp"
+#include "nav/fusion/heading_filter.hpp"
+#include "nav/fusion/position_filter.hpp"
+#include "nav/gps/fix_quality.hpp"
+
+namespace nav::fusion {
+
+struct EngineConfig {
+  HeadingFilterConfig heading;
+  PositionFilterConfig position;
+  gps::FixQualityConfig gps_quality;
+  PlausibilityLimits limits;
+  double gyro_sign = 1.0;               ///< -1 flips a gyro that is positive turning left
+  double stationary_speed_mps = 0.05;   ///< below this the car stands: zero-rate updates
+  double speed_timeout_s = 1.0;         ///< a speed older than this is not trusted for standstill
+  double max_time_jump_s = 5.0;         ///< a longer gap between gyro samples resets timing
+  double max_disorder_s = 0.05;         ///< samples this much older than the last are tolerated
+  bool use_gps_course = true;
+  bool use_gps_speed = true;            ///< GPS speed calibrates the odometer scale
+};
+
+/// What the engine counted: accepted and skipped samples by sensor and reason.
+struct EngineCounters {
+  std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0, time_jumps = 0;
+  std::size_t compass = 0, compass_invalid = 0;
+  std::size_t speed = 0, speed_invalid = 0;
+  std::size_t odometer = 0, odometer_invalid = 0;
+  std::size_t gps = 0, gps_invalid = 0;
+  std::size_t skipped() const {
+    return gyro_invalid + gyro_out_of_order + compass_invalid + speed_invalid + odometer_invalid +
+           gps_invalid;
+  }
+};
+
+class Engine {
+ public:
+  explicit Engine(const EngineConfig& cfg = {});
+
+  void pushGyro(const GyroSample& s);
+  void pushCompass(const CompassSample& s);
+  void pushSpeed(const SpeedSample& s);
+  void pushOdometer(const OdometerSample& s);
+  void pushGps(const GpsFix& f);
+
+  /// Initial position (and heading, if known) before any GPS, e.g. `--start` or a warm start.
+  void setStart(const LatLon& p, double sd_m, std::optional<double> heading_deg,
+                double heading_sd_deg);
+  /// Declination to use from now on (true = magnetic + declination), degrees east.
+  void setDeclinationDeg(double d) { heading_.setDeclinationDeg(d); }
+
+  /// The current estimate (position NaN until known).
+  Estimate estimate() const;
+  /// The local frame, once a position is known.
+  const std::optional<LocalFrame>& frame() const { return frame_; }
+  const HeadingFilter& headingFilter() const { return heading_; }
+  const PositionFilter& positionFilter() const { return position_; }
+  const EngineCounters& counters() const { return counters_; }
+  const EngineConfig& config() const { return cfg_; }
+  /// Total distance driven so far by the odometry (scaled), metres.
+  double distanceM() const { return distance_m_; }
+
+ private:
+  bool stationary(double t) const;
+  void ensureFrame(const LatLon& p);
+
+  EngineConfig cfg_;
+  HeadingFilter heading_;
+  PositionFilter position_;
+  std::optional<LocalFrame> frame_;
+  EngineCounters counters_;
+  double last_time_s_ = -1e300;
+  double last_gyro_time_s_ = 0.0;
+  bool have_gyro_ = false;
+  double speed_mps_ = 0.0;
+  double speed_time_s_ = -1e300;
+  bool reverse_ = false;
+  bool have_odometer_ = false;
+  double last_odometer_m_ = 0.0;
+  double pending_odometer_m_ = 0.0;
+  double distance_m_ = 0.0;
+  PositionSource source_ = PositionSource::kNone;
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,151 @@
+#include "nav/fusion/engine.hpp"
+
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+
+namespace nav::fusion {
+
+Engine::Engine(const EngineConfig& cfg)
+    : cfg_(cfg), heading_(cfg.heading), position_(cfg.position) {}
+
+bool Engine::stationary(double t) const {
+  return t - speed_time_s_ <= cfg_.speed_timeout_s && speed_mps_ < cfg_.stationary_speed_mps;
+}
+
+void Engine::ensureFrame(const LatLon& p) {
+  if (!frame_) frame_.emplace(p);  // once per drive, not per sample
+}
+
+void Engine::setStart(const LatLon& p, double sd_m, std::optional<double> heading_deg,
+                      double heading_sd_deg) {
+  ensureFrame(p);
+  position_.initialize(frame_->forward(p), sd_m);
+  source_ = PositionSource::kDeadReckoning;
+  if (heading_deg) heading_.initializeHeading(*heading_deg, heading_sd_deg);
+}
+
+void Engine::pushGyro(const GyroSample& s) {
+  if (checkGyro(s, cfg_.limits) != SampleCheck::kOk) {
+    ++counters_.gyro_invalid;
+    return;
+  }
+  if (have_gyro_ && s.time_s < last_gyro_time_s_) {
+    ++counters_.gyro_out_of_order;
+    return;
+  }
+  ++counters_.gyro;
+  double dt = have_gyro_ ? s.time_s - last_gyro_time_s_ : 0.0;
+  last_gyro_time_s_ = s.time_s;
+  have_gyro_ = true;
+  if (dt > cfg_.max_time_jump_s) {
+    // A jump in time: nothing is integrated over it; the heading filter widens its heading.
+    ++counters_.time_jumps;
+    heading_.predict(dt, 0.0, false);
+    pending_odometer_m_ = 0.0;
+    return;
+  }
+  const double rate = cfg_.gyro_sign * s.yaw_rate_dps;
+  const bool still = stationary(s.time_s);
+  const double heading_before = heading_.state()(kTheta);
+  heading_.predict(dt, rate, still);
+
+  // Distance over the step: the odometer's increments when there is one, else speed * dt.
+  double distance = 0.0;
+  if (have_odometer_) {
+    distance = pending_odometer_m_;
+    pending_odometer_m_ = 0.0;
+  } else if (s.time_s - speed_time_s_ <= cfg_.speed_timeout_s) {
+    distance = speed_mps_ * dt * (reverse_ ? -1.0 : 1.0);
+  }
+  if (heading_.initialized() && position_.initialized()) {
+    const double mid = heading_before + 0.5 * wrapPi(heading_.state()(kTheta) - heading_before);
+    position_.predict(distance, mid, heading_.headingVarianceRad2(), dt);
+    if (source_ == PositionSource::kNone) source_ = PositionSource::kDeadReckoning;
+  }
+  distance_m_ += std::abs(distance) * position_.odoScale();
+}
+
+void Engine::pushCompass(const CompassSample& s) {
+  if (checkCompass(s) != SampleCheck::kOk) {
+    ++counters_.compass_invalid;
+    return;
+  }
+  ++counters_.compass;
+  heading_.updateCompass(s.time_s, s.mag_x, s.mag_y);
+}
+
+void Engine::pushSpeed(const SpeedSample& s) {
+  if (checkSpeed(s, cfg_.limits) != SampleCheck::kOk) {
+    ++counters_.speed_invalid;
+    return;
+  }
+  ++counters_.speed;
+  speed_mps_ = s.speed_mps;
+  speed_time_s_ = s.time_s;
+  reverse_ = s.reverse;
+}
+
+void Engine::pushOdometer(const OdometerSample& s) {
+  if (!std::isfinite(s.odometer_m) || !std::isfinite(s.time_s) ||
+      (have_odometer_ && s.odometer_m < last_odometer_m_)) {
+    ++counters_.odometer_invalid;
+    return;
+  }
+  ++counters_.odometer;
+  if (have_odometer_) {
+    pending_odometer_m_ += (s.odometer_m - last_odometer_m_) * (s.reverse ? -1.0 : 1.0);
+  }
+  last_odometer_m_ = s.odometer_m;
+  have_odometer_ = true;
+  reverse_ = s.reverse;
+}
+
+void Engine::pushGps(const GpsFix& f) {
+  if (checkGpsFix(f) != SampleCheck::kOk) {
+    ++counters_.gps_invalid;
+    return;
+  }
+  ++counters_.gps;
+  ensureFrame({f.lat_deg, f.lon_deg});
+  const double sigma = gps::horizontalSigmaM(f, cfg_.gps_quality);
+  const MeasurementStatus st = position_.updateGps(frame_->forward({f.lat_deg, f.lon_deg}), sigma);
+  if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
+    source_ = PositionSource::kGps;
+  }
+  if (st == MeasurementStatus::kRejectedGate) return;  // a multipath jump: its course is suspect
+  if (cfg_.use_gps_course && std::isfinite(f.course_deg) && std::isfinite(f.speed_mps)) {
+    heading_.updateGpsCourse(f.course_deg, f.speed_mps, reverse_);
+  }
+  if (cfg_.use_gps_speed && std::isfinite(f.speed_mps) &&
+      f.time_s - speed_time_s_ <= cfg_.speed_timeout_s && !have_odometer_) {
+    position_.updateGpsSpeed(f.speed_mps, speed_mps_);
+  }
+}
+
+Estimate Engine::estimate() const {
+  Estimate e;
+  e.time_s = last_gyro_time_s_;
+  if (heading_.initialized()) {
+    e.heading_deg = heading_.headingDeg();
+    e.heading_sd_deg = heading_.headingSdDeg();
+  }
+  e.gyro_bias_dps = heading_.gyroBiasDps();
+  e.gyro_scale = heading_.gyroScale();
+  e.mag_off_x = heading_.magOffX();
+  e.mag_off_y = heading_.magOffY();
+  e.mag_amp_x = heading_.magAmpX();
+  e.mag_amp_y = heading_.magAmpY();
+  e.odo_scale = position_.odoScale();
+  e.speed_mps = speed_mps_ * position_.odoScale();
+  if (position_.initialized() && frame_) {
+    const LatLon p = frame_->reverse(position_.position());
+    e.lat_deg = p.lat_deg;
+    e.lon_deg = p.lon_deg;
+    e.pos_sd_m = position_.positionSdM();
+  }
+  e.source = source_;
+  return e;
+}
+
+}  // namespace nav::fusion
