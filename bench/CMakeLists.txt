@@ -1,1 +1,11 @@
+# Benchmarks: build with the release preset and run the programs directly, e.g.
+#   build/release/bench/bench_heading_filter
+add_executable(bench_heading_filter heading_filter_bench.cpp)
+target_link_libraries(bench_heading_filter PRIVATE nav::fusion nav::sim benchmark::benchmark_main)
+nav_set_warnings(bench_heading_filter)
 
+add_executable(bench_run run_bench.cpp)
+target_link_libraries(bench_run PRIVATE nav::sim benchmark::benchmark_main)
+target_compile_definitions(bench_run PRIVATE NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
+add_dependencies(bench_run navigator)
+nav_set_warnings(bench_run)

@@ -20,9 +20,10 @@ nav_add_test(test_core
 
 nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
 
-nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp LIBS nav::core)
+nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp
+  LIBS nav::core nav::sim)
 add_dependencies(test_cli navigator)
 
 nav_add_test(test_fusion
-  SOURCES fusion/heading_paper_test.cpp
+  SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp
   LIBS nav::fusion nav::sim)

@@ -27,8 +27,8 @@ Args::Args(const std::string& command, std::vector<FlagSpec> specs,
     }
     const FlagSpec* spec = find(name);
     if (!spec) {
-      throw UsageError("navigator " + command_ + ": unknown option --" + name +
-                       " (see navigator " + command_ + " --help)");
+      throw UsageError("navigator " + command_ + ": unknown option --" + name + " (see navigator " +
+                       command_ + " --help)");
     }
     std::string v;
     if (spec->value_name.empty()) {
@@ -37,8 +37,8 @@ Args::Args(const std::string& command, std::vector<FlagSpec> specs,
     } else if (inline_value) {
       v = *inline_value;
     } else {
-      if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value " +
-                                                 spec->value_name);
+      if (i + 1 >= argv.size())
+        throw UsageError("option --" + name + " needs a value " + spec->value_name);
       v = argv[++i];
     }
     auto& slot = values_[name];
@@ -91,8 +91,10 @@ std::string Args::optionsHelp() const {
   os << "Options:\n";
   for (const FlagSpec& s : specs_) {
     std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     os << left << s.help << (s.repeatable ? " (may repeat)" : "") << '\n';
   }
   os << "  --help                    this text\n";

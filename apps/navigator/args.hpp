@@ -18,7 +18,7 @@ class UsageError : public std::runtime_error {
 };
 
 struct FlagSpec {
-  std::string name;  ///< without the leading "--"
+  std::string name;        ///< without the leading "--"
   std::string value_name;  ///< empty for a switch
   std::string help;
   bool repeatable = false;
@@ -27,7 +27,8 @@ struct FlagSpec {
 class Args {
  public:
   /// Parses `argv` after the subcommand name. `--help` and `-h` set helpRequested().
-  Args(const std::string& command, std::vector<FlagSpec> specs, const std::vector<std::string>& argv);
+  Args(const std::string& command, std::vector<FlagSpec> specs,
+       const std::vector<std::string>& argv);
 
   bool helpRequested() const { return help_; }
   bool has(const std::string& name) const;

@@ -19,8 +19,7 @@ constexpr const char* kHelp =
     "A structurally bad file is refused with exit status 2 and its line number.\n"
     "\n";
 
-void printSummary(const std::string& path, const DriveLogReader& reader,
-                  const DriveLogSummary& s) {
+void printSummary(const std::string& path, const DriveLogReader& reader, const DriveLogSummary& s) {
   std::printf("drive log: %s\n", path.c_str());
   std::printf("rows: %zu\n", s.rows());
   std::printf("duration: %.3f s (time_s %.3f to %.3f)\n", s.durationS(), s.firstTimeS(),
@@ -42,9 +41,10 @@ void printSummary(const std::string& path, const DriveLogReader& reader,
     }
   }
   const AnomalyCounts& a = s.anomalies();
-  std::printf("anomalies: %zu (yaw rate %zu, compass %zu, speed %zu, odometer %zu, reverse %zu, "
-              "gps %zu)\n",
-              a.total(), a.yaw_rate, a.compass, a.speed, a.odometer, a.reverse, a.gps);
+  std::printf(
+      "anomalies: %zu (yaw rate %zu, compass %zu, speed %zu, odometer %zu, reverse %zu, "
+      "gps %zu)\n",
+      a.total(), a.yaw_rate, a.compass, a.speed, a.odometer, a.reverse, a.gps);
   if (a.time_repeats > 0) std::printf("rows sharing the previous time_s: %zu\n", a.time_repeats);
   if (!reader.unknownColumns().empty()) {
     std::printf("ignored columns:");

@@ -37,4 +37,3 @@ int runSimulate(const Argv& a) {
 }
 
 }  // namespace nav::cli
-

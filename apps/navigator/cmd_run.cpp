@@ -40,11 +40,13 @@ bool withheld(const RunOptions& o, double t) {
 }
 
 /// The first GPS fix of the log, for the magnetic model's position (reads until one is found).
-std::optional<GpsFix> firstFix(const std::string& path) {
-  DriveLogReader r(path);
+std::optional<GpsFix> firstFix(const RunOptions& o) {
+  if (o.gps_off) return std::nullopt;
+  DriveLogReader r(o.drive_path);
   DriveLogRow row;
   while (r.next(row)) {
-    if (auto f = gpsFromRow(row); f && checkGpsFix(*f) == SampleCheck::kOk) return f;
+    auto f = gpsFromRow(row);
+    if (f && !withheld(o, f->time_s) && checkGpsFix(*f) == SampleCheck::kOk) return f;
   }
   return std::nullopt;
 }
@@ -81,8 +83,10 @@ int runRun(const Argv& argv) {
     declination = *opt.declination_deg;
   } else {
     std::optional<LatLon> where;
-    if (opt.start_lat) where = LatLon{*opt.start_lat, *opt.start_lon};
-    else if (auto f = firstFix(opt.drive_path)) where = LatLon{f->lat_deg, f->lon_deg};
+    if (opt.start_lat)
+      where = LatLon{*opt.start_lat, *opt.start_lon};
+    else if (auto f = firstFix(opt))
+      where = LatLon{f->lat_deg, f->lon_deg};
     if (where) {
       double year = decimalYearToday();
       if (opt.date) {
@@ -152,7 +156,8 @@ int runRun(const Argv& argv) {
         ++gps_withheld;
       } else {
         engine.pushGps(*f);
-        if (exporting && checkGpsFix(*f) == SampleCheck::kOk) exported.fixes.push_back({f->lat_deg, f->lon_deg});
+        if (exporting && checkGpsFix(*f) == SampleCheck::kOk)
+          exported.fixes.push_back({f->lat_deg, f->lon_deg});
       }
     }
     const Estimate e = engine.estimate();
@@ -187,28 +192,33 @@ int runRun(const Argv& argv) {
   std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven\n", track_rows,
               last_t - first_t, engine.distanceM());
   std::printf("declination: %.2f deg (%s)\n", declination, declination_note.c_str());
+  char calibrated[64] = "never (not enough turning)";
+  if (hc.calibrated_at_s >= 0.0) {
+    std::snprintf(calibrated, sizeof(calibrated), "at %.1f s", hc.calibrated_at_s - first_t);
+  }
   std::printf("heading: started at %.2f s; compass calibrated %s\n",
-              heading_init_t < 0 ? -1.0 : heading_init_t - first_t,
-              hc.calibrated_at_s < 0 ? "never (not enough turning)"
-                                     : (std::to_string(hc.calibrated_at_s - first_t) + " s").c_str());
-  std::printf("compass readings: %zu: fused %zu, calibration only %zu, held (no turn) %zu, "
-              "rejected: gate %zu, magnitude %zu, disturbance %zu; magnetization changes %zu, "
-              "recalibrations %zu\n",
-              ec.compass, hc.compass_fused, hc.compass_calibration_only,
-              hc.compass_held_unobservable, hc.compass_rejected_gate,
-              hc.compass_rejected_magnitude, hc.compass_rejected_disturbance,
-              hc.compass_relearned, hc.compass_recalibrations);
-  std::printf("gps: %zu fixes used, %zu withheld, %zu outliers rejected, %zu resets; course "
-              "fused %zu, rejected %zu\n",
-              pc.gps_fused, gps_withheld, pc.gps_rejected_outlier, pc.gps_resets, hc.course_fused,
-              hc.course_rejected);
-  std::printf("calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes (%.3f, "
-              "%.3f), odometer scale %.5f\n",
-              e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
-  std::printf("skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
-              "odometer %zu; gps %zu); time jumps %zu\n",
-              ec.skipped(), ec.gyro_invalid, ec.gyro_out_of_order, ec.compass_invalid,
-              ec.speed_invalid, ec.odometer_invalid, ec.gps_invalid, ec.time_jumps);
+              heading_init_t < 0 ? -1.0 : heading_init_t - first_t, calibrated);
+  std::printf(
+      "compass readings: %zu: fused %zu, calibration only %zu, held (no turn) %zu, "
+      "rejected: gate %zu, magnitude %zu, disturbance %zu; magnetization changes %zu, "
+      "recalibrations %zu\n",
+      ec.compass, hc.compass_fused, hc.compass_calibration_only, hc.compass_held_unobservable,
+      hc.compass_rejected_gate, hc.compass_rejected_magnitude, hc.compass_rejected_disturbance,
+      hc.compass_relearned, hc.compass_recalibrations);
+  std::printf(
+      "gps: %zu fixes used, %zu withheld, %zu outliers rejected, %zu resets; course "
+      "fused %zu, rejected %zu\n",
+      pc.gps_fused, gps_withheld, pc.gps_rejected_outlier, pc.gps_resets, hc.course_fused,
+      hc.course_rejected);
+  std::printf(
+      "calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes (%.3f, "
+      "%.3f), odometer scale %.5f\n",
+      e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
+  std::printf(
+      "skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
+      "odometer %zu; gps %zu); time jumps %zu\n",
+      ec.skipped(), ec.gyro_invalid, ec.gyro_out_of_order, ec.compass_invalid, ec.speed_invalid,
+      ec.odometer_invalid, ec.gps_invalid, ec.time_jumps);
   if (ec.skipped() > 0) {
     std::cerr << "navigator run: warning: " << ec.skipped() << " implausible samples skipped\n";
   }
@@ -222,10 +232,11 @@ int runRun(const Argv& argv) {
     }
     if (ps.count > 0) printStats("position error", ps, "m");
     for (const OutageDrift& d : scorer.outages()) {
-      std::printf("  gps outage %.1f-%.1f s: %.1f m driven, end error %.2f m (%.2f %% of "
-                  "distance), worst %.2f m\n",
-                  d.start_s, d.end_s, d.distance_m, d.end_error_m, 100.0 * d.driftFraction(),
-                  d.worst_error_m);
+      std::printf(
+          "  gps outage %.1f-%.1f s: %.1f m driven, end error %.2f m (%.2f %% of "
+          "distance), worst %.2f m\n",
+          d.start_s, d.end_s, d.distance_m, d.end_error_m, 100.0 * d.driftFraction(),
+          d.worst_error_m);
     }
   }
   return 0;

@@ -45,13 +45,16 @@ using Setter = std::function<void(fusion::EngineConfig&, double)>;
 const std::map<std::string, Setter>& numericKeys() {
   static const std::map<std::string, Setter> keys = {
       {"gyro_noise_dps", [](auto& c, double v) { c.heading.gyro_noise_dps = v; }},
-      {"gyro_bias_walk_dps_sqrt_s", [](auto& c, double v) { c.heading.gyro_bias_walk_dps_sqrt_s = v; }},
-      {"initial_gyro_bias_sd_dps", [](auto& c, double v) { c.heading.initial_gyro_bias_sd_dps = v; }},
+      {"gyro_bias_walk_dps_sqrt_s",
+       [](auto& c, double v) { c.heading.gyro_bias_walk_dps_sqrt_s = v; }},
+      {"initial_gyro_bias_sd_dps",
+       [](auto& c, double v) { c.heading.initial_gyro_bias_sd_dps = v; }},
       {"estimate_gyro_scale", [](auto& c, double v) { c.heading.estimate_gyro_scale = v != 0.0; }},
       {"compass_noise_frac", [](auto& c, double v) { c.heading.compass_noise_frac = v; }},
       {"compass_gate_chi2", [](auto& c, double v) { c.heading.compass_gate_chi2 = v; }},
       {"magnitude_gate_frac", [](auto& c, double v) { c.heading.magnitude_gate_frac = v; }},
-      {"gps_course_min_speed_mps", [](auto& c, double v) { c.heading.gps_course_min_speed_mps = v; }},
+      {"gps_course_min_speed_mps",
+       [](auto& c, double v) { c.heading.gps_course_min_speed_mps = v; }},
       {"distance_noise_frac", [](auto& c, double v) { c.position.distance_noise_frac = v; }},
       {"initial_odo_scale_sd", [](auto& c, double v) { c.position.initial_odo_scale_sd = v; }},
       {"gps_gate_chi2", [](auto& c, double v) { c.position.gps_gate_chi2 = v; }},
@@ -116,9 +119,12 @@ std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
       sign = p[0] == '-' ? -1.0 : 1.0;
       p.erase(0, 1);
     }
-    if (p == "x") src = 0;
-    else if (p == "y") src = 1;
-    else return false;
+    if (p == "x")
+      src = 0;
+    else if (p == "y")
+      src = 1;
+    else
+      return false;
     return true;
   };
   if (!one(parts[0], a.forward_src, a.forward_sign) || !one(parts[1], a.left_src, a.left_sign) ||
@@ -139,7 +145,8 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"gps", "on|off", "off ignores every GPS fix (default on)"},
       {"gps-outage", "A:B", "ignore GPS fixes with A <= time_s < B", true},
       {"start", "LAT,LON[,HEADING]", "initial position (and heading) before any GPS fix"},
-      {"declination-deg", "D", "magnetic declination, east positive (default: World Magnetic Model)"},
+      {"declination-deg", "D",
+       "magnetic declination, east positive (default: World Magnetic Model)"},
       {"date", "YYYY-MM-DD", "date of the drive for the magnetic model (default today)"},
       {"gyro-sign", "1|-1", "-1 flips a gyro that reads positive turning left"},
       {"compass-axes", "SPEC", "file axes onto forward,left (default x,y; e.g. x,-y)"},
@@ -162,10 +169,12 @@ RunOptions buildRunOptions(const Args& args) {
     throw UsageError("option --route-out needs --map");
   }
   if (auto g = args.value("gps")) {
-    if (*g != "on" && *g != "off") throw UsageError("option --gps takes on or off, not '" + *g + "'");
+    if (*g != "on" && *g != "off")
+      throw UsageError("option --gps takes on or off, not '" + *g + "'");
     o.gps_off = *g == "off";
   }
-  for (const auto& r : args.values("gps-outage")) o.gps_outages.push_back(parseRange("gps-outage", r));
+  for (const auto& r : args.values("gps-outage"))
+    o.gps_outages.push_back(parseRange("gps-outage", r));
   if (auto s = args.value("start")) parseStart(*s, o);
   if (auto d = args.number("declination-deg")) o.declination_deg = d;
   if (auto d = args.value("date")) o.date = d;

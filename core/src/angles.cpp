@@ -17,12 +17,20 @@ double wrap180Deg(double deg) {
 }
 
 double wrapTwoPi(double rad) {
+  // Fast path for the common case of an angle a turn or two out of range.
+  if (rad >= 0.0 && rad < 2.0 * kPi) return rad;
+  if (rad >= -2.0 * kPi && rad < 0.0) {
+    const double r = rad + 2.0 * kPi;
+    return r >= 2.0 * kPi ? 0.0 : r;
+  }
+  if (rad >= 2.0 * kPi && rad < 4.0 * kPi) return rad - 2.0 * kPi;
   double r = std::fmod(rad, 2.0 * kPi);
   if (r < 0.0) r += 2.0 * kPi;
   return r >= 2.0 * kPi ? 0.0 : r;
 }
 
 double wrapPi(double rad) {
+  if (rad > -kPi && rad <= kPi) return rad;
   double r = wrapTwoPi(rad);
   return r > kPi ? r - 2.0 * kPi : r;
 }

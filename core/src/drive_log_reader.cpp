@@ -9,9 +9,9 @@ namespace nav {
 namespace {
 
 constexpr std::array<std::string_view, kDriveColumnCount> kNames = {
-    "time_s",       "yaw_rate_dps", "mag_x",          "mag_y",        "speed_mps",
-    "odometer_m",   "reverse",      "gps_lat_deg",    "gps_lon_deg",  "gps_hdop",
-    "gps_acc_m",    "gps_speed_mps", "gps_course_deg", "gps_alt_m",    "true_lat_deg",
+    "time_s",       "yaw_rate_dps",    "mag_x",          "mag_y",       "speed_mps",
+    "odometer_m",   "reverse",         "gps_lat_deg",    "gps_lon_deg", "gps_hdop",
+    "gps_acc_m",    "gps_speed_mps",   "gps_course_deg", "gps_alt_m",   "true_lat_deg",
     "true_lon_deg", "true_heading_deg"};
 
 struct Pair {

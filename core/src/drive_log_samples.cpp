@@ -15,8 +15,7 @@ std::optional<GyroSample> gyroFromRow(const DriveLogRow& row) {
 
 std::optional<CompassSample> compassFromRow(const DriveLogRow& row) {
   if (!row.has(DriveColumn::kMagX)) return std::nullopt;
-  return CompassSample{row.time_s(), row.value(DriveColumn::kMagX),
-                       row.value(DriveColumn::kMagY)};
+  return CompassSample{row.time_s(), row.value(DriveColumn::kMagX), row.value(DriveColumn::kMagY)};
 }
 
 std::optional<SpeedSample> speedFromRow(const DriveLogRow& row, bool reverse_state) {

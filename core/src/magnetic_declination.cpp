@@ -3,8 +3,8 @@
 #include <GeographicLib/MagneticModel.hpp>
 
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 
 #include "nav/core/input_error.hpp"
 

@@ -20,7 +20,7 @@ SampleCheck checkCompass(const CompassSample& s) {
 SampleCheck checkSpeed(const SpeedSample& s, const PlausibilityLimits& lim) {
   if (!std::isfinite(s.time_s) || !std::isfinite(s.speed_mps)) return SampleCheck::kNotFinite;
   return s.speed_mps < 0.0 || s.speed_mps > lim.max_speed_mps ? SampleCheck::kOutOfRange
-                                                               : SampleCheck::kOk;
+                                                              : SampleCheck::kOk;
 }
 
 SampleCheck checkGpsFix(const GpsFix& fix) {

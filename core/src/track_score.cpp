@@ -17,7 +17,9 @@ ErrorStats summarizeErrors(std::vector<double> e) {
   for (double v : e) sum2 += v * v;
   s.rms = std::sqrt(sum2 / static_cast<double>(e.size()));
   std::sort(e.begin(), e.end());
-  auto pct = [&](double p) { return e[static_cast<std::size_t>(p * static_cast<double>(e.size() - 1) + 0.5)]; };
+  auto pct = [&](double p) {
+    return e[static_cast<std::size_t>(p * static_cast<double>(e.size() - 1) + 0.5)];
+  };
   s.median = pct(0.5);
   s.p95 = pct(0.95);
   s.max = e.back();
@@ -44,8 +46,8 @@ void TrackScorer::addPosition(double time_s, const LatLon& est, const LatLon& tr
   if (!first_time_s_) first_time_s_ = time_s;
   const auto& geod = GeographicLib::Geodesic::WGS84();
   double step_m = 0.0;
-  if (last_truth_) geod.Inverse(last_truth_->lat_deg, last_truth_->lon_deg, truth.lat_deg,
-                                truth.lon_deg, step_m);
+  if (last_truth_)
+    geod.Inverse(last_truth_->lat_deg, last_truth_->lon_deg, truth.lat_deg, truth.lon_deg, step_m);
   last_truth_ = truth;
   if (!std::isfinite(est.lat_deg)) return;
   double err = 0.0;

@@ -42,8 +42,8 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
   auto residual = [&](const Entry& e, double& sigma) {
     const double turn = gyro_angle_rad - e.gyro_angle_rad;
     const double psi_e = m.psi_rad - turn;
-    const Eigen::Vector2d predicted(m.amp_x * (std::cos(m.psi_rad) - std::cos(psi_e)),
-                                    m.amp_y * (std::sin(m.psi_rad) - std::sin(psi_e)));
+    const Eigen::Vector2d predicted(m.amp_x * (m.cos_psi - std::cos(psi_e)),
+                                    m.amp_y * (m.sin_psi - std::sin(psi_e)));
     const double amp = 0.5 * (m.amp_x + m.amp_y);
     const double model_err = std::abs(turn) * (m.amp_sd + amp * m.heading_sd_rad);
     sigma = std::sqrt(2.0 * m.noise_sd * m.noise_sd + model_err * model_err);

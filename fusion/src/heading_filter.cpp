@@ -47,6 +47,10 @@ void HeadingFilter::initializeHeading(double heading_deg, double sd_deg) {
   if (!initialized_) {
     const double bias_sd = degToRad(cfg_.initial_gyro_bias_sd_dps);
     P_(kGyroBias, kGyroBias) = bias_sd * bias_sd;
+    if (cfg_.gyro_bias_rate_walk_dps2_sqrt_s > 0.0) {
+      const double rate_sd = degToRad(cfg_.initial_gyro_bias_rate_sd_dps2);
+      P_(kGyroBiasRate, kGyroBiasRate) = rate_sd * rate_sd;
+    }
     if (cfg_.estimate_gyro_scale) {
       P_(kGyroScale, kGyroScale) = cfg_.initial_gyro_scale_sd * cfg_.initial_gyro_scale_sd;
     }
@@ -179,11 +183,8 @@ void HeadingFilter::predict(double dt_s, double yaw_rate_dps, bool stationary) {
   if (stationary) {
     // Zero-rate update: at standstill the gyro reads its bias.
     ++counters_.zero_rate_updates;
-    Eigen::Matrix<double, 1, kHeadingStateSize> H = Eigen::Matrix<double, 1, kHeadingStateSize>::Zero();
-    H(0, kGyroBias) = 1.0;
     const double r = degToRad(cfg_.zero_rate_sd_dps);
-    applyUpdate<1>(Eigen::Matrix<double, 1, 1>(w_meas - x_(kGyroBias)), H,
-                   Eigen::Matrix<double, 1, 1>(r * r), false);
+    applyScalarUpdate(kGyroBias, w_meas - x_(kGyroBias), r * r);
   }
 
   // Bias drift (extension of eq. 6): b(n+1) = b(n) + T db(n).
@@ -231,10 +232,8 @@ void HeadingFilter::predict(double dt_s, double yaw_rate_dps, bool stationary) {
 
 template <int M>
 void HeadingFilter::applyUpdate(const Eigen::Matrix<double, M, 1>& innovation,
-                                const Eigen::Matrix<double, M, kHeadingStateSize>& H,
-                                const Eigen::Matrix<double, M, M>& R, bool calibration_only) {
-  const Eigen::Matrix<double, M, kHeadingStateSize> HP = H * P_;
-  const Eigen::Matrix<double, M, M> S = HP * H.transpose() + R;
+                                const Eigen::Matrix<double, M, kHeadingStateSize>& HP,
+                                const Eigen::Matrix<double, M, M>& S, bool calibration_only) {
   Eigen::Matrix<double, kHeadingStateSize, M> K = HP.transpose() * S.inverse();
   if (calibration_only) {
     // Schmidt ("consider") update: the heading and gyro states are not moved by this reading.
@@ -245,11 +244,23 @@ void HeadingFilter::applyUpdate(const Eigen::Matrix<double, M, 1>& innovation,
   }
   x_ += K * innovation;
   // Joseph form, expanded: (I-KH) P (I-KH)^T + K R K^T = P - K HP - (K HP)^T + K S K^T.
-  // It holds for any gain, including the Schmidt gain above.
-  const HeadingMatrix KHP = K * HP;
-  P_ += K * S * K.transpose() - KHP - KHP.transpose();
+  // It holds for any gain, including the Schmidt gain above. With the optimal gain
+  // K HP = K S K^T, and it reduces exactly to P - K S K^T, which is cheaper and symmetric.
+  const Eigen::Matrix<double, kHeadingStateSize, M> KS = K * S;
+  if (calibration_only) {
+    const HeadingMatrix KHP = K * HP;
+    P_ += KS * K.transpose() - KHP - KHP.transpose();
+  } else {
+    P_.noalias() -= KS * K.transpose();
+  }
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   clampState();
+}
+
+void HeadingFilter::applyScalarUpdate(int index, double innovation, double r) {
+  const Eigen::Matrix<double, 1, kHeadingStateSize> HP = P_.row(index);
+  applyUpdate<1>(Eigen::Matrix<double, 1, 1>(innovation), HP,
+                 Eigen::Matrix<double, 1, 1>(HP(0, index) + r), false);
 }
 
 MeasurementStatus HeadingFilter::updateCompass(double time_s, double mag_x, double mag_y) {
@@ -268,32 +279,43 @@ MeasurementStatus HeadingFilter::updateCompass(double time_s, double mag_x, doub
   // eqs. 18-19: Vx = rx Hi cos(theta) + mx, Vy = ry Hi sin(theta) + my.
   const Eigen::Vector2d z(mag_x, mag_y);
   const Eigen::Vector2d h(x_(kMagAmpX) * c + x_(kMagOffX), x_(kMagAmpY) * s + x_(kMagOffY));
-  Eigen::Matrix<double, 2, kHeadingStateSize> H = Eigen::Matrix<double, 2, kHeadingStateSize>::Zero();
-  H(0, kTheta) = -x_(kMagAmpX) * s;
-  H(0, kMagOffX) = 1.0;
-  H(0, kMagAmpX) = c;
-  H(1, kTheta) = x_(kMagAmpY) * c;
-  H(1, kMagOffY) = 1.0;
-  H(1, kMagAmpY) = s;
+  // Jacobian rows: dVx = -ax sin dtheta + dmx + cos dax; dVy = ay cos dtheta + dmy + sin day.
+  const double hx_theta = -x_(kMagAmpX) * s;
+  const double hy_theta = x_(kMagAmpY) * c;
+  Eigen::Matrix<double, 2, kHeadingStateSize> HP;
+  HP.row(0) = hx_theta * P_.row(kTheta) + P_.row(kMagOffX) + c * P_.row(kMagAmpX);
+  HP.row(1) = hy_theta * P_.row(kTheta) + P_.row(kMagOffY) + s * P_.row(kMagAmpY);
+  auto hpht = [&](int i, double h_theta_j, int off_j, double h_amp_j, int amp_j) {
+    return HP(i, kTheta) * h_theta_j + HP(i, off_j) + HP(i, amp_j) * h_amp_j;
+  };
   const double sigma = cfg_.compass_noise_frac * amplitude();
   const bool calibrated = compassCalibrated();
   const double r_sigma = calibrated ? sigma : sigma * cfg_.uncalibrated_noise_factor;
   const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * (r_sigma * r_sigma);
 
   const Eigen::Vector2d y = z - h;
-  const Eigen::Matrix2d S = H * P_ * H.transpose() + R;
+  Eigen::Matrix2d S;
+  S(0, 0) = hpht(0, hx_theta, kMagOffX, c, kMagAmpX) + R(0, 0);
+  S(0, 1) = hpht(0, hy_theta, kMagOffY, s, kMagAmpY);
+  S(1, 0) = S(0, 1);
+  S(1, 1) = hpht(1, hy_theta, kMagOffY, s, kMagAmpY) + R(1, 1);
   const double d2 = y.dot(S.inverse() * y);
   bool magnitude_ok = true;
   if (calibrated) {
     const double rx = (mag_x - x_(kMagOffX)) / x_(kMagAmpX);
     const double ry = (mag_y - x_(kMagOffY)) / x_(kMagAmpY);
-    magnitude_ok = std::abs(std::hypot(rx, ry) - 1.0) <= cfg_.magnitude_gate_frac;
+    magnitude_ok = std::abs(std::sqrt(rx * rx + ry * ry) - 1.0) <= cfg_.magnitude_gate_frac;
   }
 
   // Magnetic disturbances and body-magnetization changes, from jumps the rotation can't explain.
   if (calibrated) {
     const CompassDisturbanceDetector::Model model{
-        psi_m, x_(kMagAmpX), x_(kMagAmpY), sigma,
+        psi_m,
+        c,
+        s,
+        x_(kMagAmpX),
+        x_(kMagAmpY),
+        sigma,
         std::sqrt(std::max(P_(kMagAmpX, kMagAmpX), P_(kMagAmpY, kMagAmpY))),
         std::sqrt(P_(kTheta, kTheta))};
     switch (disturbance_.update(time_s, z, gyro_angle_rad_, model)) {
@@ -341,7 +363,7 @@ MeasurementStatus HeadingFilter::updateCompass(double time_s, double mag_x, doub
   if (!magnitude_ok) return reject(MeasurementStatus::kRejectedMagnitude);
   if (steer_heading && d2 > cfg_.compass_gate_chi2) return reject(MeasurementStatus::kRejectedGate);
   first_gate_reject_s_ = -1.0;
-  applyUpdate<2>(y, H, R, !steer_heading);
+  applyUpdate<2>(y, HP, S, !steer_heading);
   gyro_angle_at_fusion_rad_ = gyro_angle_rad_;
   markSector(x_(kTheta) - declination_rad_);
   if (compassCalibrated() && counters_.calibrated_at_s < 0.0) counters_.calibrated_at_s = time_s;
@@ -359,8 +381,8 @@ MeasurementStatus HeadingFilter::updateGpsCourse(double course_deg, double speed
       speed_mps < cfg_.gps_course_min_speed_mps) {
     return MeasurementStatus::kRejectedInvalid;
   }
-  const double sd_deg = std::max(cfg_.gps_course_min_sd_deg,
-                                 radToDeg(std::atan2(cfg_.gps_speed_sd_mps, speed_mps)));
+  const double sd_deg =
+      std::max(cfg_.gps_course_min_sd_deg, radToDeg(std::atan2(cfg_.gps_speed_sd_mps, speed_mps)));
   const double heading_deg = course_deg + (reverse ? 180.0 : 0.0);
   if (!initialized_) {
     initializeHeading(heading_deg, sd_deg);
@@ -398,9 +420,7 @@ MeasurementStatus HeadingFilter::updateHeading(double heading_deg, double sd_deg
   const double y = wrapPi(degToRad(heading_deg) - x_(kTheta));
   const double S = P_(kTheta, kTheta) + r * r;
   if (y * y / S > cfg_.gps_course_gate_chi2) return MeasurementStatus::kRejectedGate;
-  Eigen::Matrix<double, 1, kHeadingStateSize> H = Eigen::Matrix<double, 1, kHeadingStateSize>::Zero();
-  H(0, kTheta) = 1.0;
-  applyUpdate<1>(Eigen::Matrix<double, 1, 1>(y), H, Eigen::Matrix<double, 1, 1>(r * r), false);
+  applyScalarUpdate(kTheta, y, r * r);
   external_heading_ = true;
   return MeasurementStatus::kFused;
 }

@@ -50,6 +50,11 @@ void PositionFilter::predict(double distance_m, double heading_rad, double headi
   distance_since_fix_m_ += d;
   const Eigen::Vector2d u(se, ce), v(ce, -se);
   P_.topLeftCorner<2, 2>() += along * along * u * u.transpose() + across_var * v * v.transpose();
+  if (d > 0.0) {
+    const double q = cfg_.position_walk_m_sqrt_s * cfg_.position_walk_m_sqrt_s * dt_s;
+    P_(kEast, kEast) += q;
+    P_(kNorth, kNorth) += q;
+  }
   P_(kOdoScale, kOdoScale) += cfg_.odo_scale_walk_sqrt_s * cfg_.odo_scale_walk_sqrt_s * dt_s;
 }
 

@@ -93,8 +93,9 @@ double OdometerSimulator::advance(double true_distance_m) {
 GpsSimulator::GpsSimulator(const GpsErrorModel& m, std::uint64_t seed) : m_(m), rng_(seed) {}
 
 bool GpsSimulator::inOutage(double t_s) const {
-  return std::any_of(m_.outages.begin(), m_.outages.end(),
-                     [&](const GpsErrorModel::Outage& o) { return t_s >= o.start_s && t_s < o.end_s; });
+  return std::any_of(m_.outages.begin(), m_.outages.end(), [&](const GpsErrorModel::Outage& o) {
+    return t_s >= o.start_s && t_s < o.end_s;
+  });
 }
 
 std::optional<GpsSimulator::FixError> GpsSimulator::step(double t_s) {

@@ -42,8 +42,8 @@ const TruthState& UrbanDrive::step(double dt_s) {
       const double allowed = std::sqrt(end_speed_mps_ * end_speed_mps_ +
                                        2.0 * cfg_.accel_mps2 * std::max(leg_left_m_, 0.0));
       const double target = std::min(cruise_mps_, allowed);
-      const double dv = std::clamp(target - s_.speed_mps, -cfg_.accel_mps2 * dt_s * 1.5,
-                                   cfg_.accel_mps2 * dt_s);
+      const double dv =
+          std::clamp(target - s_.speed_mps, -cfg_.accel_mps2 * dt_s * 1.5, cfg_.accel_mps2 * dt_s);
       s_.speed_mps = std::max(0.0, s_.speed_mps + dv);
       if (end_speed_mps_ == 0.0 && leg_left_m_ < 0.5) s_.speed_mps = 0.0;
       leg_left_m_ -= s_.speed_mps * dt_s;
@@ -79,7 +79,8 @@ const TruthState& UrbanDrive::step(double dt_s) {
       stop_left_s_ -= dt_s;
       if (stop_left_s_ <= 0.0) {
         // Most stops are at junctions: the car then turns or goes on straight.
-        if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < cfg_.turn_after_stop_probability) {
+        if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) <
+            cfg_.turn_after_stop_probability) {
           startTurn();
         } else {
           startLeg();

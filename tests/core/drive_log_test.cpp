@@ -36,10 +36,9 @@ std::size_t errorLine(const std::string& text, std::string* message = nullptr) {
 
 TEST(DriveLogRoundTrip, GivenRowsWithGapsWhenWrittenAndReadThenEveryValueIsExact) {
   TempDir dir;
-  const std::vector<DriveColumn> cols = {DriveColumn::kTime,   DriveColumn::kYawRate,
-                                         DriveColumn::kMagX,   DriveColumn::kMagY,
-                                         DriveColumn::kSpeed,  DriveColumn::kGpsLat,
-                                         DriveColumn::kGpsLon, DriveColumn::kTrueHeading};
+  const std::vector<DriveColumn> cols = {
+      DriveColumn::kTime,  DriveColumn::kYawRate, DriveColumn::kMagX,   DriveColumn::kMagY,
+      DriveColumn::kSpeed, DriveColumn::kGpsLat,  DriveColumn::kGpsLon, DriveColumn::kTrueHeading};
   std::vector<DriveLogRow> rows(200);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     DriveLogRow& r = rows[i];

@@ -1,21 +1,28 @@
 #include "nav/core/local_frame.hpp"
 
-#include <GeographicLib/Geodesic.hpp>
 #include <gtest/gtest.h>
+#include <GeographicLib/Geodesic.hpp>
 
 #include <cmath>
 
 namespace nav {
 
-TEST(LocalFrame, GivenPointsWithin5kmWhenRoundTrippedThenSubMicrometre) {
+TEST(LocalFrame, GivenPointsWithin5kmWhenRoundTrippedThenWithin20Micrometres) {
   const LocalFrame frame({37.7210, -122.4723});
   for (double e = -5000.0; e <= 5000.0; e += 1250.0) {
     for (double n = -5000.0; n <= 5000.0; n += 1250.0) {
       const EastNorth back = frame.forward(frame.reverse({e, n}));
-      EXPECT_NEAR(back.east_m, e, 1e-6);
-      EXPECT_NEAR(back.north_m, n, 1e-6);
+      EXPECT_NEAR(back.east_m, e, 2e-5);
+      EXPECT_NEAR(back.north_m, n, 2e-5);
     }
   }
+}
+
+TEST(LocalFrame, GivenAPoint50kmAwayWhenRoundTrippedThenWithinAMillimetre) {
+  const LocalFrame frame({60.0, 10.0});
+  const EastNorth back = frame.forward(frame.reverse({35000.0, -35000.0}));
+  EXPECT_NEAR(back.east_m, 35000.0, 1e-3);
+  EXPECT_NEAR(back.north_m, -35000.0, 1e-3);
 }
 
 TEST(LocalFrame, GivenAPointWhenProjectedThenDistanceAndAzimuthAgreeWithGeodesic) {

@@ -13,18 +13,20 @@ namespace {
 
 void printErrors(const char* name, const ScenarioTrace& tr) {
   const std::size_t from = tr.indexAt(120.0);
-  std::printf("[%s] heading error after 120 s: filter RMS %.2f max %.2f deg | compass-only RMS %.1f "
-              "max %.1f deg | gyro-only max %.1f deg\n",
-              name, tr.rmsAfter(120.0), tr.maxAfter(120.0),
-              ScenarioTrace::rms(tr.compass_only_err_deg, from),
-              ScenarioTrace::maxAbs(tr.compass_only_err_deg, from, tr.t_s.size()),
-              ScenarioTrace::maxAbs(tr.gyro_only_err_deg, 0, tr.t_s.size()));
+  std::printf(
+      "[%s] heading error after 120 s: filter RMS %.2f max %.2f deg | compass-only RMS %.1f "
+      "max %.1f deg | gyro-only max %.1f deg\n",
+      name, tr.rmsAfter(120.0), tr.maxAfter(120.0),
+      ScenarioTrace::rms(tr.compass_only_err_deg, from),
+      ScenarioTrace::maxAbs(tr.compass_only_err_deg, from, tr.t_s.size()),
+      ScenarioTrace::maxAbs(tr.gyro_only_err_deg, 0, tr.t_s.size()));
   const auto& c = tr.counters;
-  std::printf("[%s] compass fused %zu, held (no turn yet) %zu, rejected: gate %zu, magnitude %zu, "
-              "disturbance %zu; magnetization changes adopted %zu; calibrated at %.1f s\n",
-              name, c.compass_fused, c.compass_held_unobservable, c.compass_rejected_gate,
-              c.compass_rejected_magnitude, c.compass_rejected_disturbance, c.compass_relearned,
-              c.calibrated_at_s);
+  std::printf(
+      "[%s] compass fused %zu, held (no turn yet) %zu, rejected: gate %zu, magnitude %zu, "
+      "disturbance %zu; magnetization changes adopted %zu; calibrated at %.1f s\n",
+      name, c.compass_fused, c.compass_held_unobservable, c.compass_rejected_gate,
+      c.compass_rejected_magnitude, c.compass_rejected_disturbance, c.compass_relearned,
+      c.calibrated_at_s);
 }
 
 double percentile(std::vector<double> v, double p) {

@@ -15,9 +15,9 @@ struct PaperScenario {
   double duration_s = 3000.0;
   double dt_s = 0.1;  // 10 Hz
   std::uint64_t seed = 1;
-  sim::GyroErrorModel gyro;          // noise 0.05 deg/s per sample
-  sim::CompassErrorModel compass;    // H = 30 uT, noise 0.3 uT
-  sim::UrbanDriveConfig drive;       // straights, 90-degree turns, stops, 8-16 m/s
+  sim::GyroErrorModel gyro;        // noise 0.05 deg/s per sample
+  sim::CompassErrorModel compass;  // H = 30 uT, noise 0.3 uT
+  sim::UrbanDriveConfig drive;     // straights, 90-degree turns, stops, 8-16 m/s
   fusion::HeadingFilterConfig filter;
   PaperScenario() {
     compass.declination_deg = -7.4;  // Tokyo
@@ -68,8 +68,7 @@ inline ScenarioTrace runPaperScenario(const PaperScenario& sc) {
     tr.t_s.push_back(s.time_s);
     tr.err_deg.push_back(wrap180Deg(f.headingDeg() - s.heading_deg));
     tr.gyro_only_err_deg.push_back(wrap180Deg(gyro_only - s.heading_deg));
-    const double compass_only =
-        radToDeg(std::atan2(c.mag_y, c.mag_x)) + sc.compass.declination_deg;
+    const double compass_only = radToDeg(std::atan2(c.mag_y, c.mag_x)) + sc.compass.declination_deg;
     tr.compass_only_err_deg.push_back(wrap180Deg(compass_only - s.heading_deg));
     tr.off_x.push_back(f.magOffX());
     tr.off_y.push_back(f.magOffY());

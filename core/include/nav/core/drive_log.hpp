@@ -4,8 +4,8 @@
 
 #include <array>
 #include <bitset>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <ostream>

@@ -28,7 +28,7 @@ struct SensorStats {
   std::size_t count = 0;
   double first_s = 0.0;
   double last_s = 0.0;
-  std::size_t gaps = 0;              ///< gaps longer than the gap threshold
+  std::size_t gaps = 0;  ///< gaps longer than the gap threshold
   double longest_gap_s = 0.0;
   std::vector<SampleGap> first_gaps;  ///< the first few gaps, for the report
   /// Mean rate in Hz: (count - 1) / (last - first); 0 with fewer than two samples.
@@ -37,12 +37,12 @@ struct SensorStats {
 
 /// Implausible but well-formed measurements (counted, not fatal).
 struct AnomalyCounts {
-  std::size_t yaw_rate = 0;     ///< |yaw rate| above 300 deg/s
-  std::size_t compass = 0;      ///< both axes exactly zero
-  std::size_t speed = 0;        ///< negative or above 100 m/s
-  std::size_t odometer = 0;     ///< decreasing
-  std::size_t reverse = 0;      ///< neither 0 nor 1
-  std::size_t gps = 0;          ///< outside [-90,90]x[-180,180], at 0,0, or bad HDOP/accuracy
+  std::size_t yaw_rate = 0;      ///< |yaw rate| above 300 deg/s
+  std::size_t compass = 0;       ///< both axes exactly zero
+  std::size_t speed = 0;         ///< negative or above 100 m/s
+  std::size_t odometer = 0;      ///< decreasing
+  std::size_t reverse = 0;       ///< neither 0 nor 1
+  std::size_t gps = 0;           ///< outside [-90,90]x[-180,180], at 0,0, or bad HDOP/accuracy
   std::size_t time_repeats = 0;  ///< rows with the same time_s as the row before (allowed)
   std::size_t total() const { return yaw_rate + compass + speed + odometer + reverse + gps; }
 };

@@ -24,8 +24,7 @@ class InputError : public std::runtime_error {
   const std::string& problem() const { return problem_; }
 
  private:
-  static std::string format(const std::string& file, std::size_t line,
-                            const std::string& problem) {
+  static std::string format(const std::string& file, std::size_t line, const std::string& problem) {
     std::string m = file;
     if (line > 0) {
       m.push_back(':');

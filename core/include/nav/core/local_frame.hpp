@@ -35,6 +35,7 @@ class LocalFrame {
  private:
   LatLon origin_;
   GeographicLib::LocalCartesian cartesian_;
+  double radius_m_ = 6371000.0;  ///< Gaussian radius of curvature at the origin
 };
 
 }  // namespace nav

@@ -22,9 +22,9 @@ ErrorStats summarizeErrors(std::vector<double> abs_errors);
 /// Drift over one GPS outage [start_s, end_s).
 struct OutageDrift {
   double start_s = 0.0, end_s = 0.0;
-  double distance_m = 0.0;       ///< true distance driven inside
-  double end_error_m = 0.0;      ///< horizontal error at the last truth instant inside
-  double worst_error_m = 0.0;    ///< worst horizontal error inside
+  double distance_m = 0.0;     ///< true distance driven inside
+  double end_error_m = 0.0;    ///< horizontal error at the last truth instant inside
+  double worst_error_m = 0.0;  ///< worst horizontal error inside
   std::size_t samples = 0;
   /// end error / distance (0 if nothing was driven).
   double driftFraction() const { return distance_m > 0.0 ? end_error_m / distance_m : 0.0; }

@@ -29,8 +29,8 @@ struct CompassDisturbanceConfig {
 class CompassDisturbanceDetector {
  public:
   enum class Verdict : std::uint8_t {
-    kClean,             ///< no disturbance: fuse the reading
-    kDisturbed,         ///< inside a disturbance: reject the reading
+    kClean,                ///< no disturbance: fuse the reading
+    kDisturbed,            ///< inside a disturbance: reject the reading
     kMagnetizationChange,  ///< displaced for persist_s: adopt persistentOffset()
   };
 
@@ -38,10 +38,11 @@ class CompassDisturbanceDetector {
 
   /// What the detector needs of the filter at a reading.
   struct Model {
-    double psi_rad;     ///< magnetic heading now
+    double psi_rad;  ///< magnetic heading now
+    double cos_psi, sin_psi;
     double amp_x, amp_y;  ///< rx Hi, ry Hi
-    double noise_sd;    ///< one reading's noise
-    double amp_sd;      ///< sd of the semi-axes
+    double noise_sd;      ///< one reading's noise
+    double amp_sd;        ///< sd of the semi-axes
     double heading_sd_rad;
   };
 

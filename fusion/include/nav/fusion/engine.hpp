@@ -26,13 +26,13 @@ struct EngineConfig {
   PositionFilterConfig position;
   gps::FixQualityConfig gps_quality;
   PlausibilityLimits limits;
-  double gyro_sign = 1.0;               ///< -1 flips a gyro that is positive turning left
-  double stationary_speed_mps = 0.05;   ///< below this the car stands: zero-rate updates
-  double speed_timeout_s = 1.0;         ///< a speed older than this is not trusted for standstill
-  double max_time_jump_s = 5.0;         ///< a longer gap between gyro samples resets timing
-  double max_disorder_s = 0.05;         ///< samples this much older than the last are tolerated
+  double gyro_sign = 1.0;              ///< -1 flips a gyro that is positive turning left
+  double stationary_speed_mps = 0.05;  ///< below this the car stands: zero-rate updates
+  double speed_timeout_s = 1.0;        ///< a speed older than this is not trusted for standstill
+  double max_time_jump_s = 5.0;        ///< a longer gap between gyro samples resets timing
+  double max_disorder_s = 0.05;        ///< samples this much older than the last are tolerated
   bool use_gps_course = true;
-  bool use_gps_speed = true;            ///< GPS speed calibrates the odometer scale
+  bool use_gps_speed = true;  ///< GPS speed calibrates the odometer scale
 };
 
 /// What the engine counted: accepted and skipped samples by sensor and reason.

@@ -21,25 +21,26 @@ namespace nav::fusion {
 /// Tuning of the heading filter. Compass quantities are fractions of the field amplitude (the
 /// ellipse's mean semi-axis), so the filter works in any compass unit.
 struct HeadingFilterConfig {
-  double gyro_noise_dps = 0.05;          ///< white rate noise per sample, 1-sigma
-  double heading_walk_dps_sqrt_hz = 0.02;  ///< unmodelled heading noise (tilt, vibration)
-  double gyro_bias_walk_dps_sqrt_s = 2e-4;   ///< random walk of the bias (temperature)
+  double gyro_noise_dps = 0.05;             ///< white rate noise per sample, 1-sigma
+  double heading_walk_dps_sqrt_hz = 0.02;   ///< unmodelled heading noise (tilt, vibration)
+  double gyro_bias_walk_dps_sqrt_s = 2e-4;  ///< random walk of the bias (temperature)
   double initial_gyro_bias_sd_dps = 0.5;
   /// Random walk of the bias drift rate, deg/s^2/sqrt(s); 0 keeps the paper's constant bias.
   double gyro_bias_rate_walk_dps2_sqrt_s = 5e-6;
-  bool estimate_gyro_scale = false;  ///< the optional 7th state
+  double initial_gyro_bias_rate_sd_dps2 = 1e-4;  ///< prior on the drift rate
+  bool estimate_gyro_scale = false;              ///< the optional 7th state
   double initial_gyro_scale_sd = 0.02;
   double gyro_scale_walk_sqrt_s = 1e-5;
 
-  double compass_noise_frac = 0.02;      ///< reading noise, 1-sigma, fraction of the amplitude
+  double compass_noise_frac = 0.02;           ///< reading noise, 1-sigma, fraction of the amplitude
   double mag_offset_walk_frac_sqrt_s = 2e-4;  ///< slow drift of body magnetization
   double mag_amp_walk_frac_sqrt_s = 2e-5;     ///< body effect: very slow
   double initial_mag_offset_sd_frac = 0.5;    ///< default calibration: no offset, +-50 %
   double initial_mag_amp_sd_frac = 0.3;       ///< default calibration: circle of the first reading
   double initial_compass_heading_sd_deg = 25.0;
 
-  double compass_gate_chi2 = 13.8;     ///< 2 dof, 99.9 %
-  double magnitude_gate_frac = 0.15;   ///< |normalised radius - 1| above this: disturbed
+  double compass_gate_chi2 = 13.8;    ///< 2 dof, 99.9 %
+  double magnitude_gate_frac = 0.15;  ///< |normalised radius - 1| above this: disturbed
   /// Before calibration, a reading is fused only after the car has turned this far since the
   /// last fused one: readings at one heading carry no calibration information, and fusing
   /// them makes the EKF overconfident (relinearisation with a large covariance).
@@ -50,12 +51,12 @@ struct HeadingFilterConfig {
   CompassDisturbanceConfig disturbance;  ///< jump detector; see compass_disturbance.hpp
   /// Readings all rejected by the gates for this long: the calibration is lost; learn it again.
   double recalibrate_after_s = 60.0;
-  int calibration_sectors = 7;         ///< of 12 heading sectors of 30 deg seen while calibrating
+  int calibration_sectors = 7;  ///< of 12 heading sectors of 30 deg seen while calibrating
   double calibrated_offset_sd_frac = 0.05;  ///< offsets known to this fraction: calibrated
 
-  double zero_rate_sd_dps = 0.05;      ///< gyro reading at standstill measures the bias
+  double zero_rate_sd_dps = 0.05;  ///< gyro reading at standstill measures the bias
   double gps_course_min_speed_mps = 5.0;
-  double gps_speed_sd_mps = 0.3;       ///< course sd = atan(speed sd / speed)
+  double gps_speed_sd_mps = 0.3;  ///< course sd = atan(speed sd / speed)
   double gps_course_min_sd_deg = 1.0;
   double gps_course_gate_chi2 = 10.8;  ///< 1 dof, 99.9 %
   double max_gyro_dt_s = 0.5;          ///< longer steps are gaps: not integrated
@@ -64,15 +65,15 @@ struct HeadingFilterConfig {
 
 /// Result of offering a measurement to the filter.
 enum class MeasurementStatus : std::uint8_t {
-  kFused,            ///< used to correct the state
-  kCalibrationOnly,  ///< compass: used for calibration states only (heading from elsewhere)
-  kInitialized,      ///< started (or restarted) the heading from this measurement
-  kRejectedGate,     ///< innovation outside the Mahalanobis gate
-  kRejectedMagnitude,  ///< compass field magnitude off the estimated ellipse
+  kFused,                ///< used to correct the state
+  kCalibrationOnly,      ///< compass: used for calibration states only (heading from elsewhere)
+  kInitialized,          ///< started (or restarted) the heading from this measurement
+  kRejectedGate,         ///< innovation outside the Mahalanobis gate
+  kRejectedMagnitude,    ///< compass field magnitude off the estimated ellipse
   kRejectedDisturbance,  ///< compass inside a detected magnetic disturbance
-  kHeldUnobservable,  ///< compass before calibration, the car has not turned since the last one
-  kRejectedInvalid,  ///< NaN, out of range, or not applicable (too slow for a course)
-  kNotInitialized,   ///< no heading yet: ignored
+  kHeldUnobservable,     ///< compass before calibration, the car has not turned since the last one
+  kRejectedInvalid,      ///< NaN, out of range, or not applicable (too slow for a course)
+  kNotInitialized,       ///< no heading yet: ignored
 };
 
 /// Counts the filter keeps for the summary.
@@ -86,7 +87,7 @@ struct HeadingCounters {
   std::size_t compass_rejected_magnitude = 0;
   std::size_t compass_rejected_disturbance = 0;
   std::size_t compass_held_unobservable = 0;
-  std::size_t compass_relearned = 0;     ///< body magnetization changes detected and adopted
+  std::size_t compass_relearned = 0;       ///< body magnetization changes detected and adopted
   std::size_t compass_recalibrations = 0;  ///< calibration lost and learned again
   std::size_t course_fused = 0;
   std::size_t course_rejected = 0;
@@ -121,7 +122,7 @@ class HeadingFilter {
   /// True once the compass calibration is observed well enough to steer the heading.
   bool compassCalibrated() const { return coverage_ok_ && offsetsKnown(); }
 
-  double headingDeg() const;     ///< [0, 360)
+  double headingDeg() const;  ///< [0, 360)
   double headingSdDeg() const;
   double gyroBiasDps() const;
   double gyroBiasRateDps2() const;
@@ -151,10 +152,14 @@ class HeadingFilter {
   void reopenOffsets();
   void restartCalibration();
   void markSector(double magnetic_heading_rad);
+  /// EKF update from the innovation, HP = H P and S = H P H^T + R, computed by the caller
+  /// (measurement Jacobians are sparse).
   template <int M>
   void applyUpdate(const Eigen::Matrix<double, M, 1>& innovation,
-                   const Eigen::Matrix<double, M, kHeadingStateSize>& H,
-                   const Eigen::Matrix<double, M, M>& R, bool calibration_only);
+                   const Eigen::Matrix<double, M, kHeadingStateSize>& HP,
+                   const Eigen::Matrix<double, M, M>& S, bool calibration_only);
+  /// Update with a direct measurement of one state (H = e_index^T).
+  void applyScalarUpdate(int index, double innovation, double r);
   void clampState();
   void propagateRankOne(int row, const HeadingVector& f);
 
@@ -163,15 +168,15 @@ class HeadingFilter {
   HeadingVector x_ = HeadingVector::Zero();
   HeadingMatrix P_ = HeadingMatrix::Zero();
   bool initialized_ = false;
-  bool compass_seen_ = false;       ///< compass calibration states set from a reading
-  bool external_heading_ = false;   ///< a GPS course (or given start) has steered the heading
+  bool compass_seen_ = false;      ///< compass calibration states set from a reading
+  bool external_heading_ = false;  ///< a GPS course (or given start) has steered the heading
   bool coverage_ok_ = false;
   std::array<bool, 12> sectors_{};
   int sectors_seen_ = 0;
   CompassDisturbanceDetector disturbance_;
   double gyro_angle_rad_ = 0.0;  ///< integrated bias-corrected rotation, for the detector
   double gyro_angle_at_fusion_rad_ = -1e9;  ///< gyro_angle_rad_ at the last fused reading
-  double first_gate_reject_s_ = -1.0;  ///< start of the current run of gate rejections
+  double first_gate_reject_s_ = -1.0;       ///< start of the current run of gate rejections
   HeadingCounters counters_;
 };
 

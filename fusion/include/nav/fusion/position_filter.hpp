@@ -19,12 +19,14 @@ using PositionVector = Eigen::Matrix<double, kPositionStateSize, 1>;
 using PositionMatrix = Eigen::Matrix<double, kPositionStateSize, kPositionStateSize>;
 
 struct PositionFilterConfig {
-  double distance_noise_frac = 0.01;   ///< along-track error per metre driven, 1-sigma
+  double distance_noise_frac = 0.01;  ///< along-track error per metre driven, 1-sigma
+  /// Unmodelled motion (lane changes, slip, map-less wander), m/sqrt(s) while moving.
+  double position_walk_m_sqrt_s = 0.3;
   double initial_odo_scale_sd = 0.03;  ///< odometer scale prior: 1 +- 3 %
   double odo_scale_walk_sqrt_s = 1e-5;
-  double gps_gate_chi2 = 13.8;         ///< 2 dof, 99.9 %: a fix outside is a multipath jump
-  int gps_reset_after_rejections = 10; ///< this many in a row: trust GPS again (reset)
-  double gps_speed_min_mps = 3.0;      ///< GPS speed calibrates the odometer above this
+  double gps_gate_chi2 = 13.8;          ///< 2 dof, 99.9 %: a fix outside is a multipath jump
+  int gps_reset_after_rejections = 10;  ///< this many in a row: trust GPS again (reset)
+  double gps_speed_min_mps = 3.0;       ///< GPS speed calibrates the odometer above this
   double gps_speed_sd_mps = 0.3;
   double gps_speed_gate_chi2 = 10.8;
 };

@@ -1,0 +1,77 @@
+#include "nav/sim/drive_simulator.hpp"
+
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/core/drive_log.hpp"
+
+namespace nav::sim {
+
+SimulatedDriveSummary writeSimulatedDrive(const SimulatedDriveConfig& cfg, std::ostream& out) {
+  const LocalFrame frame(cfg.origin);
+  UrbanDrive drive(cfg.drive, cfg.seed);
+  GyroSimulator gyro(cfg.gyro, cfg.seed + 1);
+  CompassSimulator compass(cfg.compass, cfg.duration_s, cfg.seed + 2);
+  OdometerSimulator odo(cfg.odometer, cfg.seed + 3);
+  GpsSimulator gps(cfg.gps, cfg.seed + 4);
+  std::vector<DriveColumn> cols;
+  for (std::size_t i = 0; i < kDriveColumnCount; ++i) {
+    const auto c = static_cast<DriveColumn>(i);
+    const bool compass_col = c == DriveColumn::kMagX || c == DriveColumn::kMagY;
+    const bool gps_col = c == DriveColumn::kGpsLat || c == DriveColumn::kGpsLon ||
+                         c == DriveColumn::kGpsHdop || c == DriveColumn::kGpsSpeed ||
+                         c == DriveColumn::kGpsCourse;
+    const bool unused =
+        c == DriveColumn::kReverse || c == DriveColumn::kGpsAcc || c == DriveColumn::kGpsAlt;
+    if (unused || (compass_col && !cfg.write_compass) || (gps_col && !cfg.write_gps)) continue;
+    cols.push_back(c);
+  }
+  out << "# simulated drive (navigator sim, seed " << cfg.seed << ")\n";
+  DriveLogWriter w(out, cols);
+  SimulatedDriveSummary sum;
+  const double dt = 1.0 / cfg.rate_hz;
+  const auto n = static_cast<std::size_t>(std::llround(cfg.duration_s * cfg.rate_hz));
+  DriveLogRow row;
+  for (std::size_t i = 0; i < n; ++i) {
+    const TruthState& s = drive.step(dt);
+    row.clearAll();
+    row.set(DriveColumn::kTime, s.time_s);
+    row.set(DriveColumn::kYawRate, gyro.measure(s.time_s, dt, s.yaw_rate_dps));
+    if (cfg.write_compass) {
+      const CompassSample c = compass.measure(s.time_s, s.heading_deg);
+      row.set(DriveColumn::kMagX, c.mag_x);
+      row.set(DriveColumn::kMagY, c.mag_y);
+    }
+    row.set(DriveColumn::kSpeed, odo.measureSpeed(s.speed_mps));
+    row.set(DriveColumn::kOdometer, odo.advance(s.speed_mps * dt));
+    const LatLon truth = frame.reverse({s.east_m, s.north_m});
+    row.set(DriveColumn::kTrueLat, truth.lat_deg);
+    row.set(DriveColumn::kTrueLon, truth.lon_deg);
+    row.set(DriveColumn::kTrueHeading, s.heading_deg);
+    if (cfg.write_gps) {
+      if (auto e = gps.step(s.time_s)) {
+        const LatLon fix = frame.reverse({s.east_m + e->east_m, s.north_m + e->north_m});
+        row.set(DriveColumn::kGpsLat, fix.lat_deg);
+        row.set(DriveColumn::kGpsLon, fix.lon_deg);
+        row.set(DriveColumn::kGpsHdop, cfg.gps.hdop);
+        const double v = std::max(0.0, s.speed_mps + e->speed_err_mps);
+        row.set(DriveColumn::kGpsSpeed, v);
+        if (s.speed_mps > 1.0) {
+          const double course_noise = radToDeg(std::atan2(cfg.gps.speed_noise_mps, s.speed_mps));
+          row.set(
+              DriveColumn::kGpsCourse,
+              wrap360Deg(s.heading_deg + course_noise * (e->speed_err_mps /
+                                                         std::max(cfg.gps.speed_noise_mps, 1e-9))));
+        }
+        ++sum.gps_fixes;
+        if (e->outlier) ++sum.gps_outliers;
+      }
+    }
+    w.write(row);
+    ++sum.rows;
+  }
+  sum.distance_m = drive.state().distance_m;
+  return sum;
+}
+
+}  // namespace nav::sim

@@ -1,0 +1,151 @@
+// navigator run on the real RAV4 log and on a simulated drive.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "nav/sim/drive_simulator.hpp"
+#include "run_command.hpp"
+
+namespace nav {
+namespace {
+using test::dataPath;
+using test::navigator;
+using test::runCommand;
+using test::TempDir;
+
+double number(const std::string& out, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(pattern))) return -1.0;
+  return std::stod(m[1]);
+}
+
+std::size_t lines(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  std::string l;
+  while (std::getline(in, l)) ++n;
+  return n;
+}
+}  // namespace
+
+TEST(
+    RunRav4,
+    GivenTheRealRav4LogWithGps20To50sWithheldWhenReplayedThenCompassKeptOutHeadingWithin2DegAndDriftUnder2Percent) {
+  TempDir dir;
+  const std::string track = dir.file("track.csv");
+  const auto r = runCommand(navigator() + " run --drive " + dataPath("rav4_i280.csv") + " --out " +
+                            track + " --date 2018-08-02 --gps-outage 20:50 --score-after 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::printf("%s", r.output.c_str());
+  // One row per gyro sample (6256) plus the header.
+  EXPECT_EQ(lines(track), 6257u);
+  // The raw compass (hard iron 7x the field, no turns) is never fused into the heading.
+  EXPECT_EQ(number(r.output, "compass readings: 592: fused ([0-9]+)"), 0.0);
+  EXPECT_NE(r.output.find("compass calibrated never"), std::string::npos);
+  const double heading_max = number(
+      r.output, "heading error: RMS [0-9.]+, median [0-9.]+, 95th pct [0-9.]+, max ([0-9.]+) deg");
+  EXPECT_GE(heading_max, 0.0);
+  EXPECT_LT(heading_max, 2.0);
+  const double drift_pct = number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
+  const double driven = number(r.output, "gps outage 20.0-50.0 s: ([0-9.]+) m driven");
+  EXPECT_GT(driven, 400.0);
+  EXPECT_GE(drift_pct, 0.0);
+  EXPECT_LT(drift_pct, 2.0);
+  // CAN speed reads ~0.8 % low: the odometer scale is learned from GPS speed.
+  EXPECT_NEAR(number(r.output, "odometer scale ([0-9.]+)"), 1.008, 0.004);
+}
+
+TEST(RunSimulated, GivenASimulatedUrbanDriveWhenReplayedThenHeadingRmsUnder1DegAndTrackComplete) {
+  TempDir dir;
+  const std::string drive = dir.file("sim.csv");
+  sim::SimulatedDriveConfig cfg;
+  cfg.duration_s = 900.0;
+  cfg.gyro.bias_dps = 0.2;
+  cfg.compass.off_x_ut = 4.0;
+  cfg.compass.off_y_ut = -6.0;
+  cfg.compass.declination_deg = -7.4;
+  {
+    std::ofstream out(drive);
+    sim::writeSimulatedDrive(cfg, out);
+  }
+  const std::string track = dir.file("track.csv");
+  const auto r = runCommand(navigator() + " run --drive " + drive + " --out " + track +
+                            " --declination-deg -7.4 --gps-outage 400:700 --geojson " +
+                            dir.file("t.json") + " --gpx " + dir.file("t.gpx"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::printf("[simulated] %s", r.output.c_str());
+  EXPECT_EQ(lines(track), 9001u);
+  EXPECT_LT(number(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
+  EXPECT_LT(number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)"), 2.0);
+  std::ifstream json(dir.file("t.json"));
+  std::string text((std::istreambuf_iterator<char>(json)), {});
+  EXPECT_NE(text.find("\"FeatureCollection\""), std::string::npos);
+  EXPECT_NE(text.find("\"LineString\""), std::string::npos);
+  EXPECT_GT(lines(dir.file("t.gpx")), 800u);
+}
+
+TEST(Run, GivenGpsOffAndNoStartWhenReplayedThenHeadingRunsAndPositionColumnsStayEmpty) {
+  TempDir dir;
+  const std::string track = dir.file("track.csv");
+  const auto r = runCommand(navigator() + " run --quiet --gps off --drive " +
+                            dataPath("rav4_i280.csv") + " --out " + track);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(track);
+  std::string header, row;
+  std::getline(in, header);
+  for (int i = 0; i < 3000; ++i) std::getline(in, row);
+  // time_s,lat_deg,lon_deg,heading_deg,...: lat and lon empty, heading present.
+  EXPECT_EQ(row.find(",,,"), row.find(',')) << row;
+  EXPECT_NE(r.output.find("declination 0 assumed"), std::string::npos);
+}
+
+TEST(Run, GivenAStartPositionAndNoGpsWhenReplayedThenTrackStartsThere) {
+  TempDir dir;
+  const std::string track = dir.file("track.csv");
+  const auto r = runCommand(navigator() + " run --gps off --start 37.721,-122.4723,1.4 --drive " +
+                            dataPath("rav4_i280.csv") + " --out " + track);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(track);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(row.find(",37.72100000,-122.47230000,"), std::string::npos) << row;
+}
+
+TEST(Run, GivenABrokenDriveWhenReplayedThenExit2AndNoOutputLeft) {
+  TempDir dir;
+  const std::string drive = dir.write("bad.csv", "time_s,yaw_rate_dps\n0,1\n0.1,2\n0.2,nan\n");
+  const std::string track = dir.file("track.csv");
+  const auto r = runCommand(navigator() + " run --drive " + drive + " --out " + track);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(drive + ":4:"), std::string::npos) << r.output;
+  EXPECT_EQ(runCommand("ls " + dir.path()).output, "bad.csv\n");
+}
+
+TEST(Run, GivenBadOptionsWhenRunThenExit2WithTheReason) {
+  auto r = runCommand(navigator() + " run --drive x.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--out is required"), std::string::npos);
+  r = runCommand(navigator() + " run --drive x.csv --out y.csv --gps-outage 5:2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("A:B"), std::string::npos);
+  r = runCommand(navigator() + " run --drive x.csv --out y.csv --compass-axes x,x");
+  EXPECT_EQ(r.exit_code, 2);
+  TempDir dir;
+  const auto cfg = dir.write("c.conf", "gyro_sign = -1\nwobble = 3\n");
+  r = runCommand(navigator() + " run --drive " + dataPath("rav4_i280.csv") + " --out " +
+                 dir.file("t.csv") + " --config " + cfg);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(cfg + ":2: unknown setting 'wobble'"), std::string::npos) << r.output;
+}
+
+TEST(Run, GivenAMapWhenMatchingIsNotBuiltYetThenExit1AndSaysSo) {
+  TempDir dir;
+  const auto r = runCommand(navigator() + " run --map m.gpkg --drive " + dataPath("rav4_i280.csv") +
+                            " --out " + dir.file("t.csv"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not implemented yet"), std::string::npos);
+}
+
+}  // namespace nav

@@ -1,0 +1,238 @@
+// The engine's push API on simulated drives: dead reckoning, GPS gating, odometer scale,
+// bad samples, time jumps, and a covariance that stays honest over hours.
+#include "nav/fusion/engine.hpp"
+
+#include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstdio>
+
+#include "nav/core/angles.hpp"
+#include "nav/sim/sensor_models.hpp"
+#include "nav/sim/urban_drive.hpp"
+
+namespace nav::fusion {
+namespace {
+
+struct EngineRun {
+  double distance_in_outage_m = 0.0;
+  double end_of_outage_error_m = 0.0;
+  double worst_in_outage_m = 0.0;
+  double p95_error_m = 0.0;
+  double heading_rms_deg = 0.0;
+  std::size_t outliers_written = 0;
+  Engine engine;
+  explicit EngineRun(const EngineConfig& c) : engine(c) {}
+};
+
+struct Scenario {
+  double duration_s = 1800.0;
+  double dt_s = 0.1;
+  std::uint64_t seed = 7;
+  double outage_start_s = 1e9, outage_end_s = 1e9;
+  sim::GyroErrorModel gyro;
+  sim::CompassErrorModel compass;
+  sim::OdometerErrorModel odo;  // 2 % scale error by default
+  sim::GpsErrorModel gps;
+  sim::UrbanDriveConfig drive;
+  EngineConfig engine;
+  Scenario() {
+    gyro.bias_dps = 0.2;
+    compass.off_x_ut = 3.0;
+    compass.off_y_ut = -2.0;
+    engine.heading.compass_noise_frac = 0.01;
+  }
+};
+
+std::unique_ptr<EngineRun> run(const Scenario& sc) {
+  const LocalFrame frame({35.6812, 139.7671});
+  sim::UrbanDrive drive(sc.drive, sc.seed);
+  sim::GyroSimulator gyro(sc.gyro, sc.seed + 1);
+  sim::CompassSimulator compass(sc.compass, sc.duration_s, sc.seed + 2);
+  sim::OdometerSimulator odo(sc.odo, sc.seed + 3);
+  sim::GpsSimulator gps(sc.gps, sc.seed + 4);
+  auto r = std::make_unique<EngineRun>(sc.engine);
+  Engine& e = r->engine;
+  std::vector<double> errors;
+  double h2 = 0.0;
+  std::size_t hn = 0;
+  double last_e = 0.0, last_n = 0.0;
+  for (double t = sc.dt_s; t <= sc.duration_s; t += sc.dt_s) {
+    const sim::TruthState& s = drive.step(sc.dt_s);
+    e.pushGyro({s.time_s, gyro.measure(s.time_s, sc.dt_s, s.yaw_rate_dps)});
+    e.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
+    const CompassSample c = compass.measure(s.time_s, s.heading_deg);
+    e.pushCompass(c);
+    if (auto ge = gps.step(s.time_s)) {
+      if (ge->outlier) ++r->outliers_written;
+      if (s.time_s < sc.outage_start_s || s.time_s >= sc.outage_end_s) {
+        GpsFix f;
+        f.time_s = s.time_s;
+        const LatLon p = frame.reverse({s.east_m + ge->east_m, s.north_m + ge->north_m});
+        f.lat_deg = p.lat_deg;
+        f.lon_deg = p.lon_deg;
+        f.hdop = 1.0;
+        f.speed_mps = std::max(0.0, s.speed_mps + ge->speed_err_mps);
+        if (s.speed_mps > 1.0) f.course_deg = s.heading_deg;
+        e.pushGps(f);
+      }
+    }
+    const Estimate est = e.estimate();
+    if (!std::isfinite(est.lat_deg)) continue;
+    const EastNorth p = frame.forward({est.lat_deg, est.lon_deg});
+    const double err = std::hypot(p.east_m - s.east_m, p.north_m - s.north_m);
+    errors.push_back(err);
+    if (s.time_s >= sc.outage_start_s && s.time_s < sc.outage_end_s) {
+      r->distance_in_outage_m += std::hypot(s.east_m - last_e, s.north_m - last_n);
+      r->end_of_outage_error_m = err;
+      r->worst_in_outage_m = std::max(r->worst_in_outage_m, err);
+    }
+    last_e = s.east_m;
+    last_n = s.north_m;
+    if (s.time_s > 120.0) {
+      const double he = wrap180Deg(est.heading_deg - s.heading_deg);
+      h2 += he * he;
+      ++hn;
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  r->p95_error_m = errors[errors.size() * 95 / 100];
+  r->heading_rms_deg = std::sqrt(h2 / static_cast<double>(hn));
+  return r;
+}
+
+}  // namespace
+
+TEST(Engine, GivenA5MinuteGpsOutageWhenDeadReckoningThenDriftUnder2PercentOfDistance) {
+  Scenario sc;
+  sc.outage_start_s = 900.0;
+  sc.outage_end_s = 1200.0;
+  const auto r = run(sc);
+  const double drift = r->end_of_outage_error_m / r->distance_in_outage_m;
+  std::printf(
+      "[simulated] outage 900-1200 s: %.0f m driven, end error %.1f m (%.2f %%), worst "
+      "%.1f m; odometer scale %.4f (truth %.4f); heading RMS %.2f deg\n",
+      r->distance_in_outage_m, r->end_of_outage_error_m, 100.0 * drift, r->worst_in_outage_m,
+      r->engine.estimate().odo_scale, 1.0 / 1.02, r->heading_rms_deg);
+  EXPECT_GT(r->distance_in_outage_m, 1500.0);
+  EXPECT_LT(drift, 0.02);
+  EXPECT_NEAR(r->engine.estimate().odo_scale, 1.0 / 1.02, 0.005);
+  EXPECT_LT(r->heading_rms_deg, 1.0);
+}
+
+TEST(Engine, GivenMultipathJumpsWhenGpsIsFusedThenJumpsAreRejectedAndTrackStaysTight) {
+  Scenario sc;
+  sc.duration_s = 900.0;
+  sc.gps.outlier_probability = 0.05;
+  sc.gps.outlier_m = 60.0;
+  const auto r = run(sc);
+  const auto& pc = r->engine.positionFilter().counters();
+  std::printf(
+      "[simulated] %zu multipath jumps written, %zu rejected, %zu resets; position p95 "
+      "%.1f m\n",
+      r->outliers_written, pc.gps_rejected_outlier, pc.gps_resets, r->p95_error_m);
+  EXPECT_GE(pc.gps_rejected_outlier, r->outliers_written * 9 / 10);
+  EXPECT_EQ(pc.gps_resets, 0u);
+  EXPECT_LT(r->p95_error_m, 6.0);
+}
+
+TEST(Engine, GivenBadSamplesWhenPushedThenCountedSkippedAndEstimateStaysFinite) {
+  Engine e;
+  GpsFix f;
+  f.time_s = 0.0;
+  f.lat_deg = 35.0;
+  f.lon_deg = 139.0;
+  e.pushGps(f);
+  e.pushCompass({0.0, 30.0, 0.0});
+  for (int i = 1; i <= 100; ++i) e.pushGyro({0.1 * i, 0.5});
+  e.pushGyro({10.1, std::nan("")});
+  e.pushGyro({10.2, 5000.0});
+  e.pushGyro({5.0, 0.0});  // out of order
+  e.pushSpeed({10.2, -3.0, false});
+  e.pushCompass({10.2, std::nan(""), 1.0});
+  e.pushCompass({10.2, 0.0, 0.0});
+  GpsFix bad = f;
+  bad.lat_deg = 0.0;
+  bad.lon_deg = 0.0;
+  e.pushGps(bad);
+  const auto& c = e.counters();
+  EXPECT_EQ(c.gyro_invalid, 2u);
+  EXPECT_EQ(c.gyro_out_of_order, 1u);
+  EXPECT_EQ(c.speed_invalid, 1u);
+  EXPECT_EQ(c.compass_invalid, 2u);
+  EXPECT_EQ(c.gps_invalid, 1u);
+  EXPECT_EQ(c.skipped(), 7u);
+  const Estimate est = e.estimate();
+  EXPECT_TRUE(std::isfinite(est.heading_deg));
+  EXPECT_NEAR(est.lat_deg, 35.0, 1e-6);
+}
+
+TEST(Engine, GivenATimeJumpWhenGyroResumesThenJumpCountedAndHeadingWidened) {
+  Engine e;
+  e.pushCompass({0.0, 30.0, 0.0});
+  for (int i = 1; i <= 10; ++i) e.pushGyro({0.1 * i, 0.0});
+  const double sd_before = e.estimate().heading_sd_deg;
+  e.pushGyro({60.0, 10.0});
+  EXPECT_EQ(e.counters().time_jumps, 1u);
+  EXPECT_GT(e.estimate().heading_sd_deg, sd_before);
+  EXPECT_TRUE(std::isfinite(e.estimate().heading_deg));
+}
+
+TEST(Engine, GivenStandstillWithBiasedGyroWhenZeroRateUpdatesRunThenBiasFoundAndHeadingHeld) {
+  Engine e;
+  e.pushCompass({0.0, 30.0, 0.0});
+  const double h0 = e.estimate().heading_deg;
+  for (int i = 1; i <= 300; ++i) {
+    e.pushSpeed({0.1 * i, 0.0, false});
+    e.pushGyro({0.1 * i, 0.5 + 0.05 * std::sin(i * 1.7)});
+  }
+  EXPECT_NEAR(e.estimate().gyro_bias_dps, 0.5, 0.02);
+  EXPECT_NEAR(wrap180Deg(e.estimate().heading_deg - h0), 0.0, 0.01);
+}
+
+TEST(HeadingFilterCovariance,
+     GivenThreeHoursWithAnHourStandingWhenFilteredThenPStaysSymmetricPositiveAndCalibrationStill) {
+  HeadingFilterConfig cfg;
+  cfg.compass_noise_frac = 0.01;
+  cfg.estimate_gyro_scale = true;
+  HeadingFilter f(cfg);
+  sim::UrbanDrive drive({}, 3);
+  sim::GyroSimulator gyro({}, 4);
+  sim::CompassSimulator compass({}, 10800.0, 5);
+  double min_eig = 1e9, max_asym = 0.0;
+  double off_at_stop = 0.0, max_move_standing = 0.0;
+  for (int i = 0; i < 108000; ++i) {
+    const double t = 0.1 * (i + 1);
+    const bool standing = t >= 3600.0 && t < 7200.0;
+    sim::TruthState s = standing ? drive.state() : drive.step(0.1);
+    if (standing) {
+      s.yaw_rate_dps = 0.0;
+      s.speed_mps = 0.0;
+    }
+    f.predict(0.1, gyro.measure(t, 0.1, s.yaw_rate_dps), s.speed_mps == 0.0);
+    const CompassSample c = compass.measure(t, s.heading_deg);
+    f.updateCompass(t, c.mag_x, c.mag_y);
+    if (i % 100 == 0 && f.initialized()) {
+      const HeadingMatrix& P = f.covariance();
+      max_asym = std::max(max_asym, (P - P.transpose()).cwiseAbs().maxCoeff());
+      Eigen::SelfAdjointEigenSolver<HeadingMatrix> es(P);
+      // The scale's variance is tiny but must stay positive.
+      min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
+    }
+    if (t == 3600.0 || i == 35999) off_at_stop = f.magOffX();
+    if (standing)
+      max_move_standing = std::max(max_move_standing, std::abs(f.magOffX() - off_at_stop));
+  }
+  std::printf(
+      "min eigenvalue %.3g, max asymmetry %.3g, offset moved %.4f uT while standing, "
+      "heading sd at end %.3f deg\n",
+      min_eig, max_asym, max_move_standing, f.headingSdDeg());
+  EXPECT_GT(min_eig, 0.0);
+  EXPECT_LT(max_asym, 1e-12);
+  EXPECT_LT(max_move_standing, 0.05);
+  EXPECT_GT(f.headingSdDeg(), 0.01);  // not collapsed
+  EXPECT_LT(f.headingSdDeg(), 2.0);
+}
+
+}  // namespace nav::fusion
