@@ -210,10 +210,17 @@ int runRun(const Argv& argv) {
       "fused %zu, rejected %zu\n",
       pc.gps_fused, gps_withheld, pc.gps_rejected_outlier, pc.gps_resets, hc.course_fused,
       hc.course_rejected);
-  std::printf(
-      "calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes (%.3f, "
-      "%.3f), odometer scale %.5f\n",
-      e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
+  if (engine.headingFilter().compassCalibrated()) {
+    std::printf(
+        "calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes "
+        "(%.3f, %.3f), odometer scale %.5f\n",
+        e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
+  } else {
+    std::printf(
+        "calibration: gyro bias %.4f deg/s, odometer scale %.5f; compass not calibrated "
+        "(its offsets and semi-axes are not observable yet)\n",
+        e.gyro_bias_dps, e.odo_scale);
+  }
   std::printf(
       "skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
       "odometer %zu; gps %zu); time jumps %zu\n",
