@@ -24,6 +24,7 @@ include(NavWarnings)
 add_subdirectory(core)
 add_subdirectory(gps)
 add_subdirectory(sim)
+add_subdirectory(maps)
 add_subdirectory(fusion)
 add_subdirectory(apps)
 

@@ -27,3 +27,7 @@ add_dependencies(test_cli navigator)
 nav_add_test(test_fusion
   SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp
   LIBS nav::fusion nav::sim)
+
+nav_add_test(test_maps
+  SOURCES maps/road_network_test.cpp maps/osm_import_test.cpp
+  LIBS nav::maps)

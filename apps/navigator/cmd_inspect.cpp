@@ -7,12 +7,18 @@
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_summary.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/maps/geopackage.hpp"
+
+#include <fstream>
 
 namespace nav::cli {
 namespace {
 
 constexpr const char* kHelp =
     "Usage: navigator inspect FILE [--gap-s S]\n"
+    "\n"
+    "A map (GeoPackage made by navigator import): road and edge counts, length by road class,\n"
+    "extent, schema version and source.\n"
     "\n"
     "Summarises a drive log (CSV v1): duration, each sensor with its sample count and mean\n"
     "rate, gaps longer than --gap-s per sensor, and counts of implausible samples.\n"
@@ -53,6 +59,35 @@ void printSummary(const std::string& path, const DriveLogReader& reader, const D
   }
 }
 
+bool isSqlite(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[16] = {};
+  in.read(head, 16);
+  return in.gcount() == 16 && std::string(head, 15) == "SQLite format 3";
+}
+
+void printMap(const std::string& path) {
+  const maps::MapInfo m = maps::inspectGeoPackage(path);
+  std::printf("map: %s\n", path.c_str());
+  std::printf("schema version: %d, source: %s, imported %s\n", m.schema_version,
+              m.source.c_str(), m.import_time.c_str());
+  std::printf("roads: %zu, directed edges: %zu, graph nodes: %zu, turn restrictions: %zu\n",
+              m.roads, m.edges, m.nodes, m.restrictions);
+  std::printf("extent: lat %.6f..%.6f, lon %.6f..%.6f\n", m.min_lat, m.max_lat, m.min_lon,
+              m.max_lon);
+  double total = 0.0;
+  std::printf("length by class:\n");
+  for (std::size_t i = 0; i < maps::kRoadClassCount; ++i) {
+    if (m.roads_by_class[i] == 0) continue;
+    total += m.length_by_class_m[i];
+    std::printf("  %-15s %7zu roads %10.2f km\n",
+                std::string(maps::roadClassName(static_cast<maps::RoadClass>(i))).c_str(),
+                m.roads_by_class[i], m.length_by_class_m[i] / 1000.0);
+  }
+  std::printf("  %-15s %7zu roads %10.2f km\n", "total", m.roads, total / 1000.0);
+  std::printf("attribution: %s\n", m.attribution.c_str());
+}
+
 }  // namespace
 
 int runInspect(const Argv& argv) {
@@ -68,6 +103,10 @@ int runInspect(const Argv& argv) {
   const double gap_s = args.number("gap-s").value_or(1.0);
   if (gap_s <= 0.0) throw UsageError("option --gap-s must be positive");
 
+  if (isSqlite(path)) {
+    printMap(path);
+    return 0;
+  }
   DriveLogReader reader(path);
   if (!reader.unknownColumns().empty()) {
     std::cerr << "navigator: " << path << ": ignoring unknown columns:";

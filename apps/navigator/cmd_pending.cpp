@@ -17,9 +17,6 @@ int pending(const char* name, const char* what, const Argv& args) {
 
 }  // namespace
 
-int runImport(const Argv& a) {
-  return pending("import", "navigator import --osm IN --out MAP.gpkg: builds the road map", a);
-}
 int runMatch(const Argv& a) {
   return pending("match",
                  "navigator match --map MAP.gpkg --gps TRACE --route-out ROUTE.csv: map-matches a "

@@ -25,6 +25,7 @@ class StrongId {
 struct OsmNodeIdTag {};
 struct OsmWayIdTag {};
 struct EdgeIndexTag {};
+struct NodeIndexTag {};
 
 /// An OpenStreetMap node id.
 using OsmNodeId = StrongId<OsmNodeIdTag, std::int64_t>;
@@ -32,6 +33,8 @@ using OsmNodeId = StrongId<OsmNodeIdTag, std::int64_t>;
 using OsmWayId = StrongId<OsmWayIdTag, std::int64_t>;
 /// A dense index of a directed graph edge in a loaded road network.
 using EdgeIndex = StrongId<EdgeIndexTag, std::uint32_t>;
+/// A dense index of a graph node (an intersection or a road end) in a loaded road network.
+using NodeIndex = StrongId<NodeIndexTag, std::uint32_t>;
 
 }  // namespace nav
 

@@ -1,0 +1,83 @@
+// navigator import --osm IN --out MAP.gpkg: builds the road map from OpenStreetMap.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "nav/maps/osm_import.hpp"
+#include "progress.hpp"
+
+namespace nav::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "Usage: navigator import --osm IN --out MAP.gpkg [--include-service] [--quiet]\n"
+    "\n"
+    "Builds the road map from OpenStreetMap (.osm.pbf, .osm, .osm.gz, .osm.bz2): the roads a car\n"
+    "can drive (motorway to living_street and the *_link classes; service with\n"
+    "--include-service), split at intersections, every OSM node id kept, one-way rules, road\n"
+    "class, name, maxspeed and turn restrictions. Writes an OGC GeoPackage that QGIS and GDAL\n"
+    "open as is (layer `roads`, EPSG:4326, R-tree index), atomically: a failed or interrupted\n"
+    "import leaves no file.\n"
+    "\n";
+
+struct Interrupted {};
+
+}  // namespace
+
+int runImport(const Argv& argv) {
+  Args args("import",
+            {{"osm", "IN", "OpenStreetMap input; required"},
+             {"out", "MAP.gpkg", "the map to write; required"},
+             {"include-service", "", "also keep highway=service roads"},
+             {"quiet", "", "no progress line"}},
+            argv);
+  if (args.helpRequested()) {
+    std::cout << kHelp << args.optionsHelp();
+    return 0;
+  }
+  const std::string in = args.required("osm");
+  const std::string out = args.required("out");
+  maps::OsmImportOptions opt;
+  opt.include_service = args.has("include-service");
+  const auto t0 = std::chrono::steady_clock::now();
+  maps::OsmImportStats stats;
+  maps::RoadNetworkData data;
+  {
+    Progress progress("navigator import: reading", args.has("quiet"));
+    try {
+      data = maps::importOsm(in, opt, stats, [&](double f) {
+        if (interrupted()) throw Interrupted{};
+        progress.update(f);
+      });
+    } catch (const Interrupted&) {
+      return kExitInterrupted;
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  if (interrupted()) return kExitInterrupted;
+  maps::writeGeoPackage(out, data, in);
+  const auto t2 = std::chrono::steady_clock::now();
+  const double read_s = std::chrono::duration<double>(t1 - t0).count();
+  const double write_s = std::chrono::duration<double>(t2 - t1).count();
+  double length_km = 0.0;
+  for (const auto& r : data.roads) length_km += r.length_m / 1000.0;
+  std::printf("navigator import: %s -> %s\n", in.c_str(), out.c_str());
+  std::printf("read: %zu nodes, %zu ways (%zu drivable) in %.2f s: %.0f nodes/s\n",
+              stats.nodes_read, stats.ways_read, stats.drivable_ways, read_s,
+              static_cast<double>(stats.nodes_read) / std::max(read_s, 1e-9));
+  std::printf("roads: %zu (%.1f km), turn restrictions: %zu (%zu skipped: via ways or unknown "
+              "kinds), way nodes outside the extract: %zu\n",
+              stats.roads, length_km, stats.restrictions, stats.restrictions_skipped,
+              stats.missing_nodes);
+  std::printf("written in %.2f s\n", write_s);
+  if (stats.roads == 0) {
+    std::cerr << "navigator import: no drivable road in " << in << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace nav::cli

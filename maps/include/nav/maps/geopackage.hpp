@@ -1,0 +1,43 @@
+#pragma once
+/// @file geopackage.hpp
+/// The navigator's road map file: an OGC GeoPackage (SQLite) with a `roads` line layer in
+/// EPSG:4326 and its gpkg_rtree_index, the graph tables (`nodes`, `edges`,
+/// `turn_restrictions`) and `navigator_metadata` (schema version, source, import time, extent,
+/// ODbL attribution). GDAL and QGIS open it as is.
+
+#include <array>
+#include <string>
+
+#include "nav/maps/road_network_data.hpp"
+
+namespace nav::maps {
+
+/// Schema version written by this build; readers refuse any other.
+inline constexpr int kMapSchemaVersion = 1;
+
+/// What `navigator inspect MAP.gpkg` reports.
+struct MapInfo {
+  int schema_version = 0;
+  std::string source;
+  std::string import_time;
+  std::string attribution;
+  double min_lat = 0, min_lon = 0, max_lat = 0, max_lon = 0;
+  std::size_t roads = 0, edges = 0, nodes = 0, restrictions = 0;
+  std::array<double, kRoadClassCount> length_by_class_m{};
+  std::array<std::size_t, kRoadClassCount> roads_by_class{};
+};
+
+/// Writes `data` to `path` atomically (a temporary file renamed at the end; nothing is left on
+/// failure). Throws nav::InputError if the file cannot be written.
+void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
+                     const std::string& source);
+
+/// Opens `path` read-only and loads every road and restriction. Throws nav::InputError for a
+/// missing file, a file that is not a GeoPackage, not a navigator map, or of another schema
+/// version. `info` (optional) receives the summary.
+RoadNetworkData readGeoPackage(const std::string& path, MapInfo* info = nullptr);
+
+/// Only the summary (no roads kept in memory).
+MapInfo inspectGeoPackage(const std::string& path);
+
+}  // namespace nav::maps

@@ -1,0 +1,156 @@
+#include <sqlite3.h>
+#include <sys/stat.h>
+
+#include <charconv>
+#include <cstring>
+
+#include "nav/core/input_error.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "sqlite_util.hpp"
+
+namespace nav::maps {
+namespace {
+
+template <typename T>
+T get(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+/// Parses a GeoPackage-binary LineString (little-endian WKB) into points; false if it is not.
+bool parseLineString(std::string_view b, std::vector<LatLon>& out) {
+  out.clear();
+  if (b.size() < 8 || b[0] != 'G' || b[1] != 'P') return false;
+  const auto flags = static_cast<unsigned char>(b[3]);
+  const int env = (flags >> 1) & 0x7;
+  static constexpr std::size_t kEnvSize[] = {0, 32, 48, 48, 64};
+  if (env > 4) return false;
+  std::size_t pos = 8 + kEnvSize[env];
+  if (b.size() < pos + 9 || b[pos] != 1) return false;  // little-endian WKB only
+  const auto type = get<std::uint32_t>(b.data() + pos + 1);
+  if (type != 2) return false;
+  const auto n = get<std::uint32_t>(b.data() + pos + 5);
+  pos += 9;
+  if (b.size() < pos + 16ull * n) return false;
+  out.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i, pos += 16) {
+    out.push_back({get<double>(b.data() + pos + 8), get<double>(b.data() + pos)});
+  }
+  return true;
+}
+
+bool parseIds(std::string_view s, std::vector<OsmNodeId>& out) {
+  out.clear();
+  const char* p = s.data();
+  const char* end = p + s.size();
+  while (p < end) {
+    std::int64_t v = 0;
+    const auto r = std::from_chars(p, end, v);
+    if (r.ec != std::errc()) return false;
+    out.emplace_back(v);
+    p = r.ptr;
+    if (p < end && *p == ',') ++p;
+  }
+  return true;
+}
+
+std::optional<RoadClass> classFromName(std::string_view s) {
+  for (std::size_t i = 0; i < kRoadClassCount; ++i) {
+    if (roadClassName(static_cast<RoadClass>(i)) == s) return static_cast<RoadClass>(i);
+  }
+  return std::nullopt;
+}
+
+/// Opens read-only and checks that this is a navigator map of our schema version.
+void checkMap(Db& db, MapInfo& info) {
+  const std::string& path = db.path();
+  try {
+    Stmt app(db, "PRAGMA application_id");
+    if (!app.row() || app.int64(0) != 1196444487) {
+      throw InputError(path, 0, "not a GeoPackage (application_id is not 'GPKG')");
+    }
+  } catch (const InputError& e) {
+    if (std::string(e.problem()).find("GeoPackage") != std::string::npos) throw;
+    throw InputError(path, 0, "not a GeoPackage: " + e.problem());
+  }
+  Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
+             "('gpkg_contents','roads','navigator_metadata')");
+  if (!t.row() || t.int64(0) != 3) {
+    throw InputError(path, 0, "a GeoPackage, but not a navigator map (no roads or navigator_metadata table; make one with navigator import)");
+  }
+  Stmt m(db, "SELECT key, value FROM navigator_metadata");
+  while (m.row()) {
+    const std::string k(m.text(0)), v(m.text(1));
+    if (k == "schema_version") info.schema_version = std::atoi(v.c_str());
+    else if (k == "source") info.source = v;
+    else if (k == "import_time") info.import_time = v;
+    else if (k == "attribution") info.attribution = v;
+    else if (k == "extent_lat_lon") {
+      std::sscanf(v.c_str(), "%lf,%lf,%lf,%lf", &info.min_lat, &info.min_lon, &info.max_lat,
+                  &info.max_lon);
+    }
+  }
+  if (info.schema_version != kMapSchemaVersion) {
+    throw InputError(path, 0, "map schema version " + std::to_string(info.schema_version) +
+                                  ", this navigator reads version " +
+                                  std::to_string(kMapSchemaVersion) + " (import the map again)");
+  }
+}
+
+RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the map: no such file");
+  Db db(path, SQLITE_OPEN_READONLY);
+  checkMap(db, info);
+  RoadNetworkData data;
+  Stmt q(db, "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph FROM roads ORDER BY fid");
+  RoadRecord r;
+  while (q.row()) {
+    r.fid = q.int64(0);
+    if (!parseLineString(q.blob(1), r.points) || !parseIds(q.text(3), r.node_ids) ||
+        r.points.size() != r.node_ids.size() || r.points.size() < 2) {
+      throw InputError(path, 0, "road fid " + std::to_string(r.fid) + ": broken geometry or node_ids");
+    }
+    r.way_id = OsmWayId(q.int64(2));
+    r.length_m = q.real(4);
+    const auto ow = q.int64(5);
+    r.oneway = ow > 0 ? Oneway::kForward : ow < 0 ? Oneway::kBackward : Oneway::kBoth;
+    const auto cls = classFromName(q.text(6));
+    if (!cls) throw InputError(path, 0, "road fid " + std::to_string(r.fid) + ": unknown road_class");
+    r.road_class = *cls;
+    r.name = std::string(q.text(7));
+    r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);
+    ++info.roads;
+    info.edges += r.oneway == Oneway::kBoth ? 2 : 1;
+    info.length_by_class_m[static_cast<std::size_t>(r.road_class)] += r.length_m;
+    ++info.roads_by_class[static_cast<std::size_t>(r.road_class)];
+    if (keep) data.roads.push_back(r);
+  }
+  Stmt n(db, "SELECT count(*) FROM nodes");
+  if (n.row()) info.nodes = static_cast<std::size_t>(n.int64(0));
+  Stmt tr(db, "SELECT from_way, via_node, to_way, kind FROM turn_restrictions");
+  while (tr.row()) {
+    ++info.restrictions;
+    if (keep) {
+      data.restrictions.push_back({OsmWayId(tr.int64(0)), OsmNodeId(tr.int64(1)),
+                                   OsmWayId(tr.int64(2)), tr.text(3) == "only"});
+    }
+  }
+  return data;
+}
+
+}  // namespace
+
+RoadNetworkData readGeoPackage(const std::string& path, MapInfo* info) {
+  MapInfo local;
+  return load(path, info ? *info : local, true);
+}
+
+MapInfo inspectGeoPackage(const std::string& path) {
+  MapInfo info;
+  load(path, info, false);
+  return info;
+}
+
+}  // namespace nav::maps

@@ -1,0 +1,235 @@
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <limits>
+
+#include "nav/core/input_error.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "sqlite_util.hpp"
+
+namespace nav::maps {
+namespace {
+
+constexpr const char* kSchema = R"SQL(
+PRAGMA application_id = 1196444487;
+PRAGMA user_version = 10300;
+CREATE TABLE gpkg_spatial_ref_sys (
+  srs_name TEXT NOT NULL, srs_id INTEGER NOT NULL PRIMARY KEY, organization TEXT NOT NULL,
+  organization_coordsys_id INTEGER NOT NULL, definition TEXT NOT NULL, description TEXT);
+INSERT INTO gpkg_spatial_ref_sys VALUES
+ ('Undefined cartesian SRS', -1, 'NONE', -1, 'undefined', 'undefined cartesian coordinate reference system'),
+ ('Undefined geographic SRS', 0, 'NONE', 0, 'undefined', 'undefined geographic coordinate reference system'),
+ ('WGS 84 geodetic', 4326, 'EPSG', 4326,
+  'GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563,AUTHORITY["EPSG","7030"]],AUTHORITY["EPSG","6326"]],PRIMEM["Greenwich",0,AUTHORITY["EPSG","8901"]],UNIT["degree",0.0174532925199433,AUTHORITY["EPSG","9122"]],AXIS["Latitude",NORTH],AXIS["Longitude",EAST],AUTHORITY["EPSG","4326"]]',
+  'longitude/latitude coordinates in decimal degrees on the WGS 84 spheroid');
+CREATE TABLE gpkg_contents (
+  table_name TEXT NOT NULL PRIMARY KEY, data_type TEXT NOT NULL, identifier TEXT UNIQUE,
+  description TEXT DEFAULT '', last_change DATETIME NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),
+  min_x DOUBLE, min_y DOUBLE, max_x DOUBLE, max_y DOUBLE, srs_id INTEGER,
+  CONSTRAINT fk_gc_r_srs_id FOREIGN KEY (srs_id) REFERENCES gpkg_spatial_ref_sys(srs_id));
+CREATE TABLE gpkg_geometry_columns (
+  table_name TEXT NOT NULL, column_name TEXT NOT NULL, geometry_type_name TEXT NOT NULL,
+  srs_id INTEGER NOT NULL, z TINYINT NOT NULL, m TINYINT NOT NULL,
+  CONSTRAINT pk_geom_cols PRIMARY KEY (table_name, column_name),
+  CONSTRAINT uk_gc_table_name UNIQUE (table_name),
+  CONSTRAINT fk_gc_tn FOREIGN KEY (table_name) REFERENCES gpkg_contents(table_name),
+  CONSTRAINT fk_gc_srs FOREIGN KEY (srs_id) REFERENCES gpkg_spatial_ref_sys (srs_id));
+CREATE TABLE gpkg_extensions (
+  table_name TEXT, column_name TEXT, extension_name TEXT NOT NULL, definition TEXT NOT NULL,
+  scope TEXT NOT NULL, CONSTRAINT ge_tce UNIQUE (table_name, column_name, extension_name));
+CREATE TABLE roads (
+  fid INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL, geom LINESTRING,
+  way_id INTEGER NOT NULL, node_ids TEXT NOT NULL, length_m REAL NOT NULL,
+  oneway INTEGER NOT NULL, road_class TEXT NOT NULL, name TEXT, maxspeed_kph REAL,
+  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL);
+CREATE TABLE nodes (node_id INTEGER PRIMARY KEY NOT NULL, lat REAL NOT NULL, lon REAL NOT NULL);
+CREATE TABLE edges (
+  edge_id INTEGER PRIMARY KEY NOT NULL, road_fid INTEGER NOT NULL, forward INTEGER NOT NULL,
+  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL, length_m REAL NOT NULL);
+CREATE INDEX edges_from ON edges(from_node);
+CREATE TABLE turn_restrictions (
+  id INTEGER PRIMARY KEY NOT NULL, from_way INTEGER NOT NULL, via_node INTEGER NOT NULL,
+  to_way INTEGER NOT NULL, kind TEXT NOT NULL);
+CREATE TABLE navigator_metadata (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL);
+)SQL";
+
+constexpr const char* kRtree = R"SQL(
+CREATE VIRTUAL TABLE rtree_roads_geom USING rtree(id, minx, maxx, miny, maxy);
+INSERT INTO gpkg_extensions VALUES ('roads', 'geom', 'gpkg_rtree_index',
+  'http://www.geopackage.org/spec120/#extension_rtree', 'write-only');
+)SQL";
+
+// The spec's triggers keep the index right when QGIS or GDAL edit the layer (they provide the
+// ST_* functions). Created after the bulk load; the navigator itself only reads.
+constexpr const char* kRtreeTriggers = R"SQL(
+CREATE TRIGGER rtree_roads_geom_insert AFTER INSERT ON roads
+WHEN (new.geom NOT NULL AND NOT ST_IsEmpty(NEW.geom)) BEGIN
+  INSERT OR REPLACE INTO rtree_roads_geom VALUES (NEW.fid, ST_MinX(NEW.geom), ST_MaxX(NEW.geom), ST_MinY(NEW.geom), ST_MaxY(NEW.geom));
+END;
+CREATE TRIGGER rtree_roads_geom_update1 AFTER UPDATE OF geom ON roads
+WHEN OLD.fid = NEW.fid AND (NEW.geom NOTNULL AND NOT ST_IsEmpty(NEW.geom)) BEGIN
+  INSERT OR REPLACE INTO rtree_roads_geom VALUES (NEW.fid, ST_MinX(NEW.geom), ST_MaxX(NEW.geom), ST_MinY(NEW.geom), ST_MaxY(NEW.geom));
+END;
+CREATE TRIGGER rtree_roads_geom_update2 AFTER UPDATE OF geom ON roads
+WHEN OLD.fid = NEW.fid AND (NEW.geom ISNULL OR ST_IsEmpty(NEW.geom)) BEGIN
+  DELETE FROM rtree_roads_geom WHERE id = OLD.fid;
+END;
+CREATE TRIGGER rtree_roads_geom_update3 AFTER UPDATE ON roads
+WHEN OLD.fid != NEW.fid AND (NEW.geom NOTNULL AND NOT ST_IsEmpty(NEW.geom)) BEGIN
+  DELETE FROM rtree_roads_geom WHERE id = OLD.fid;
+  INSERT OR REPLACE INTO rtree_roads_geom VALUES (NEW.fid, ST_MinX(NEW.geom), ST_MaxX(NEW.geom), ST_MinY(NEW.geom), ST_MaxY(NEW.geom));
+END;
+CREATE TRIGGER rtree_roads_geom_update4 AFTER UPDATE ON roads
+WHEN OLD.fid != NEW.fid AND (NEW.geom ISNULL OR ST_IsEmpty(NEW.geom)) BEGIN
+  DELETE FROM rtree_roads_geom WHERE id IN (OLD.fid, NEW.fid);
+END;
+CREATE TRIGGER rtree_roads_geom_delete AFTER DELETE ON roads WHEN old.geom NOT NULL BEGIN
+  DELETE FROM rtree_roads_geom WHERE id = OLD.fid;
+END;
+)SQL";
+
+template <typename T>
+void put(std::string& b, T v) {
+  char raw[sizeof(T)];
+  std::memcpy(raw, &v, sizeof(T));
+  b.append(raw, sizeof(T));  // little-endian hosts only (x86-64, arm64)
+}
+
+/// GeoPackage binary: "GP", version 0, flags (little endian, xy envelope), srs id, envelope,
+/// then a little-endian WKB LineString of (lon, lat).
+std::string gpkgLineString(const std::vector<LatLon>& pts, double env[4]) {
+  env[0] = env[2] = std::numeric_limits<double>::infinity();
+  env[1] = env[3] = -std::numeric_limits<double>::infinity();
+  for (const LatLon& p : pts) {
+    env[0] = std::min(env[0], p.lon_deg);
+    env[1] = std::max(env[1], p.lon_deg);
+    env[2] = std::min(env[2], p.lat_deg);
+    env[3] = std::max(env[3], p.lat_deg);
+  }
+  std::string b;
+  b.reserve(8 + 32 + 9 + 16 * pts.size());
+  b.push_back('G');
+  b.push_back('P');
+  b.push_back(0);
+  b.push_back(0x03);  // envelope [minx, maxx, miny, maxy], little endian
+  put<std::int32_t>(b, 4326);
+  for (int i = 0; i < 4; ++i) put<double>(b, env[i]);
+  b.push_back(1);  // WKB little endian
+  put<std::uint32_t>(b, 2);  // LineString
+  put<std::uint32_t>(b, static_cast<std::uint32_t>(pts.size()));
+  for (const LatLon& p : pts) {
+    put<double>(b, p.lon_deg);
+    put<double>(b, p.lat_deg);
+  }
+  return b;
+}
+
+std::string nowIso() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string joinIds(const std::vector<OsmNodeId>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (i) s.push_back(',');
+    s += std::to_string(ids[i].value());
+  }
+  return s;
+}
+
+}  // namespace
+
+void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
+                     const std::string& source) {
+  const std::string temp = path + ".tmp" + std::to_string(static_cast<long>(::getpid()));
+  std::remove(temp.c_str());
+  try {
+    Db db(temp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    db.exec("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;");
+    db.exec(kSchema);
+    db.exec(kRtree);
+    db.exec("BEGIN");
+    Stmt road(db, "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
+                  "name, maxspeed_kph, from_node, to_node) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    Stmt rtree(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)");
+    Stmt edge(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)");
+    Stmt node(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)");
+    double ext[4] = {180, -180, 90, -90};
+    std::int64_t fid = 0, edge_id = 0;
+    for (const RoadRecord& r : data.roads) {
+      ++fid;
+      double env[4];
+      const std::string blob = gpkgLineString(r.points, env);
+      ext[0] = std::min(ext[0], env[0]);
+      ext[1] = std::max(ext[1], env[1]);
+      ext[2] = std::min(ext[2], env[2]);
+      ext[3] = std::max(ext[3], env[3]);
+      road.bind(1, fid).bindBlob(2, blob).bind(3, r.way_id.value()).bind(4, joinIds(r.node_ids));
+      road.bind(5, r.length_m).bind(6, static_cast<std::int64_t>(r.oneway));
+      road.bind(7, std::string(roadClassName(r.road_class))).bind(8, r.name);
+      if (r.maxspeed_kph > 0.0) road.bind(9, r.maxspeed_kph); else road.bindNull(9);
+      road.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
+      road.step();
+      rtree.bind(1, fid).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
+      for (int dir : {1, -1}) {
+        if ((dir == 1 && r.oneway == Oneway::kBackward) || (dir == -1 && r.oneway == Oneway::kForward)) continue;
+        const OsmNodeId a = dir == 1 ? r.node_ids.front() : r.node_ids.back();
+        const OsmNodeId b = dir == 1 ? r.node_ids.back() : r.node_ids.front();
+        edge.bind(1, ++edge_id).bind(2, fid).bind(3, static_cast<std::int64_t>(dir == 1));
+        edge.bind(4, a.value()).bind(5, b.value()).bind(6, r.length_m).step();
+      }
+      for (std::size_t end : {std::size_t{0}, r.points.size() - 1}) {
+        node.bind(1, r.node_ids[end].value()).bind(2, r.points[end].lat_deg).bind(3, r.points[end].lon_deg).step();
+      }
+    }
+    Stmt rest(db, "INSERT INTO turn_restrictions VALUES (?,?,?,?,?)");
+    std::int64_t rid = 0;
+    for (const TurnRestriction& t : data.restrictions) {
+      rest.bind(1, ++rid).bind(2, t.from_way.value()).bind(3, t.via_node.value());
+      rest.bind(4, t.to_way.value()).bind(5, std::string(t.only ? "only" : "no")).step();
+    }
+    if (data.roads.empty()) ext[0] = ext[1] = ext[2] = ext[3] = 0.0;
+    const std::string attribution = "(c) OpenStreetMap contributors, ODbL 1.0";
+    Stmt contents(db, "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
+                      "min_x, min_y, max_x, max_y, srs_id) VALUES (?,?,?,?,?,?,?,?,?)");
+    contents.bind(1, std::string("roads")).bind(2, std::string("features")).bind(3, std::string("roads"));
+    contents.bind(4, "Drivable roads split at intersections. " + attribution);
+    contents.bind(5, ext[0]).bind(6, ext[2]).bind(7, ext[1]).bind(8, ext[3]).bind(9, std::int64_t{4326}).step();
+    for (const char* t : {"nodes", "edges", "turn_restrictions", "navigator_metadata"}) {
+      contents.bind(1, std::string(t)).bind(2, std::string("attributes")).bind(3, std::string(t));
+      contents.bind(4, std::string("navigator road graph")).bindNull(5).bindNull(6).bindNull(7);
+      contents.bindNull(8).bindNull(9).step();
+    }
+    db.exec("INSERT INTO gpkg_geometry_columns VALUES ('roads', 'geom', 'LINESTRING', 4326, 0, 0)");
+    Stmt meta(db, "INSERT INTO navigator_metadata VALUES (?,?)");
+    auto kv = [&](const std::string& k, const std::string& v) { meta.bind(1, k).bind(2, v).step(); };
+    kv("schema_version", std::to_string(kMapSchemaVersion));
+    kv("source", source);
+    kv("import_time", nowIso());
+    kv("attribution", attribution);
+    char extent[128];
+    std::snprintf(extent, sizeof(extent), "%.7f,%.7f,%.7f,%.7f", ext[2], ext[0], ext[3], ext[1]);
+    kv("extent_lat_lon", extent);
+    kv("roads", std::to_string(data.roads.size()));
+    kv("edges", std::to_string(edge_id));
+    kv("restrictions", std::to_string(data.restrictions.size()));
+    db.exec("COMMIT");
+    db.exec(kRtreeTriggers);
+  } catch (const InputError& e) {
+    std::remove(temp.c_str());
+    throw InputError(path, 0, e.problem());
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw InputError(path, 0, "cannot rename the finished map into place");
+  }
+}
+
+}  // namespace nav::maps

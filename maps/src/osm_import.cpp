@@ -1,0 +1,211 @@
+#include "nav/maps/osm_import.hpp"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <sys/stat.h>
+
+#include <charconv>
+#include <cstring>
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/visitor.hpp>
+#include <unordered_map>
+
+#include "nav/core/input_error.hpp"
+
+namespace nav::maps {
+namespace {
+
+struct RawWay {
+  OsmWayId id;
+  std::vector<OsmNodeId> nodes;
+  std::vector<LatLon> points;
+  Oneway oneway;
+  RoadClass road_class;
+  std::string name;
+  double maxspeed_kph;
+};
+
+bool isOneOf(const char* v, std::initializer_list<const char*> options) {
+  if (!v) return false;
+  for (const char* o : options) {
+    if (std::strcmp(v, o) == 0) return true;
+  }
+  return false;
+}
+
+Oneway onewayOf(const osmium::TagList& tags, RoadClass cls) {
+  const char* ow = tags["oneway"];
+  if (isOneOf(ow, {"yes", "true", "1"})) return Oneway::kForward;
+  if (isOneOf(ow, {"-1", "reverse"})) return Oneway::kBackward;
+  if (isOneOf(ow, {"no", "false", "0"})) return Oneway::kBoth;
+  if (isOneOf(tags["junction"], {"roundabout", "circular"})) return Oneway::kForward;
+  if (cls == RoadClass::kMotorway || cls == RoadClass::kMotorwayLink) return Oneway::kForward;
+  return Oneway::kBoth;
+}
+
+double maxspeedOf(const char* v) {
+  if (!v) return 0.0;
+  double x = 0.0;
+  const char* end = v + std::strlen(v);
+  const auto r = std::from_chars(v, end, x);
+  if (r.ec != std::errc() || x <= 0.0) return 0.0;
+  return std::strstr(r.ptr, "mph") ? x * 1.609344 : x;
+}
+
+class RoadHandler : public osmium::handler::Handler {
+ public:
+  RoadHandler(const OsmImportOptions& opt, OsmImportStats& stats) : opt_(opt), stats_(stats) {}
+
+  void node(const osmium::Node&) { ++stats_.nodes_read; }
+
+  void way(const osmium::Way& w) {
+    ++stats_.ways_read;
+    const char* hw = w.tags()["highway"];
+    if (!hw) return;
+    const auto cls = roadClassFromHighway(hw, opt_.include_service);
+    if (!cls || isOneOf(w.tags()["area"], {"yes"})) return;
+    ++stats_.drivable_ways;
+    // Runs of nodes with a location: an extract cuts ways at its border.
+    RawWay cur;
+    auto flush = [&]() {
+      if (cur.nodes.size() >= 2) ways.push_back(cur);
+      cur.nodes.clear();
+      cur.points.clear();
+    };
+    cur.id = OsmWayId(w.id());
+    cur.road_class = *cls;
+    cur.oneway = onewayOf(w.tags(), *cls);
+    const char* name = w.tags()["name"];
+    cur.name = name ? name : (w.tags()["ref"] ? w.tags()["ref"] : "");
+    cur.maxspeed_kph = maxspeedOf(w.tags()["maxspeed"]);
+    for (const osmium::NodeRef& nr : w.nodes()) {
+      if (!nr.location().valid()) {
+        ++stats_.missing_nodes;
+        flush();
+        continue;
+      }
+      if (!cur.nodes.empty() && cur.nodes.back().value() == nr.ref()) continue;  // duplicate
+      cur.nodes.emplace_back(nr.ref());
+      cur.points.push_back({nr.location().lat(), nr.location().lon()});
+    }
+    flush();
+  }
+
+  void relation(const osmium::Relation& r) {
+    if (!isOneOf(r.tags()["type"], {"restriction"})) return;
+    const char* kind = r.tags()["restriction"];
+    if (!kind) kind = r.tags()["restriction:motorcar"];
+    if (!kind) return;
+    const bool only = std::strncmp(kind, "only_", 5) == 0;
+    const bool no = std::strncmp(kind, "no_", 3) == 0;
+    TurnRestriction t;
+    bool from = false, via = false, to = false, via_way = false;
+    for (const osmium::RelationMember& m : r.members()) {
+      if (std::strcmp(m.role(), "from") == 0 && m.type() == osmium::item_type::way) {
+        t.from_way = OsmWayId(m.ref());
+        from = true;
+      } else if (std::strcmp(m.role(), "to") == 0 && m.type() == osmium::item_type::way) {
+        t.to_way = OsmWayId(m.ref());
+        to = true;
+      } else if (std::strcmp(m.role(), "via") == 0) {
+        if (m.type() == osmium::item_type::node) {
+          t.via_node = OsmNodeId(m.ref());
+          via = true;
+        } else {
+          via_way = true;
+        }
+      }
+    }
+    if ((!only && !no) || !from || !via || !to || via_way) {
+      ++stats_.restrictions_skipped;
+      return;
+    }
+    t.only = only;
+    restrictions.push_back(t);
+  }
+
+  std::vector<RawWay> ways;
+  std::vector<TurnRestriction> restrictions;
+
+ private:
+  const OsmImportOptions& opt_;
+  OsmImportStats& stats_;
+};
+
+std::uint64_t fileSize(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<std::uint64_t>(st.st_size) : 0;
+}
+
+}  // namespace
+
+RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
+                          OsmImportStats& stats, const ProgressFn& progress) {
+  stats = {};
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the file");
+  RoadHandler handler(opt, stats);
+  try {
+    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+    Index index;
+    osmium::handler::NodeLocationsForWays<Index> locations(index);
+    locations.ignore_errors();  // nodes outside the extract: counted by the handler
+    osmium::io::Reader reader(path);
+    const std::uint64_t size = std::max<std::uint64_t>(fileSize(path), 1);
+    while (osmium::memory::Buffer buffer = reader.read()) {
+      osmium::apply(buffer, locations, handler);
+      if (progress) progress(static_cast<double>(reader.offset()) / static_cast<double>(size));
+    }
+    reader.close();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, std::string("not a readable OpenStreetMap file: ") + e.what());
+  }
+  if (stats.ways_read == 0 && stats.nodes_read == 0) {
+    throw InputError(path, 0, "no OpenStreetMap data in the file");
+  }
+
+  // Intersections: nodes used more than once (ends count twice, so every end splits).
+  std::unordered_map<std::int64_t, std::uint32_t> uses;
+  uses.reserve(handler.ways.size() * 8);
+  for (const RawWay& w : handler.ways) {
+    for (const OsmNodeId& n : w.nodes) ++uses[n.value()];
+    ++uses[w.nodes.front().value()];
+    ++uses[w.nodes.back().value()];
+  }
+  RoadNetworkData out;
+  const auto& geod = GeographicLib::Geodesic::WGS84();
+  for (const RawWay& w : handler.ways) {
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < w.nodes.size(); ++i) {
+      if (i + 1 < w.nodes.size() && uses[w.nodes[i].value()] < 2) continue;
+      RoadRecord r;
+      r.way_id = w.id;
+      r.node_ids.assign(w.nodes.begin() + static_cast<std::ptrdiff_t>(start),
+                        w.nodes.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      r.points.assign(w.points.begin() + static_cast<std::ptrdiff_t>(start),
+                      w.points.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      for (std::size_t k = 1; k < r.points.size(); ++k) {
+        double s12 = 0.0;
+        geod.Inverse(r.points[k - 1].lat_deg, r.points[k - 1].lon_deg, r.points[k].lat_deg,
+                     r.points[k].lon_deg, s12);
+        r.length_m += s12;
+      }
+      r.oneway = w.oneway;
+      r.road_class = w.road_class;
+      r.name = w.name;
+      r.maxspeed_kph = w.maxspeed_kph;
+      out.roads.push_back(std::move(r));
+      start = i;
+    }
+  }
+  out.restrictions = std::move(handler.restrictions);
+  stats.roads = out.roads.size();
+  stats.restrictions = out.restrictions.size();
+  return out;
+}
+
+}  // namespace nav::maps

@@ -1,0 +1,90 @@
+#include "nav/maps/router.hpp"
+
+#include <algorithm>
+#include <functional>
+
+namespace nav::maps {
+
+namespace {
+constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
+}
+
+Router::Router(const RoadNetwork& net)
+    : net_(net),
+      dist_(net.edgeCount(), 0.0),
+      seen_(net.edgeCount(), 0),
+      parent_(net.edgeCount(), kNoParent) {}
+
+bool Router::uTurn(EdgeIndex from, EdgeIndex to) const {
+  const EdgeInfo& f = net_.edge(from);
+  if (!f.has_reverse || f.reverse != to) return false;
+  // Allowed at a dead end: the reverse is the only way on.
+  for (EdgeIndex e : net_.outEdges(f.to)) {
+    if (e != to) return true;
+  }
+  return false;
+}
+
+bool Router::route(const EdgePosition& from, const EdgePosition& to, double max_distance_m,
+                   RouteResult& out) {
+  out.found = false;
+  out.distance_m = std::numeric_limits<double>::infinity();
+  out.edges.clear();
+  settled_ = 0;
+  if (from.edge == to.edge && to.offset_m >= from.offset_m) {
+    out.found = to.offset_m - from.offset_m <= max_distance_m;
+    if (out.found) {
+      out.distance_m = to.offset_m - from.offset_m;
+      out.edges.push_back(from.edge);
+    }
+    return out.found;
+  }
+  if (++generation_ == 0) {  // wrapped: clear the stamps once every 4 billion queries
+    std::fill(seen_.begin(), seen_.end(), 0);
+    generation_ = 1;
+  }
+  heap_.clear();
+  auto relax = [&](std::uint32_t e, double cost, std::uint32_t parent) {
+    if (seen_[e] == generation_ && dist_[e] <= cost) return;
+    seen_[e] = generation_;
+    dist_[e] = cost;
+    parent_[e] = parent;
+    heap_.emplace_back(cost, e);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  const std::uint32_t src = from.edge.value();
+  relax(src, net_.edge(from.edge).length_m - from.offset_m, kNoParent);
+  double best = std::numeric_limits<double>::infinity();
+  std::uint32_t best_parent = kNoParent;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [cost, e] = heap_.back();
+    heap_.pop_back();
+    if (seen_[e] == generation_ && cost > dist_[e]) continue;  // stale entry
+    if (cost >= best || cost > max_distance_m) break;
+    ++settled_;
+    for (EdgeIndex next : net_.outEdges(net_.edge(EdgeIndex(e)).to)) {
+      if (uTurn(EdgeIndex(e), next) || !net_.turnAllowed(EdgeIndex(e), next)) continue;
+      if (next == to.edge) {
+        const double total = cost + to.offset_m;
+        if (total < best) {
+          best = total;
+          best_parent = e;
+        }
+      }
+      if (next.value() != src) relax(next.value(), cost + net_.edge(next).length_m, e);
+    }
+  }
+  if (best > max_distance_m || best_parent == kNoParent) return false;
+  out.found = true;
+  out.distance_m = best;
+  out.edges.push_back(to.edge);
+  for (std::uint32_t e = best_parent; e != kNoParent; e = parent_[e]) {
+    out.edges.push_back(EdgeIndex(e));
+    if (e == src) break;
+  }
+  std::reverse(out.edges.begin(), out.edges.end());
+  return true;
+}
+
+}  // namespace nav::maps
