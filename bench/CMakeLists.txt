@@ -9,3 +9,10 @@ target_link_libraries(bench_run PRIVATE nav::sim benchmark::benchmark_main)
 target_compile_definitions(bench_run PRIVATE NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
 add_dependencies(bench_run navigator)
 nav_set_warnings(bench_run)
+
+add_executable(bench_maps maps_bench.cpp)
+target_link_libraries(bench_maps PRIVATE nav::maps benchmark::benchmark_main)
+target_compile_definitions(bench_maps PRIVATE NAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
+add_dependencies(bench_maps navigator)
+nav_set_warnings(bench_maps)

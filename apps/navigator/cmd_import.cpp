@@ -68,10 +68,10 @@ int runImport(const Argv& argv) {
   std::printf("read: %zu nodes, %zu ways (%zu drivable) in %.2f s: %.0f nodes/s\n",
               stats.nodes_read, stats.ways_read, stats.drivable_ways, read_s,
               static_cast<double>(stats.nodes_read) / std::max(read_s, 1e-9));
-  std::printf("roads: %zu (%.1f km), turn restrictions: %zu (%zu skipped: via ways or unknown "
-              "kinds), way nodes outside the extract: %zu\n",
-              stats.roads, length_km, stats.restrictions, stats.restrictions_skipped,
-              stats.missing_nodes);
+  std::printf(
+      "roads: %zu (%.1f km), turn restrictions: %zu (%zu skipped: via ways or unknown "
+      "kinds), way nodes outside the extract: %zu\n",
+      stats.roads, length_km, stats.restrictions, stats.restrictions_skipped, stats.missing_nodes);
   std::printf("written in %.2f s\n", write_s);
   if (stats.roads == 0) {
     std::cerr << "navigator import: no drivable road in " << in << '\n';

@@ -69,8 +69,8 @@ bool isSqlite(const std::string& path) {
 void printMap(const std::string& path) {
   const maps::MapInfo m = maps::inspectGeoPackage(path);
   std::printf("map: %s\n", path.c_str());
-  std::printf("schema version: %d, source: %s, imported %s\n", m.schema_version,
-              m.source.c_str(), m.import_time.c_str());
+  std::printf("schema version: %d, source: %s, imported %s\n", m.schema_version, m.source.c_str(),
+              m.import_time.c_str());
   std::printf("roads: %zu, directed edges: %zu, graph nodes: %zu, turn restrictions: %zu\n",
               m.roads, m.edges, m.nodes, m.restrictions);
   std::printf("extent: lat %.6f..%.6f, lon %.6f..%.6f\n", m.min_lat, m.max_lat, m.min_lon,

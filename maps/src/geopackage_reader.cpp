@@ -74,50 +74,63 @@ void checkMap(Db& db, MapInfo& info) {
     if (std::string(e.problem()).find("GeoPackage") != std::string::npos) throw;
     throw InputError(path, 0, "not a GeoPackage: " + e.problem());
   }
-  Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
-             "('gpkg_contents','roads','navigator_metadata')");
+  Stmt t(db,
+         "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
+         "('gpkg_contents','roads','navigator_metadata')");
   if (!t.row() || t.int64(0) != 3) {
-    throw InputError(path, 0, "a GeoPackage, but not a navigator map (no roads or navigator_metadata table; make one with navigator import)");
+    throw InputError(path, 0,
+                     "a GeoPackage, but not a navigator map (no roads or navigator_metadata table; "
+                     "make one with navigator import)");
   }
   Stmt m(db, "SELECT key, value FROM navigator_metadata");
   while (m.row()) {
     const std::string k(m.text(0)), v(m.text(1));
-    if (k == "schema_version") info.schema_version = std::atoi(v.c_str());
-    else if (k == "source") info.source = v;
-    else if (k == "import_time") info.import_time = v;
-    else if (k == "attribution") info.attribution = v;
+    if (k == "schema_version")
+      info.schema_version = std::atoi(v.c_str());
+    else if (k == "source")
+      info.source = v;
+    else if (k == "import_time")
+      info.import_time = v;
+    else if (k == "attribution")
+      info.attribution = v;
     else if (k == "extent_lat_lon") {
       std::sscanf(v.c_str(), "%lf,%lf,%lf,%lf", &info.min_lat, &info.min_lon, &info.max_lat,
                   &info.max_lon);
     }
   }
   if (info.schema_version != kMapSchemaVersion) {
-    throw InputError(path, 0, "map schema version " + std::to_string(info.schema_version) +
-                                  ", this navigator reads version " +
-                                  std::to_string(kMapSchemaVersion) + " (import the map again)");
+    throw InputError(path, 0,
+                     "map schema version " + std::to_string(info.schema_version) +
+                         ", this navigator reads version " + std::to_string(kMapSchemaVersion) +
+                         " (import the map again)");
   }
 }
 
 RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the map: no such file");
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(path, 0, "cannot open the map: no such file");
   Db db(path, SQLITE_OPEN_READONLY);
   checkMap(db, info);
   RoadNetworkData data;
-  Stmt q(db, "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph FROM roads ORDER BY fid");
+  Stmt q(db,
+         "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph "
+         "FROM roads ORDER BY fid");
   RoadRecord r;
   while (q.row()) {
     r.fid = q.int64(0);
     if (!parseLineString(q.blob(1), r.points) || !parseIds(q.text(3), r.node_ids) ||
         r.points.size() != r.node_ids.size() || r.points.size() < 2) {
-      throw InputError(path, 0, "road fid " + std::to_string(r.fid) + ": broken geometry or node_ids");
+      throw InputError(path, 0,
+                       "road fid " + std::to_string(r.fid) + ": broken geometry or node_ids");
     }
     r.way_id = OsmWayId(q.int64(2));
     r.length_m = q.real(4);
     const auto ow = q.int64(5);
     r.oneway = ow > 0 ? Oneway::kForward : ow < 0 ? Oneway::kBackward : Oneway::kBoth;
     const auto cls = classFromName(q.text(6));
-    if (!cls) throw InputError(path, 0, "road fid " + std::to_string(r.fid) + ": unknown road_class");
+    if (!cls)
+      throw InputError(path, 0, "road fid " + std::to_string(r.fid) + ": unknown road_class");
     r.road_class = *cls;
     r.name = std::string(q.text(7));
     r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);

@@ -118,7 +118,7 @@ std::string gpkgLineString(const std::vector<LatLon>& pts, double env[4]) {
   b.push_back(0x03);  // envelope [minx, maxx, miny, maxy], little endian
   put<std::int32_t>(b, 4326);
   for (int i = 0; i < 4; ++i) put<double>(b, env[i]);
-  b.push_back(1);  // WKB little endian
+  b.push_back(1);            // WKB little endian
   put<std::uint32_t>(b, 2);  // LineString
   put<std::uint32_t>(b, static_cast<std::uint32_t>(pts.size()));
   for (const LatLon& p : pts) {
@@ -156,8 +156,9 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     db.exec(kSchema);
     db.exec(kRtree);
     db.exec("BEGIN");
-    Stmt road(db, "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
-                  "name, maxspeed_kph, from_node, to_node) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    Stmt road(db,
+              "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
+              "name, maxspeed_kph, from_node, to_node) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
     Stmt rtree(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)");
     Stmt edge(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)");
     Stmt node(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)");
@@ -174,19 +175,27 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
       road.bind(1, fid).bindBlob(2, blob).bind(3, r.way_id.value()).bind(4, joinIds(r.node_ids));
       road.bind(5, r.length_m).bind(6, static_cast<std::int64_t>(r.oneway));
       road.bind(7, std::string(roadClassName(r.road_class))).bind(8, r.name);
-      if (r.maxspeed_kph > 0.0) road.bind(9, r.maxspeed_kph); else road.bindNull(9);
+      if (r.maxspeed_kph > 0.0)
+        road.bind(9, r.maxspeed_kph);
+      else
+        road.bindNull(9);
       road.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
       road.step();
       rtree.bind(1, fid).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
       for (int dir : {1, -1}) {
-        if ((dir == 1 && r.oneway == Oneway::kBackward) || (dir == -1 && r.oneway == Oneway::kForward)) continue;
+        if ((dir == 1 && r.oneway == Oneway::kBackward) ||
+            (dir == -1 && r.oneway == Oneway::kForward))
+          continue;
         const OsmNodeId a = dir == 1 ? r.node_ids.front() : r.node_ids.back();
         const OsmNodeId b = dir == 1 ? r.node_ids.back() : r.node_ids.front();
         edge.bind(1, ++edge_id).bind(2, fid).bind(3, static_cast<std::int64_t>(dir == 1));
         edge.bind(4, a.value()).bind(5, b.value()).bind(6, r.length_m).step();
       }
       for (std::size_t end : {std::size_t{0}, r.points.size() - 1}) {
-        node.bind(1, r.node_ids[end].value()).bind(2, r.points[end].lat_deg).bind(3, r.points[end].lon_deg).step();
+        node.bind(1, r.node_ids[end].value())
+            .bind(2, r.points[end].lat_deg)
+            .bind(3, r.points[end].lon_deg)
+            .step();
       }
     }
     Stmt rest(db, "INSERT INTO turn_restrictions VALUES (?,?,?,?,?)");
@@ -197,11 +206,19 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     }
     if (data.roads.empty()) ext[0] = ext[1] = ext[2] = ext[3] = 0.0;
     const std::string attribution = "(c) OpenStreetMap contributors, ODbL 1.0";
-    Stmt contents(db, "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
-                      "min_x, min_y, max_x, max_y, srs_id) VALUES (?,?,?,?,?,?,?,?,?)");
-    contents.bind(1, std::string("roads")).bind(2, std::string("features")).bind(3, std::string("roads"));
+    Stmt contents(db,
+                  "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
+                  "min_x, min_y, max_x, max_y, srs_id) VALUES (?,?,?,?,?,?,?,?,?)");
+    contents.bind(1, std::string("roads"))
+        .bind(2, std::string("features"))
+        .bind(3, std::string("roads"));
     contents.bind(4, "Drivable roads split at intersections. " + attribution);
-    contents.bind(5, ext[0]).bind(6, ext[2]).bind(7, ext[1]).bind(8, ext[3]).bind(9, std::int64_t{4326}).step();
+    contents.bind(5, ext[0])
+        .bind(6, ext[2])
+        .bind(7, ext[1])
+        .bind(8, ext[3])
+        .bind(9, std::int64_t{4326})
+        .step();
     for (const char* t : {"nodes", "edges", "turn_restrictions", "navigator_metadata"}) {
       contents.bind(1, std::string(t)).bind(2, std::string("attributes")).bind(3, std::string(t));
       contents.bind(4, std::string("navigator road graph")).bindNull(5).bindNull(6).bindNull(7);
@@ -209,7 +226,9 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     }
     db.exec("INSERT INTO gpkg_geometry_columns VALUES ('roads', 'geom', 'LINESTRING', 4326, 0, 0)");
     Stmt meta(db, "INSERT INTO navigator_metadata VALUES (?,?)");
-    auto kv = [&](const std::string& k, const std::string& v) { meta.bind(1, k).bind(2, v).step(); };
+    auto kv = [&](const std::string& k, const std::string& v) {
+      meta.bind(1, k).bind(2, v).step();
+    };
     kv("schema_version", std::to_string(kMapSchemaVersion));
     kv("source", source);
     kv("import_time", nowIso());

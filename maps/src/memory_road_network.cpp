@@ -50,7 +50,8 @@ MemoryRoadNetwork::MemoryRoadNetwork(const RoadNetworkData& data)
   // Graph nodes: the ends of every road, by OSM id.
   std::unordered_map<std::int64_t, std::uint32_t> node_of;
   auto nodeIndex = [&](OsmNodeId id) {
-    auto [it, fresh] = node_of.emplace(id.value(), static_cast<std::uint32_t>(node_osm_ids_.size()));
+    auto [it, fresh] =
+        node_of.emplace(id.value(), static_cast<std::uint32_t>(node_osm_ids_.size()));
     if (fresh) node_osm_ids_.push_back(id);
     return NodeIndex(it->second);
   };
@@ -167,14 +168,16 @@ void MemoryRoadNetwork::nearestEdges(const EastNorth& p, double radius_m,
   // Roads whose segments touch the box (a road may appear for several segments).
   thread_local std::vector<std::uint32_t> roads;
   roads.clear();
-  index_->tree.query(bgi::intersects(query), boost::make_function_output_iterator(
-                                                  [&](const IndexValue& v) { roads.push_back(v.second); }));
+  index_->tree.query(bgi::intersects(query),
+                     boost::make_function_output_iterator(
+                         [&](const IndexValue& v) { roads.push_back(v.second); }));
   std::sort(roads.begin(), roads.end());
   roads.erase(std::unique(roads.begin(), roads.end()), roads.end());
   for (std::uint32_t r : roads) {
     const std::uint32_t first = road_first_edge_[r];
-    const std::uint32_t last =
-        r + 1 < road_first_edge_.size() ? road_first_edge_[r + 1] : static_cast<std::uint32_t>(edges_.size());
+    const std::uint32_t last = r + 1 < road_first_edge_.size()
+                                   ? road_first_edge_[r + 1]
+                                   : static_cast<std::uint32_t>(edges_.size());
     for (std::uint32_t e = first; e < last; ++e) {
       EdgeProjection pr = projectOntoEdge(*this, EdgeIndex(e), p);
       if (pr.distance_m <= radius_m) out.push_back(pr);

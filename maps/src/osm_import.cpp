@@ -1,7 +1,7 @@
 #include "nav/maps/osm_import.hpp"
 
-#include <GeographicLib/Geodesic.hpp>
 #include <sys/stat.h>
+#include <GeographicLib/Geodesic.hpp>
 
 #include <charconv>
 #include <cstring>

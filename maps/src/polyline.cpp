@@ -24,7 +24,8 @@ PolylineProjection projectOntoPolyline(std::span<const EastNorth> line, const Ea
     const double dx = b.east_m - a.east_m, dy = b.north_m - a.north_m;
     const double len2 = dx * dx + dy * dy;
     const double len = std::sqrt(len2);
-    double u = len2 > 0.0 ? ((p.east_m - a.east_m) * dx + (p.north_m - a.north_m) * dy) / len2 : 0.0;
+    double u =
+        len2 > 0.0 ? ((p.east_m - a.east_m) * dx + (p.north_m - a.north_m) * dy) / len2 : 0.0;
     u = std::clamp(u, 0.0, 1.0);
     const EastNorth q{a.east_m + u * dx, a.north_m + u * dy};
     const double d = std::hypot(p.east_m - q.east_m, p.north_m - q.north_m);

@@ -5,9 +5,9 @@
 namespace nav::maps {
 namespace {
 constexpr std::array<std::string_view, kRoadClassCount> kNames = {
-    "motorway",      "trunk",      "primary",        "secondary",      "tertiary",
-    "unclassified",  "residential", "living_street", "motorway_link",  "trunk_link",
-    "primary_link",  "secondary_link", "tertiary_link", "service"};
+    "motorway",     "trunk",          "primary",       "secondary",     "tertiary",
+    "unclassified", "residential",    "living_street", "motorway_link", "trunk_link",
+    "primary_link", "secondary_link", "tertiary_link", "service"};
 }  // namespace
 
 std::string_view roadClassName(RoadClass c) { return kNames[static_cast<std::size_t>(c)]; }

@@ -49,8 +49,14 @@ class Stmt {
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt(const Stmt&) = delete;
   Stmt& operator=(const Stmt&) = delete;
-  Stmt& bind(int i, std::int64_t v) { sqlite3_bind_int64(s_, i, v); return *this; }
-  Stmt& bind(int i, double v) { sqlite3_bind_double(s_, i, v); return *this; }
+  Stmt& bind(int i, std::int64_t v) {
+    sqlite3_bind_int64(s_, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
   Stmt& bind(int i, const std::string& v) {
     sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
@@ -59,7 +65,10 @@ class Stmt {
     sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
   }
-  Stmt& bindNull(int i) { sqlite3_bind_null(s_, i); return *this; }
+  Stmt& bindNull(int i) {
+    sqlite3_bind_null(s_, i);
+    return *this;
+  }
   /// Runs an INSERT-like statement and resets it for the next binding.
   void step() {
     if (sqlite3_step(s_) != SQLITE_DONE) throw InputError(db_.path(), 0, sqlite3_errmsg(db_.get()));
@@ -77,11 +86,13 @@ class Stmt {
   bool isNull(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
   std::string_view text(int c) const {
     const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
-    return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, c))) : std::string_view();
+    return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, c)))
+             : std::string_view();
   }
   std::string_view blob(int c) const {
     const auto* p = static_cast<const char*>(sqlite3_column_blob(s_, c));
-    return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, c))) : std::string_view();
+    return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, c)))
+             : std::string_view();
   }
 
  private:

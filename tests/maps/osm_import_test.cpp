@@ -44,7 +44,8 @@ std::vector<const RoadRecord*> roadsOfWay(const RoadNetworkData& d, std::int64_t
 
 class ImportEveryExtract : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(ImportEveryExtract, GivenARealExtractWhenImportedThenRoadsCoverEveryDrivableWayAndOgrinfoOpensIt) {
+TEST_P(ImportEveryExtract,
+       GivenARealExtractWhenImportedThenRoadsCoverEveryDrivableWayAndOgrinfoOpensIt) {
   TempDir dir;
   const std::string osm = dataPath(GetParam());
   const std::string map = dir.file("map.gpkg");
@@ -64,19 +65,20 @@ TEST_P(ImportEveryExtract, GivenARealExtractWhenImportedThenRoadsCoverEveryDriva
   EXPECT_EQ(runCommand("ls " + dir.path() + " | grep -c tmp").output, "0\n");
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    RealData, ImportEveryExtract,
-    ::testing::Values("osm/monaco.osm.pbf", "osm/north-bayreuth.osm.gz",
-                      "graphhopper/andorra.osm.pbf", "graphhopper/issue-70.osm.gz",
-                      "graphhopper/map-issue13.osm.gz", "graphhopper/bellevue.osm.gz",
-                      "kubicka/derived_00000000.osm.pbf"),
-    [](const ::testing::TestParamInfo<const char*>& i) {
-      std::string n = i.param;
-      for (char& c : n) {
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(RealData, ImportEveryExtract,
+                         ::testing::Values("osm/monaco.osm.pbf", "osm/north-bayreuth.osm.gz",
+                                           "graphhopper/andorra.osm.pbf",
+                                           "graphhopper/issue-70.osm.gz",
+                                           "graphhopper/map-issue13.osm.gz",
+                                           "graphhopper/bellevue.osm.gz",
+                                           "kubicka/derived_00000000.osm.pbf"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           std::string n = i.param;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
 
 TEST(OsmImport, GivenMonacoWhenImportedThenOneWayRulesHoldOnRealWays) {
   OsmImportStats stats;
@@ -111,7 +113,8 @@ TEST(OsmImport, GivenMonacoWhenImportedThenOneWayRulesHoldOnRealWays) {
   }
 }
 
-TEST(OsmImport, GivenTheMonacoMapWhenLoadedThenARouteAcrossTownIsFoundAndNoShorterThanTheCrowFlies) {
+TEST(OsmImport,
+     GivenTheMonacoMapWhenLoadedThenARouteAcrossTownIsFoundAndNoShorterThanTheCrowFlies) {
   OsmImportStats stats;
   const MemoryRoadNetwork net(importOsm(dataPath("osm/monaco.osm.pbf"), {}, stats));
   // Place du Casino, and Avenue des Castelans by the Stade Louis II, 1.6 km apart.
@@ -126,7 +129,8 @@ TEST(OsmImport, GivenTheMonacoMapWhenLoadedThenARouteAcrossTownIsFoundAndNoShort
   RouteResult r;
   const double crow = std::hypot(pa.east_m - pb.east_m, pa.north_m - pb.north_m);
   ASSERT_TRUE(router.route({a[0].edge, a[0].offset_m}, {b[0].edge, b[0].offset_m}, 10000.0, r));
-  std::printf("route %.0f m for %.0f m as the crow flies, %zu edges\n", r.distance_m, crow, r.edges.size());
+  std::printf("route %.0f m for %.0f m as the crow flies, %zu edges\n", r.distance_m, crow,
+              r.edges.size());
   EXPECT_GT(r.distance_m, crow - 100.0);
   EXPECT_LT(r.distance_m, 3.0 * crow);
   for (std::size_t i = 1; i < r.edges.size(); ++i) {
@@ -180,7 +184,8 @@ TEST(GeoPackage, GivenFilesThatAreNotNavigatorMapsWhenOpenedThenRefusedWithTheRe
     EXPECT_NE(std::string(e.what()).find("not a GeoPackage"), std::string::npos) << e.what();
   }
   OsmImportStats stats;
-  writeGeoPackage(dir.file("m.gpkg"), importOsm(dataPath("graphhopper/issue-70.osm.gz"), {}, stats), "x");
+  writeGeoPackage(dir.file("m.gpkg"), importOsm(dataPath("graphhopper/issue-70.osm.gz"), {}, stats),
+                  "x");
   runCommand("sqlite3 " + dir.file("m.gpkg") +
              " \"UPDATE navigator_metadata SET value='99' WHERE key='schema_version'\"");
   const auto r = runCommand(navigator() + " inspect " + dir.file("m.gpkg"));
@@ -192,7 +197,9 @@ TEST(InspectMap, GivenTheMonacoMapWhenInspectedThenCountsLengthsAndExtentArePrin
   TempDir dir;
   const std::string map = dir.file("monaco.gpkg");
   ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
-                       " --out " + map).exit_code, 0);
+                       " --out " + map)
+                .exit_code,
+            0);
   const auto r = runCommand(navigator() + " inspect " + map);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("schema version: 1"), std::string::npos);

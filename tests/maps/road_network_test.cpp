@@ -123,7 +123,8 @@ TEST(Router, GivenAOneWayStreetWhenRoutingAgainstItThenTheDetourIsTaken) {
   RouteResult r;
   // From node 5 (the end of 4->5) to node 2 (the end of 3->2): 5->2 is forbidden and a U-turn
   // at 5 too, so 5-6-3-2 = 300 m.
-  ASSERT_TRUE(router.route({*edgeOf(net, 102, 4), 100.0}, {*edgeOf(net, 101, 3), 100.0}, 2000.0, r));
+  ASSERT_TRUE(
+      router.route({*edgeOf(net, 102, 4), 100.0}, {*edgeOf(net, 101, 3), 100.0}, 2000.0, r));
   EXPECT_NEAR(r.distance_m, 300.0, 0.05);
 }
 
@@ -158,7 +159,8 @@ TEST(Router, GivenTurnRestrictionsWhenRoutingThenTheyAreHonoured) {
   for (EdgeIndex e : r.edges) EXPECT_NE(e, *edgeOf(net, 108, 2));
   const MemoryRoadNetwork free_net = grid3().build();
   Router free_router(free_net);
-  ASSERT_TRUE(free_router.route({*edgeOf(free_net, 100, 1), 0.0}, {*edgeOf(free_net, 103, 5), 50.0}, 2000.0, r));
+  ASSERT_TRUE(free_router.route({*edgeOf(free_net, 100, 1), 0.0}, {*edgeOf(free_net, 103, 5), 50.0},
+                                2000.0, r));
   EXPECT_NEAR(r.distance_m, 250.0, 0.1);
   // "Only straight on" from way 100 at node 2: only way 101 may follow.
   GridDrawer h = grid3();

@@ -22,9 +22,9 @@ struct EdgeInfo {
   double length_m = 0.0;
   OsmWayId way_id;
   RoadClass road_class = RoadClass::kUnclassified;
-  std::uint32_t road = 0;   ///< index of the road (GeoPackage feature) it drives
-  bool forward = true;      ///< along the OSM way's node order
-  EdgeIndex reverse;        ///< the same road the other way, if drivable (else itself)
+  std::uint32_t road = 0;  ///< index of the road (GeoPackage feature) it drives
+  bool forward = true;     ///< along the OSM way's node order
+  EdgeIndex reverse;       ///< the same road the other way, if drivable (else itself)
   bool has_reverse = false;
 };
 
@@ -35,7 +35,7 @@ struct EdgeProjection {
   double offset_m = 0.0;       ///< along the edge, from its start, in the direction of travel
   double cross_track_m = 0.0;  ///< signed: positive when the point is right of the edge
   EastNorth snapped;
-  double bearing_rad = 0.0;    ///< of the edge at the snapped point, clockwise from north
+  double bearing_rad = 0.0;  ///< of the edge at the snapped point, clockwise from north
 };
 
 class RoadNetwork {

@@ -38,7 +38,7 @@ class Router {
  private:
   bool uTurn(EdgeIndex from, EdgeIndex to) const;
   const RoadNetwork& net_;
-  std::vector<double> dist_;        ///< cost at the end of each edge
+  std::vector<double> dist_;         ///< cost at the end of each edge
   std::vector<std::uint32_t> seen_;  ///< generation stamp per edge
   std::vector<std::uint32_t> parent_;
   std::uint32_t generation_ = 0;
