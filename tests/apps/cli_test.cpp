@@ -45,11 +45,20 @@ TEST(Cli, GivenBadUsageWhenRunThenExit2WithAMessage) {
 }
 
 TEST(Cli, GivenASubcommandNotYetBuiltWhenRunThenExit1AndSaysSo) {
-  for (const char* sub : {"import", "match", "eval", "simulate"}) {
+  for (const char* sub : {"match", "eval", "simulate"}) {
     const auto r = runCommand(navigator() + " " + sub + " --map x.gpkg");
     EXPECT_EQ(r.exit_code, 1) << sub;
     EXPECT_NE(r.output.find("not implemented yet"), std::string::npos) << r.output;
   }
+}
+
+TEST(Cli, GivenImportWithoutItsFilesWhenRunThenExit2AndNamesWhatIsMissing) {
+  auto r = runCommand(navigator() + " import --out x.gpkg");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--osm is required"), std::string::npos) << r.output;
+  r = runCommand(navigator() + " import --osm /no/such.osm.pbf --out /tmp/x.gpkg");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("/no/such.osm.pbf"), std::string::npos) << r.output;
 }
 
 }  // namespace nav
