@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libgeographiclib-dev libsqlite3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev
-  gdal-bin sqlite3 osmium-tool python3
+  gdal-bin sqlite3 osmium-tool python3 bzip2 gzip
 )
 
 missing=()

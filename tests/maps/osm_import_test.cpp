@@ -138,6 +138,34 @@ TEST(OsmImport,
   }
 }
 
+TEST(OsmImport, GivenTheSameMapAsOsmXmlAndBzip2WhenImportedThenTheSameRoadsComeOut) {
+  TempDir dir;
+  runCommand("gzip -dc " + dataPath("graphhopper/issue-70.osm.gz") + " > " + dir.file("m.osm"));
+  runCommand("bzip2 -kc " + dir.file("m.osm") + " > " + dir.file("m.osm.bz2"));
+  OsmImportStats a, b, c;
+  const auto gz = importOsm(dataPath("graphhopper/issue-70.osm.gz"), {}, a);
+  const auto xml = importOsm(dir.file("m.osm"), {}, b);
+  const auto bz2 = importOsm(dir.file("m.osm.bz2"), {}, c);
+  ASSERT_EQ(gz.roads.size(), 69u);
+  EXPECT_EQ(xml.roads.size(), gz.roads.size());
+  EXPECT_EQ(bz2.roads.size(), gz.roads.size());
+  EXPECT_EQ(bz2.roads.back().node_ids, gz.roads.back().node_ids);
+}
+
+TEST(OsmImport, GivenIncludeServiceWhenImportingMonacoThenServiceRoadsAreAdded) {
+  OsmImportStats plain, with;
+  const auto a = importOsm(dataPath("osm/monaco.osm.pbf"), {}, plain);
+  OsmImportOptions opt;
+  opt.include_service = true;
+  const auto b = importOsm(dataPath("osm/monaco.osm.pbf"), opt, with);
+  std::size_t service = 0;
+  for (const auto& r : b.roads) service += r.road_class == RoadClass::kService ? 1 : 0;
+  for (const auto& r : a.roads) EXPECT_NE(r.road_class, RoadClass::kService);
+  std::printf("service roads: %zu\n", service);
+  EXPECT_GT(service, 100u);
+  EXPECT_GT(b.roads.size(), a.roads.size() + service / 2);
+}
+
 TEST(GeoPackage, GivenAnImportedMapWhenReadBackThenEveryRoadIsIdentical) {
   TempDir dir;
   OsmImportStats stats;
