@@ -25,6 +25,7 @@ add_subdirectory(core)
 add_subdirectory(gps)
 add_subdirectory(sim)
 add_subdirectory(maps)
+add_subdirectory(mapmatch)
 add_subdirectory(fusion)
 add_subdirectory(apps)
 

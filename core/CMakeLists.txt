@@ -10,6 +10,7 @@ add_library(nav_core
   src/magnetic_declination.cpp
   src/track_score.cpp
   src/track_writer.cpp
+  src/route_score.cpp
   src/atomic_file.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

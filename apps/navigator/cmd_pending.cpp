@@ -17,15 +17,6 @@ int pending(const char* name, const char* what, const Argv& args) {
 
 }  // namespace
 
-int runMatch(const Argv& a) {
-  return pending("match",
-                 "navigator match --map MAP.gpkg --gps TRACE --route-out ROUTE.csv: map-matches a "
-                 "GPS trace",
-                 a);
-}
-int runEval(const Argv& a) {
-  return pending("eval", "navigator eval ...: scores results against ground truth", a);
-}
 int runSimulate(const Argv& a) {
   return pending("simulate",
                  "navigator simulate --map MAP.gpkg --out DRIVE.csv --duration S --seed N: makes a "

@@ -87,4 +87,62 @@ bool Router::route(const EdgePosition& from, const EdgePosition& to, double max_
   return true;
 }
 
+void Router::routeToMany(const EdgePosition& from, std::span<const EdgePosition> targets,
+                         double max_distance_m, std::span<double> distances) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::size_t open = 0;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    distances[i] = inf;
+    if (targets[i].edge == from.edge && targets[i].offset_m >= from.offset_m &&
+        targets[i].offset_m - from.offset_m <= max_distance_m) {
+      distances[i] = targets[i].offset_m - from.offset_m;
+    } else {
+      ++open;
+    }
+  }
+  settled_ = 0;
+  if (open == 0) return;
+  if (++generation_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0);
+    generation_ = 1;
+  }
+  heap_.clear();
+  auto relax = [&](std::uint32_t e, double cost) {
+    if (seen_[e] == generation_ && dist_[e] <= cost) return;
+    seen_[e] = generation_;
+    dist_[e] = cost;
+    heap_.emplace_back(cost, e);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  const std::uint32_t src = from.edge.value();
+  relax(src, net_.edge(from.edge).length_m - from.offset_m);
+  double worst_open = inf;  // a settled cost beyond every found target ends the search
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [cost, e] = heap_.back();
+    heap_.pop_back();
+    if (seen_[e] == generation_ && cost > dist_[e]) continue;
+    if (cost > max_distance_m || (open == 0 && cost >= worst_open)) break;
+    ++settled_;
+    for (EdgeIndex next : net_.outEdges(net_.edge(EdgeIndex(e)).to)) {
+      if (uTurn(EdgeIndex(e), next) || !net_.turnAllowed(EdgeIndex(e), next)) continue;
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        if (targets[i].edge != next) continue;
+        const double total = cost + targets[i].offset_m;
+        if (total <= max_distance_m && total < distances[i]) {
+          if (distances[i] == inf) --open;
+          distances[i] = total;
+        }
+      }
+      if (open == 0) {
+        worst_open = 0.0;
+        for (std::size_t i = 0; i < targets.size(); ++i) {
+          if (distances[i] < inf) worst_open = std::max(worst_open, distances[i]);
+        }
+      }
+      if (next.value() != src) relax(next.value(), cost + net_.edge(next).length_m);
+    }
+  }
+}
+
 }  // namespace nav::maps

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "nav/maps/road_network.hpp"
@@ -32,6 +33,11 @@ class Router {
   /// Shortest drive from `from` to `to` no longer than `max_distance_m`. Fills `out`.
   bool route(const EdgePosition& from, const EdgePosition& to, double max_distance_m,
              RouteResult& out);
+  /// Shortest drive from `from` to each of `targets` within `max_distance_m`: `distances[i]`
+  /// is infinity for a target not reached. One search for all targets (the matcher's
+  /// transitions). `distances` must have targets.size() elements.
+  void routeToMany(const EdgePosition& from, std::span<const EdgePosition> targets,
+                   double max_distance_m, std::span<double> distances);
   /// Edges settled by the last query (its work).
   std::size_t lastSettled() const { return settled_; }
 

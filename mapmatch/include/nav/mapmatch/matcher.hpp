@@ -1,0 +1,73 @@
+#pragma once
+/// @file matcher.hpp
+/// Map matching: a hidden Markov model in the manner of Newson & Krumm (2009), decoded with
+/// Viterbi. Emission: the cross-track distance (sigma from the fix's quality) and, when the car's
+/// heading or course is known, its difference from the road's bearing in the direction of
+/// travel. Transition: the difference between the route distance on the network and the
+/// distance the car moved: its odometer when it has one, else the straight line between fixes.
+/// The matcher sees the road network only through nav::maps::RoadNetwork.
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "nav/core/local_frame.hpp"
+#include "nav/maps/road_network.hpp"
+
+namespace nav::mapmatch {
+
+inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+/// One epoch to match, in the network's frame.
+struct Observation {
+  double time_s = kUnknown;
+  EastNorth position;
+  double sigma_m = 5.0;              ///< 1-sigma horizontal error of the fix
+  double heading_rad = kUnknown;     ///< the car's heading or course, clockwise from north
+  double heading_sd_rad = kUnknown;  ///< its sd (default from MatchConfig)
+  double distance_since_prev_m = kUnknown;  ///< odometer distance since the previous epoch
+};
+
+struct MatchConfig {
+  double search_radius_m = 50.0;  ///< candidates within this distance (and 4 sigma)
+  std::size_t max_candidates = 8;
+  double beta_m = 5.0;             ///< transition scale: exp(-|route - moved| / beta)
+  double odometer_beta_m = 2.0;    ///< the same when the car's odometer gives the distance
+  double heading_sd_deg = 35.0;    ///< default sd of an observed heading against the road
+  double route_factor = 2.0;       ///< routes longer than factor * moved + slack are not searched
+  double route_slack_m = 200.0;
+  double max_speed_mps = 55.0;     ///< bounds routes across time gaps
+};
+
+/// The match of one epoch.
+struct MatchedEpoch {
+  bool matched = false;
+  EdgeIndex edge;
+  double offset_m = 0.0;
+  EastNorth snapped;
+  double distance_m = 0.0;  ///< from the fix to the snapped point
+  double bearing_rad = 0.0;
+  double confidence = 0.0;  ///< filtered posterior of the chosen candidate
+  std::size_t candidates = 0;
+  int piece = -1;           ///< index of the continuous piece it belongs to
+};
+
+/// A continuous stretch of matched route.
+struct RoutePiece {
+  std::vector<EdgeIndex> edges;  ///< in driving order
+  double start_offset_m = 0.0;   ///< on edges.front()
+  double end_offset_m = 0.0;     ///< on edges.back()
+};
+
+struct MatchResult {
+  std::vector<MatchedEpoch> epochs;
+  std::vector<RoutePiece> pieces;
+  std::size_t unmatched = 0;  ///< epochs far from every road
+  std::size_t breaks = 0;     ///< places where no route joined two epochs
+};
+
+/// Matches a whole trace (offline: every epoch's decision uses the whole trace).
+MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
+                       const MatchConfig& cfg = {});
+
+}  // namespace nav::mapmatch
