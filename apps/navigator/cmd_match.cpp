@@ -75,6 +75,7 @@ int runMatch(const Argv& argv) {
     obs.push_back(o);
     fix_index.push_back(i);
   }
+  if (!args.has("no-heading")) mapmatch::deriveCourses(obs, {});
   const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, cfg);
   const auto t2 = std::chrono::steady_clock::now();
   if (interrupted()) return kExitInterrupted;

@@ -29,7 +29,7 @@ double logSumExp(double a, double b) {
 void findCandidates(const maps::RoadNetwork& net, const Observation& o, const MatchConfig& cfg,
                     std::vector<maps::EdgeProjection>& buf, std::vector<Candidate>& out) {
   out.clear();
-  const double radius = std::min(cfg.search_radius_m, std::max(4.0 * o.sigma_m, 15.0));
+  const double radius = std::min(cfg.search_radius_m, std::max(5.0 * o.sigma_m, cfg.min_search_radius_m));
   net.nearestEdges(o.position, radius, buf);
   std::sort(buf.begin(), buf.end(), [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
   const double hsd = std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
@@ -50,6 +50,23 @@ void findCandidates(const maps::RoadNetwork& net, const Observation& o, const Ma
 }
 
 }  // namespace
+
+void deriveCourses(std::vector<Observation>& obs, const CourseFromFixes& cfg) {
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (std::isfinite(obs[i].heading_rad)) continue;
+    const std::size_t a = i > 0 ? i - 1 : i;
+    const std::size_t b = i + 1 < obs.size() ? i + 1 : i;
+    if (a == b || !std::isfinite(obs[a].time_s) || !std::isfinite(obs[b].time_s) ||
+        obs[b].time_s - obs[a].time_s > 2.0 * cfg.max_gap_s) {
+      continue;
+    }
+    const double de = obs[b].position.east_m - obs[a].position.east_m;
+    const double dn = obs[b].position.north_m - obs[a].position.north_m;
+    if (std::hypot(de, dn) < cfg.min_displacement_m) continue;
+    obs[i].heading_rad = std::atan2(de, dn);
+    obs[i].heading_sd_rad = degToRad(cfg.sd_deg);
+  }
+}
 
 MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
                        const MatchConfig& cfg) {
@@ -91,22 +108,35 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
       m.piece = piece;
       best = c.back;
     }
-    // The route: shortest paths between consecutive matched epochs.
+    // The route: shortest paths between consecutive matched epochs. An epoch a little behind
+    // the last one (standstill jitter) adds nothing: the car did not drive a loop.
     RoutePiece rp;
     maps::RouteResult route;
-    const MatchedEpoch* prev = nullptr;
+    const MatchedEpoch* ref = nullptr;
     for (std::size_t t : piece_epochs) {
       const MatchedEpoch& m = res.epochs[t];
-      if (!prev) {
+      if (!ref) {
         rp.edges.push_back(m.edge);
         rp.start_offset_m = m.offset_m;
-      } else {
-        router.route({prev->edge, prev->offset_m}, {m.edge, m.offset_m},
-                     std::numeric_limits<double>::infinity(), route);
-        for (std::size_t i = 1; i < route.edges.size(); ++i) rp.edges.push_back(route.edges[i]);
+        rp.end_offset_m = m.offset_m;
+        ref = &m;
+        continue;
       }
+      const double tol = std::max(cfg.backtrack_tolerance_m, 2.0 * obs[t].sigma_m);
+      const bool behind = (m.edge == ref->edge && m.offset_m < ref->offset_m &&
+                           ref->offset_m - m.offset_m <= tol) ||
+                          (m.edge != ref->edge &&
+                           router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, tol, route));
+      if (behind) continue;
+      const double far = cfg.route_factor * 1e4 + cfg.route_slack_m;
+      if (!router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, far, route)) {
+        router.setAllowUTurns(true);  // the decoder linked these with a U-turn
+        router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, far, route);
+        router.setAllowUTurns(false);
+      }
+      for (std::size_t i = 1; i < route.edges.size(); ++i) rp.edges.push_back(route.edges[i]);
       rp.end_offset_m = m.offset_m;
-      prev = &m;
+      ref = &m;
     }
     res.pieces.push_back(std::move(rp));
     piece_epochs.clear();
@@ -159,6 +189,54 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
           c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
           linked = true;
         }
+      }
+      if (!linked) {
+        // Standstill jitter: a fix a few metres behind the last one on a one-way road has no
+        // forward route short enough. Link it backwards rather than break (or loop round).
+        const double tol = std::max(cfg.backtrack_tolerance_m, 2.0 * b.sigma_m);
+        for (std::size_t j = 0; j < cand[t].size(); ++j) {
+          Candidate& c = cand[t][j];
+          for (std::size_t i = 0; i < cand[prev_t].size(); ++i) {
+            const Candidate& p = cand[prev_t][i];
+            if (p.score == kNegInf) continue;
+            maps::RouteResult back;
+            if (!router.route({c.proj.edge, c.proj.offset_m}, {p.proj.edge, p.proj.offset_m}, tol, back)) {
+              continue;
+            }
+            const double trans = -std::abs(back.distance_m - moved) / beta;
+            const double sc = p.score + trans + c.emission;
+            if (sc > c.score) {
+              c.score = sc;
+              c.back = static_cast<int>(i);
+            }
+            c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
+            linked = true;
+          }
+        }
+        if (linked) ++res.backtracks;
+      }
+      if (!linked) {
+        // A U-turn at an intersection, penalised, before giving up on the piece.
+        router.setAllowUTurns(true);
+        for (std::size_t i = 0; i < cand[prev_t].size(); ++i) {
+          const Candidate& p = cand[prev_t][i];
+          if (p.score == kNegInf) continue;
+          router.routeToMany({p.proj.edge, p.proj.offset_m}, targets, bound, dist);
+          for (std::size_t j = 0; j < cand[t].size(); ++j) {
+            if (!std::isfinite(dist[j])) continue;
+            const double trans = -std::abs(dist[j] - moved) / beta - cfg.uturn_penalty;
+            Candidate& c = cand[t][j];
+            const double sc = p.score + trans + c.emission;
+            if (sc > c.score) {
+              c.score = sc;
+              c.back = static_cast<int>(i);
+            }
+            c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
+            linked = true;
+          }
+        }
+        router.setAllowUTurns(false);
+        if (linked) ++res.uturns;
       }
       if (!linked) {
         ++res.breaks;

@@ -17,7 +17,7 @@ Router::Router(const RoadNetwork& net)
 
 bool Router::uTurn(EdgeIndex from, EdgeIndex to) const {
   const EdgeInfo& f = net_.edge(from);
-  if (!f.has_reverse || f.reverse != to) return false;
+  if (allow_uturns_ || !f.has_reverse || f.reverse != to) return false;
   // Allowed at a dead end: the reverse is the only way on.
   for (EdgeIndex e : net_.outEdges(f.to)) {
     if (e != to) return true;

@@ -29,7 +29,8 @@ struct Observation {
 };
 
 struct MatchConfig {
-  double search_radius_m = 50.0;  ///< candidates within this distance (and 4 sigma)
+  double search_radius_m = 50.0;      ///< candidates within min(this, max(5 sigma, the minimum))
+  double min_search_radius_m = 30.0;
   std::size_t max_candidates = 8;
   double beta_m = 5.0;             ///< transition scale: exp(-|route - moved| / beta)
   double odometer_beta_m = 2.0;    ///< the same when the car's odometer gives the distance
@@ -37,6 +38,10 @@ struct MatchConfig {
   double route_factor = 2.0;       ///< routes longer than factor * moved + slack are not searched
   double route_slack_m = 200.0;
   double max_speed_mps = 55.0;     ///< bounds routes across time gaps
+  /// A fix this far (or 2 sigma) behind the last one is standstill jitter, not a loop round.
+  double backtrack_tolerance_m = 10.0;
+  /// Log-probability cost of a U-turn at an intersection, tried only where nothing else links.
+  double uturn_penalty = 10.0;
 };
 
 /// The match of one epoch.
@@ -64,7 +69,20 @@ struct MatchResult {
   std::vector<RoutePiece> pieces;
   std::size_t unmatched = 0;  ///< epochs far from every road
   std::size_t breaks = 0;     ///< places where no route joined two epochs
+  std::size_t backtracks = 0;  ///< epochs linked backwards (standstill jitter)
+  std::size_t uturns = 0;      ///< epochs linked only by a U-turn at an intersection
 };
+
+/// How a course is derived from the fixes themselves when the trace gives none.
+struct CourseFromFixes {
+  double max_gap_s = 5.0;         ///< neighbours further apart in time are not used
+  double min_displacement_m = 8.0;  ///< below this the direction is noise
+  double sd_deg = 30.0;
+};
+
+/// Fills heading_rad of observations that have none with the direction from the previous to
+/// the next fix (central difference), where they are close in time and far enough apart.
+void deriveCourses(std::vector<Observation>& obs, const CourseFromFixes& cfg);
 
 /// Matches a whole trace (offline: every epoch's decision uses the whole trace).
 MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observation>& obs,

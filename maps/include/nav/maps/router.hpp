@@ -38,6 +38,9 @@ class Router {
   /// transitions). `distances` must have targets.size() elements.
   void routeToMany(const EdgePosition& from, std::span<const EdgePosition> targets,
                    double max_distance_m, std::span<double> distances);
+  /// Allows U-turns onto the same road at intersections (off by default; the matcher uses it
+  /// to recover where no route without one joins two fixes).
+  void setAllowUTurns(bool allow) { allow_uturns_ = allow; }
   /// Edges settled by the last query (its work).
   std::size_t lastSettled() const { return settled_; }
 
@@ -50,6 +53,7 @@ class Router {
   std::uint32_t generation_ = 0;
   std::vector<std::pair<double, std::uint32_t>> heap_;
   std::size_t settled_ = 0;
+  bool allow_uturns_ = false;
 };
 
 }  // namespace nav::maps
