@@ -31,3 +31,8 @@ nav_add_test(test_fusion
 nav_add_test(test_maps
   SOURCES maps/road_network_test.cpp maps/osm_import_test.cpp
   LIBS nav::maps)
+
+nav_add_test(test_mapmatch
+  SOURCES mapmatch/matcher_test.cpp gps/trace_test.cpp
+  LIBS nav::mapmatch nav::gps)
+add_dependencies(test_mapmatch navigator)

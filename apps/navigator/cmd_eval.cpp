@@ -55,17 +55,19 @@ int runEval(const Argv& argv) {
     return it == lengths.end() ? std::nan("") : it->second;
   });
   if (args.has("json")) {
-    std::printf("{\"route_accuracy\": %.6f, \"route_mismatch\": %.6f, \"truth_m\": %.2f, "
-                "\"matched_m\": %.2f, \"common_m\": %.2f, \"missing_m\": %.2f, \"extra_m\": %.2f, "
-                "\"truth_segments\": %zu, \"matched_segments\": %zu, \"unknown_segments\": %zu}\n",
-                s.accuracy(), s.mismatch(), s.truth_m, s.matched_m, s.common_m, s.missing_m,
-                s.extra_m, s.truth_segments, s.matched_segments, s.unknown_segments);
+    std::printf(
+        "{\"route_accuracy\": %.6f, \"route_mismatch\": %.6f, \"truth_m\": %.2f, "
+        "\"matched_m\": %.2f, \"common_m\": %.2f, \"missing_m\": %.2f, \"extra_m\": %.2f, "
+        "\"truth_segments\": %zu, \"matched_segments\": %zu, \"unknown_segments\": %zu}\n",
+        s.accuracy(), s.mismatch(), s.truth_m, s.matched_m, s.common_m, s.missing_m, s.extra_m,
+        s.truth_segments, s.matched_segments, s.unknown_segments);
   } else {
     std::printf("route accuracy: %.4f\nroute mismatch: %.4f\n", s.accuracy(), s.mismatch());
-    std::printf("truth %.1f m (%zu segments), matched %.1f m (%zu segments), common %.1f m, "
-                "missing %.1f m, extra %.1f m\n",
-                s.truth_m, s.truth_segments, s.matched_m, s.matched_segments, s.common_m,
-                s.missing_m, s.extra_m);
+    std::printf(
+        "truth %.1f m (%zu segments), matched %.1f m (%zu segments), common %.1f m, "
+        "missing %.1f m, extra %.1f m\n",
+        s.truth_m, s.truth_segments, s.matched_m, s.matched_segments, s.common_m, s.missing_m,
+        s.extra_m);
     if (s.unknown_segments > 0) {
       std::printf("segments not on the map (not weighed): %zu\n", s.unknown_segments);
     }

@@ -6,8 +6,8 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "nav/core/atomic_file.hpp"
 #include "nav/core/angles.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/gps/fix_quality.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/mapmatch/matcher.hpp"
@@ -113,10 +113,11 @@ int runMatch(const Argv& argv) {
   for (const auto& e : res.epochs) matched += e.matched ? 1 : 0;
   std::printf("navigator match: %s on %s -> %s\n", gps_path.c_str(), map_path.c_str(),
               route_path.c_str());
-  std::printf("trace: %s, %zu fixes kept of %zu; skipped: %zu invalid, %zu bad checksum, %zu "
-              "without a fix\n",
-              trace.format.c_str(), obs.size(), trace.fixes.size(), trace.counts.skipped_invalid,
-              trace.counts.skipped_checksum, trace.counts.skipped_no_fix);
+  std::printf(
+      "trace: %s, %zu fixes kept of %zu; skipped: %zu invalid, %zu bad checksum, %zu "
+      "without a fix\n",
+      trace.format.c_str(), obs.size(), trace.fixes.size(), trace.counts.skipped_invalid,
+      trace.counts.skipped_checksum, trace.counts.skipped_no_fix);
   std::printf("matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road)\n",
               matched, obs.size(), res.pieces.size(), res.breaks, res.unmatched);
   std::printf("map load %.3f s, reading and matching %.3f s (%.0f fixes/s)\n", load_s, match_s,

@@ -66,7 +66,9 @@ void XMLCALL onEnd(void* data, const char* name) {
   const char* n = localName(name);
   if (std::strcmp(n, "trkpt") == 0 || std::strcmp(n, "rtept") == 0) {
     s.in_point = false;
-    if (s.bad_point || checkGpsFix(s.fix) != SampleCheck::kOk) {
+    GpsFix probe = s.fix;  // a point without <time> is still a fix
+    if (!std::isfinite(probe.time_s)) probe.time_s = 0.0;
+    if (s.bad_point || checkGpsFix(probe) != SampleCheck::kOk) {
       ++s.trace->counts.skipped_invalid;
     } else {
       s.trace->fixes.push_back(s.fix);
@@ -79,10 +81,14 @@ void XMLCALL onEnd(void* data, const char* name) {
   if (s.current == "time") {
     s.fix.time_s = parseIsoTime(s.text);
   } else if (auto v = parseFiniteDouble(s.text)) {
-    if (s.current == "ele") s.fix.alt_m = *v;
-    else if (s.current == "hdop") s.fix.hdop = *v;
-    else if (s.current == "speed") s.fix.speed_mps = *v;   // GPX 1.0
-    else if (s.current == "course") s.fix.course_deg = *v;  // GPX 1.0
+    if (s.current == "ele")
+      s.fix.alt_m = *v;
+    else if (s.current == "hdop")
+      s.fix.hdop = *v;
+    else if (s.current == "speed")
+      s.fix.speed_mps = *v;  // GPX 1.0
+    else if (s.current == "course")
+      s.fix.course_deg = *v;  // GPX 1.0
   }
   s.current.clear();
 }

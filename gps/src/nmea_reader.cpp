@@ -13,12 +13,16 @@ namespace {
 /// ddmm.mmmm and a hemisphere letter to degrees; NaN if malformed.
 double nmeaAngle(const std::string& v, const std::string& hemi, int degree_digits) {
   if (v.size() < static_cast<std::size_t>(degree_digits) + 2) return kNaN;
-  const auto deg = parseFiniteDouble(std::string_view(v).substr(0, static_cast<std::size_t>(degree_digits)));
-  const auto min = parseFiniteDouble(std::string_view(v).substr(static_cast<std::size_t>(degree_digits)));
+  const auto deg =
+      parseFiniteDouble(std::string_view(v).substr(0, static_cast<std::size_t>(degree_digits)));
+  const auto min =
+      parseFiniteDouble(std::string_view(v).substr(static_cast<std::size_t>(degree_digits)));
   if (!deg || !min || *min >= 60.0) return kNaN;
   double a = *deg + *min / 60.0;
-  if (hemi == "S" || hemi == "W") a = -a;
-  else if (hemi != "N" && hemi != "E") return kNaN;
+  if (hemi == "S" || hemi == "W")
+    a = -a;
+  else if (hemi != "N" && hemi != "E")
+    return kNaN;
   return a;
 }
 
@@ -39,7 +43,8 @@ bool checksumOk(const std::string& line, std::string& body) {
   }
   unsigned sum = 0;
   for (std::size_t i = 1; i < star; ++i) sum ^= static_cast<unsigned char>(line[i]);
-  const unsigned want = static_cast<unsigned>(std::strtoul(line.substr(star + 1, 2).c_str(), nullptr, 16));
+  const unsigned want =
+      static_cast<unsigned>(std::strtoul(line.substr(star + 1, 2).c_str(), nullptr, 16));
   body = line.substr(1, star - 1);
   return sum == want;
 }
@@ -70,7 +75,9 @@ GpsTrace readNmea(const std::string& path) {
     const std::string type = f[0].substr(f[0].size() - 3);
     if (type == "RMC" && f.size() >= 10) {
       if (f[9].size() == 6) {
-        const std::string iso = "20" + f[9].substr(4, 2) + "-" + f[9].substr(2, 2) + "-" +
+        // Two-digit years: GPS began in 1980, so 80-99 are 19xx.
+        const std::string century = f[9].substr(4, 2) >= "80" ? "19" : "20";
+        const std::string iso = century + f[9].substr(4, 2) + "-" + f[9].substr(2, 2) + "-" +
                                 f[9].substr(0, 2) + "T00:00:00Z";
         day_s = parseIsoTime(iso);
       }

@@ -16,7 +16,8 @@ double parseIsoTime(const std::string& text) {
   int y = 0, mo = 0, d = 0, h = 0, mi = 0;
   double s = 0.0;
   char tail[16] = {};
-  const int n = std::sscanf(text.c_str(), " %4d-%2d-%2dT%2d:%2d:%lf%15s", &y, &mo, &d, &h, &mi, &s, tail);
+  const int n =
+      std::sscanf(text.c_str(), " %4d-%2d-%2dT%2d:%2d:%lf%15s", &y, &mo, &d, &h, &mi, &s, tail);
   if (n < 6 || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s >= 61.0) return kNaN;
   tm.tm_year = y - 1900;
   tm.tm_mon = mo - 1;
@@ -61,7 +62,8 @@ GpsTrace readDriveLogTrace(const std::string& path) {
       continue;
     }
     trace.fixes.push_back(*f);
-    trace.odometer_step_m.push_back(std::isfinite(distance_at_fix) ? distance - distance_at_fix : kNaN);
+    trace.odometer_step_m.push_back(std::isfinite(distance_at_fix) ? distance - distance_at_fix
+                                                                   : kNaN);
     if (has_odometer || has_speed) distance_at_fix = distance;
     ++trace.counts.fixes;
   }
@@ -72,7 +74,8 @@ GpsTrace readGpsTrace(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open the file");
   char c = 0;
-  while (in.get(c) && (c == ' ' || c == '\n' || c == '\r' || c == '\t' || c == '\xEF' || c == '\xBB' || c == '\xBF')) {
+  while (in.get(c) && (c == ' ' || c == '\n' || c == '\r' || c == '\t' || c == '\xEF' ||
+                       c == '\xBB' || c == '\xBF')) {
   }
   if (c == '<') return readGpx(path);
   if (c == '$') return readNmea(path);

@@ -13,9 +13,9 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 struct Candidate {
   maps::EdgeProjection proj;
-  double emission = 0.0;  ///< log
-  double score = kNegInf;     ///< Viterbi log score
-  double forward = kNegInf;   ///< forward log probability (for the posterior)
+  double emission = 0.0;     ///< log
+  double score = kNegInf;    ///< Viterbi log score
+  double forward = kNegInf;  ///< forward log probability (for the posterior)
   int back = -1;
 };
 
@@ -29,10 +29,13 @@ double logSumExp(double a, double b) {
 void findCandidates(const maps::RoadNetwork& net, const Observation& o, const MatchConfig& cfg,
                     std::vector<maps::EdgeProjection>& buf, std::vector<Candidate>& out) {
   out.clear();
-  const double radius = std::min(cfg.search_radius_m, std::max(5.0 * o.sigma_m, cfg.min_search_radius_m));
+  const double radius =
+      std::min(cfg.search_radius_m, std::max(5.0 * o.sigma_m, cfg.min_search_radius_m));
   net.nearestEdges(o.position, radius, buf);
-  std::sort(buf.begin(), buf.end(), [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
-  const double hsd = std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
+  std::sort(buf.begin(), buf.end(),
+            [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
+  const double hsd =
+      std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
   for (const auto& p : buf) {
     Candidate c;
     c.proj = p;
@@ -45,7 +48,8 @@ void findCandidates(const maps::RoadNetwork& net, const Observation& o, const Ma
     out.push_back(c);
   }
   // Keep the best by emission: with a heading, the right direction of a two-way road wins.
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.emission > b.emission; });
+  std::sort(out.begin(), out.end(),
+            [](const auto& a, const auto& b) { return a.emission > b.emission; });
   if (out.size() > cfg.max_candidates) out.resize(cfg.max_candidates);
 }
 
@@ -123,10 +127,11 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
         continue;
       }
       const double tol = std::max(cfg.backtrack_tolerance_m, 2.0 * obs[t].sigma_m);
-      const bool behind = (m.edge == ref->edge && m.offset_m < ref->offset_m &&
-                           ref->offset_m - m.offset_m <= tol) ||
-                          (m.edge != ref->edge &&
-                           router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, tol, route));
+      const bool behind =
+          (m.edge == ref->edge && m.offset_m < ref->offset_m &&
+           ref->offset_m - m.offset_m <= tol) ||
+          (m.edge != ref->edge &&
+           router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, tol, route));
       if (behind) continue;
       const double far = cfg.route_factor * 1e4 + cfg.route_slack_m;
       if (!router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, far, route)) {
@@ -161,14 +166,17 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
       bool odometer = true;
       double odo = 0.0;
       for (std::size_t k = prev_t + 1; k <= t; ++k) {
-        if (!std::isfinite(obs[k].distance_since_prev_m)) odometer = false;
-        else odo += obs[k].distance_since_prev_m;
+        if (!std::isfinite(obs[k].distance_since_prev_m))
+          odometer = false;
+        else
+          odo += obs[k].distance_since_prev_m;
       }
       if (odometer) moved = odo;
       const double beta = odometer ? cfg.odometer_beta_m : cfg.beta_m;
       double bound = cfg.route_factor * moved + cfg.route_slack_m;
       if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-        bound = std::min(bound, std::max(cfg.max_speed_mps * (b.time_s - a.time_s), straight + cfg.route_slack_m));
+        bound = std::min(bound, std::max(cfg.max_speed_mps * (b.time_s - a.time_s),
+                                         straight + cfg.route_slack_m));
       }
       targets.clear();
       for (const Candidate& c : cand[t]) targets.push_back({c.proj.edge, c.proj.offset_m});
@@ -200,7 +208,8 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
             const Candidate& p = cand[prev_t][i];
             if (p.score == kNegInf) continue;
             maps::RouteResult back;
-            if (!router.route({c.proj.edge, c.proj.offset_m}, {p.proj.edge, p.proj.offset_m}, tol, back)) {
+            if (!router.route({c.proj.edge, c.proj.offset_m}, {p.proj.edge, p.proj.offset_m}, tol,
+                              back)) {
               continue;
             }
             const double trans = -std::abs(back.distance_m - moved) / beta;

@@ -23,7 +23,8 @@ std::size_t segmentAt(const maps::RoadNetwork& net, EdgeIndex e, double offset_m
 
 }  // namespace
 
-std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net, const std::vector<RoutePiece>& pieces) {
+std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,
+                                  const std::vector<RoutePiece>& pieces) {
   std::vector<RouteNode> out;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const RoutePiece& rp = pieces[p];
@@ -37,7 +38,8 @@ std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net, const std::vecto
       if (k + 1 == rp.edges.size()) last = segmentAt(net, e, rp.end_offset_m) + 1;
       if (k > 0) first = std::max<std::size_t>(first, 1);  // shared with the previous edge
       if (k == 0 && rp.edges.size() == 1 && last <= first) last = first + 1;
-      for (std::size_t i = first; i <= last && i < nodes.size(); ++i) out.push_back({nodes[i], piece});
+      for (std::size_t i = first; i <= last && i < nodes.size(); ++i)
+        out.push_back({nodes[i], piece});
     }
   }
   return out;

@@ -13,10 +13,10 @@
 namespace nav::gps {
 
 struct TraceCounts {
-  std::size_t fixes = 0;            ///< kept
-  std::size_t skipped_invalid = 0;  ///< out of range, 0,0, bad quality
-  std::size_t skipped_checksum = 0; ///< NMEA sentences with a wrong checksum
-  std::size_t skipped_no_fix = 0;   ///< NMEA sentences that carry no fix (quality 0, status V)
+  std::size_t fixes = 0;             ///< kept
+  std::size_t skipped_invalid = 0;   ///< out of range, 0,0, bad quality
+  std::size_t skipped_checksum = 0;  ///< NMEA sentences with a wrong checksum
+  std::size_t skipped_no_fix = 0;    ///< NMEA sentences that carry no fix (quality 0, status V)
 };
 
 /// A trace: fixes in file order. time_s is seconds since 1970 (UTC) for GPX and NMEA with a

@@ -22,22 +22,22 @@ inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 struct Observation {
   double time_s = kUnknown;
   EastNorth position;
-  double sigma_m = 5.0;              ///< 1-sigma horizontal error of the fix
-  double heading_rad = kUnknown;     ///< the car's heading or course, clockwise from north
-  double heading_sd_rad = kUnknown;  ///< its sd (default from MatchConfig)
+  double sigma_m = 5.0;                     ///< 1-sigma horizontal error of the fix
+  double heading_rad = kUnknown;            ///< the car's heading or course, clockwise from north
+  double heading_sd_rad = kUnknown;         ///< its sd (default from MatchConfig)
   double distance_since_prev_m = kUnknown;  ///< odometer distance since the previous epoch
 };
 
 struct MatchConfig {
-  double search_radius_m = 50.0;      ///< candidates within min(this, max(5 sigma, the minimum))
+  double search_radius_m = 50.0;  ///< candidates within min(this, max(5 sigma, the minimum))
   double min_search_radius_m = 30.0;
   std::size_t max_candidates = 8;
-  double beta_m = 5.0;             ///< transition scale: exp(-|route - moved| / beta)
-  double odometer_beta_m = 2.0;    ///< the same when the car's odometer gives the distance
-  double heading_sd_deg = 35.0;    ///< default sd of an observed heading against the road
-  double route_factor = 2.0;       ///< routes longer than factor * moved + slack are not searched
+  double beta_m = 5.0;           ///< transition scale: exp(-|route - moved| / beta)
+  double odometer_beta_m = 2.0;  ///< the same when the car's odometer gives the distance
+  double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
+  double route_factor = 2.0;     ///< routes longer than factor * moved + slack are not searched
   double route_slack_m = 200.0;
-  double max_speed_mps = 55.0;     ///< bounds routes across time gaps
+  double max_speed_mps = 55.0;  ///< bounds routes across time gaps
   /// A fix this far (or 2 sigma) behind the last one is standstill jitter, not a loop round.
   double backtrack_tolerance_m = 10.0;
   /// Log-probability cost of a U-turn at an intersection, tried only where nothing else links.
@@ -54,7 +54,7 @@ struct MatchedEpoch {
   double bearing_rad = 0.0;
   double confidence = 0.0;  ///< filtered posterior of the chosen candidate
   std::size_t candidates = 0;
-  int piece = -1;           ///< index of the continuous piece it belongs to
+  int piece = -1;  ///< index of the continuous piece it belongs to
 };
 
 /// A continuous stretch of matched route.
@@ -67,15 +67,15 @@ struct RoutePiece {
 struct MatchResult {
   std::vector<MatchedEpoch> epochs;
   std::vector<RoutePiece> pieces;
-  std::size_t unmatched = 0;  ///< epochs far from every road
-  std::size_t breaks = 0;     ///< places where no route joined two epochs
+  std::size_t unmatched = 0;   ///< epochs far from every road
+  std::size_t breaks = 0;      ///< places where no route joined two epochs
   std::size_t backtracks = 0;  ///< epochs linked backwards (standstill jitter)
   std::size_t uturns = 0;      ///< epochs linked only by a U-turn at an intersection
 };
 
 /// How a course is derived from the fixes themselves when the trace gives none.
 struct CourseFromFixes {
-  double max_gap_s = 5.0;         ///< neighbours further apart in time are not used
+  double max_gap_s = 5.0;           ///< neighbours further apart in time are not used
   double min_displacement_m = 8.0;  ///< below this the direction is noise
   double sd_deg = 30.0;
 };

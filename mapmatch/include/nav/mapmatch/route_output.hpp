@@ -16,7 +16,8 @@ struct RouteNode {
 };
 
 /// The node rows of the matched pieces.
-std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net, const std::vector<RoutePiece>& pieces);
+std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,
+                                  const std::vector<RoutePiece>& pieces);
 /// Writes the header and the rows.
 void writeRouteCsv(std::ostream& out, const std::vector<RouteNode>& nodes);
 
