@@ -45,7 +45,7 @@ TEST(Cli, GivenBadUsageWhenRunThenExit2WithAMessage) {
 }
 
 TEST(Cli, GivenASubcommandNotYetBuiltWhenRunThenExit1AndSaysSo) {
-  for (const char* sub : {"match", "eval", "simulate"}) {
+  for (const char* sub : {"simulate"}) {
     const auto r = runCommand(navigator() + " " + sub + " --map x.gpkg");
     EXPECT_EQ(r.exit_code, 1) << sub;
     EXPECT_NE(r.output.find("not implemented yet"), std::string::npos) << r.output;
