@@ -4,56 +4,16 @@
 #include <cmath>
 
 #include "nav/core/angles.hpp"
+#include "hmm.hpp"
 #include "nav/maps/router.hpp"
 
 namespace nav::mapmatch {
-namespace {
 
-constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-
-struct Candidate {
-  maps::EdgeProjection proj;
-  double emission = 0.0;     ///< log
-  double score = kNegInf;    ///< Viterbi log score
-  double forward = kNegInf;  ///< forward log probability (for the posterior)
-  int back = -1;
-};
-
-double logSumExp(double a, double b) {
-  if (a == kNegInf) return b;
-  if (b == kNegInf) return a;
-  const double m = std::max(a, b);
-  return m + std::log(std::exp(a - m) + std::exp(b - m));
-}
-
-void findCandidates(const maps::RoadNetwork& net, const Observation& o, const MatchConfig& cfg,
-                    std::vector<maps::EdgeProjection>& buf, std::vector<Candidate>& out) {
-  out.clear();
-  const double radius =
-      std::min(cfg.search_radius_m, std::max(5.0 * o.sigma_m, cfg.min_search_radius_m));
-  net.nearestEdges(o.position, radius, buf);
-  std::sort(buf.begin(), buf.end(),
-            [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
-  const double hsd =
-      std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
-  for (const auto& p : buf) {
-    Candidate c;
-    c.proj = p;
-    const double z = p.distance_m / o.sigma_m;
-    c.emission = -0.5 * z * z;
-    if (std::isfinite(o.heading_rad)) {
-      const double dh = wrapPi(o.heading_rad - p.bearing_rad) / hsd;
-      c.emission += -0.5 * dh * dh;
-    }
-    out.push_back(c);
-  }
-  // Keep the best by emission: with a heading, the right direction of a two-way road wins.
-  std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return a.emission > b.emission; });
-  if (out.size() > cfg.max_candidates) out.resize(cfg.max_candidates);
-}
-
-}  // namespace
+using detail::Candidate;
+using detail::HmmStepper;
+using detail::kNegInf;
+using detail::Link;
+using detail::logSumExp;
 
 void deriveCourses(std::vector<Observation>& obs, const CourseFromFixes& cfg) {
   for (std::size_t i = 0; i < obs.size(); ++i) {
@@ -77,10 +37,8 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
   MatchResult res;
   res.epochs.resize(obs.size());
   std::vector<std::vector<Candidate>> cand(obs.size());
-  std::vector<maps::EdgeProjection> buf;
-  maps::Router router(net);
-  std::vector<maps::EdgePosition> targets;
-  std::vector<double> dist;
+  HmmStepper hmm(net, cfg);
+  maps::Router& router = hmm.router();
 
   // Decodes the piece that ends at epoch `last` and appends it to the result.
   std::vector<std::size_t> piece_epochs;
@@ -150,125 +108,39 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
   std::size_t prev_t = 0;
   bool have_prev = false;
   for (std::size_t t = 0; t < obs.size(); ++t) {
-    findCandidates(net, obs[t], cfg, buf, cand[t]);
+    hmm.findCandidates(obs[t], cand[t]);
     if (cand[t].empty()) {
       ++res.unmatched;  // far from every road: skipped, the piece goes on past it
       continue;
     }
-    bool linked = false;
+    Link link = Link::kNone;
     if (have_prev) {
       const Observation& a = obs[prev_t];
       const Observation& b = obs[t];
-      const double straight = std::hypot(b.position.east_m - a.position.east_m,
-                                         b.position.north_m - a.position.north_m);
-      // Distance the car moved: its odometer over the steps since the last matched epoch.
-      double moved = straight;
+      // Distance the car moved: its odometer over the steps since the last matched epoch, else
+      // the straight line; its turn: the gyro's, when every step has one.
+      double moved = std::hypot(b.position.east_m - a.position.east_m,
+                                b.position.north_m - a.position.north_m);
       bool odometer = true;
-      double odo = 0.0;
+      double odo = 0.0, turn = 0.0;
       for (std::size_t k = prev_t + 1; k <= t; ++k) {
-        if (!std::isfinite(obs[k].distance_since_prev_m))
-          odometer = false;
-        else
-          odo += obs[k].distance_since_prev_m;
+        if (!std::isfinite(obs[k].distance_since_prev_m)) odometer = false;
+        else odo += obs[k].distance_since_prev_m;
+        turn += obs[k].turn_since_prev_rad;  // NaN if any step has none
       }
       if (odometer) moved = odo;
-      const double beta = odometer ? cfg.odometer_beta_m : cfg.beta_m;
-      double bound = cfg.route_factor * moved + cfg.route_slack_m;
-      if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-        bound = std::min(bound, std::max(cfg.max_speed_mps * (b.time_s - a.time_s),
-                                         straight + cfg.route_slack_m));
-      }
-      targets.clear();
-      for (const Candidate& c : cand[t]) targets.push_back({c.proj.edge, c.proj.offset_m});
-      dist.assign(targets.size(), 0.0);
-      for (std::size_t i = 0; i < cand[prev_t].size(); ++i) {
-        const Candidate& p = cand[prev_t][i];
-        if (p.score == kNegInf) continue;
-        router.routeToMany({p.proj.edge, p.proj.offset_m}, targets, bound, dist);
-        for (std::size_t j = 0; j < cand[t].size(); ++j) {
-          if (!std::isfinite(dist[j])) continue;
-          const double trans = -std::abs(dist[j] - moved) / beta;
-          Candidate& c = cand[t][j];
-          const double s = p.score + trans + c.emission;
-          if (s > c.score) {
-            c.score = s;
-            c.back = static_cast<int>(i);
-          }
-          c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
-          linked = true;
-        }
-      }
-      if (!linked) {
-        // Standstill jitter: a fix a few metres behind the last one on a one-way road has no
-        // forward route short enough. Link it backwards rather than break (or loop round).
-        const double tol = std::max(cfg.backtrack_tolerance_m, 2.0 * b.sigma_m);
-        for (std::size_t j = 0; j < cand[t].size(); ++j) {
-          Candidate& c = cand[t][j];
-          for (std::size_t i = 0; i < cand[prev_t].size(); ++i) {
-            const Candidate& p = cand[prev_t][i];
-            if (p.score == kNegInf) continue;
-            maps::RouteResult back;
-            if (!router.route({c.proj.edge, c.proj.offset_m}, {p.proj.edge, p.proj.offset_m}, tol,
-                              back)) {
-              continue;
-            }
-            const double trans = -std::abs(back.distance_m - moved) / beta;
-            const double sc = p.score + trans + c.emission;
-            if (sc > c.score) {
-              c.score = sc;
-              c.back = static_cast<int>(i);
-            }
-            c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
-            linked = true;
-          }
-        }
-        if (linked) ++res.backtracks;
-      }
-      if (!linked) {
-        // A U-turn at an intersection, penalised, before giving up on the piece.
-        router.setAllowUTurns(true);
-        for (std::size_t i = 0; i < cand[prev_t].size(); ++i) {
-          const Candidate& p = cand[prev_t][i];
-          if (p.score == kNegInf) continue;
-          router.routeToMany({p.proj.edge, p.proj.offset_m}, targets, bound, dist);
-          for (std::size_t j = 0; j < cand[t].size(); ++j) {
-            if (!std::isfinite(dist[j])) continue;
-            const double trans = -std::abs(dist[j] - moved) / beta - cfg.uturn_penalty;
-            Candidate& c = cand[t][j];
-            const double sc = p.score + trans + c.emission;
-            if (sc > c.score) {
-              c.score = sc;
-              c.back = static_cast<int>(i);
-            }
-            c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
-            linked = true;
-          }
-        }
-        router.setAllowUTurns(false);
-        if (linked) ++res.uturns;
-      }
-      if (!linked) {
+      link = hmm.link(a, b, moved, odometer, turn, cand[prev_t], cand[t]);
+      if (link == Link::kBacktrack) ++res.backtracks;
+      if (link == Link::kUTurn) ++res.uturns;
+      if (link == Link::kNone) {
         ++res.breaks;
         closePiece(prev_t);
       }
     }
-    if (!linked) {
-      for (Candidate& c : cand[t]) {
-        c.score = c.emission;
-        c.forward = c.emission;
-        c.back = -1;
-      }
+    if (link == Link::kNone) {
+      HmmStepper::start(cand[t]);
     } else {
-      // Keep scores in range: subtract the best (Viterbi and forward alike).
-      double top = kNegInf, norm = kNegInf;
-      for (const Candidate& c : cand[t]) {
-        top = std::max(top, c.score);
-        norm = logSumExp(norm, c.forward);
-      }
-      for (Candidate& c : cand[t]) {
-        if (c.score != kNegInf) c.score -= top;
-        if (c.forward != kNegInf) c.forward -= norm;
-      }
+      HmmStepper::normalise(cand[t]);
     }
     piece_epochs.push_back(t);
     prev_t = t;

@@ -26,6 +26,7 @@ struct Observation {
   double heading_rad = kUnknown;            ///< the car's heading or course, clockwise from north
   double heading_sd_rad = kUnknown;         ///< its sd (default from MatchConfig)
   double distance_since_prev_m = kUnknown;  ///< odometer distance since the previous epoch
+  double turn_since_prev_rad = kUnknown;    ///< gyro heading change since the previous epoch
 };
 
 struct MatchConfig {
@@ -42,6 +43,9 @@ struct MatchConfig {
   double backtrack_tolerance_m = 10.0;
   /// Log-probability cost of a U-turn at an intersection, tried only where nothing else links.
   double uturn_penalty = 10.0;
+  /// Transition scale of the difference between the road's change of bearing and the gyro's
+  /// change of heading: exp(-|difference| / scale).
+  double turn_scale_deg = 15.0;
 };
 
 /// The match of one epoch.

@@ -1,0 +1,61 @@
+#pragma once
+// The HMM step shared by the offline (matchTrace) and online (OnlineMatcher) decoders: candidate
+// search with emissions, and linking one epoch's candidates to the previous one's with
+// transitions. Private to nav::mapmatch.
+#include <limits>
+#include <vector>
+
+#include "nav/mapmatch/matcher.hpp"
+#include "nav/maps/router.hpp"
+
+namespace nav::mapmatch::detail {
+
+inline constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+struct Candidate {
+  maps::EdgeProjection proj;
+  double emission = 0.0;     ///< log
+  double score = kNegInf;    ///< Viterbi log score
+  double forward = kNegInf;  ///< forward log probability (for the posterior)
+  int back = -1;
+};
+
+double logSumExp(double a, double b);
+
+/// How two epochs were linked.
+enum class Link { kNone, kForward, kBacktrack, kUTurn };
+
+class HmmStepper {
+ public:
+  HmmStepper(const maps::RoadNetwork& net, const MatchConfig& cfg);
+
+  /// Candidates of `o` with their emissions, best first, at most cfg.max_candidates.
+  /// Allocation-free once the buffers have grown to the largest candidate set seen.
+  void findCandidates(const Observation& o, std::vector<Candidate>& out);
+
+  /// Links `cur` to `prev` (scores and forward probabilities of `cur` set, back-pointers into
+  /// `prev`). `moved_m`: distance the car moved (odometer or straight line), `odometer`: whether
+  /// it came from the odometer; `turn_rad`: the car's heading change (NaN if unknown).
+  Link link(const Observation& a, const Observation& b, double moved_m, bool odometer,
+            double turn_rad, const std::vector<Candidate>& prev, std::vector<Candidate>& cur);
+
+  /// Starts a new piece at `cur`: scores from emissions alone.
+  static void start(std::vector<Candidate>& cur);
+  /// Subtracts the best score and normalises the forward probabilities.
+  static void normalise(std::vector<Candidate>& cur);
+
+  maps::Router& router() { return router_; }
+
+ private:
+  bool relax(const Candidate& p, int i, Candidate& c, double route_m, double moved_m, double beta,
+             double turn_rad, double extra_cost);
+  const maps::RoadNetwork& net_;
+  const MatchConfig& cfg_;
+  maps::Router router_;
+  std::vector<maps::EdgeProjection> found_;
+  std::vector<maps::EdgePosition> targets_;
+  std::vector<double> dist_;
+  maps::RouteResult route_;
+};
+
+}  // namespace nav::mapmatch::detail
