@@ -16,3 +16,10 @@ target_compile_definitions(bench_maps PRIVATE NAV_TEST_DATA_DIR="${PROJECT_SOURC
   NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
 add_dependencies(bench_maps navigator)
 nav_set_warnings(bench_maps)
+
+add_executable(bench_match match_bench.cpp)
+target_link_libraries(bench_match PRIVATE nav::mapmatch nav::gps nav::maps benchmark::benchmark_main)
+target_compile_definitions(bench_match PRIVATE NAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
+add_dependencies(bench_match navigator)
+nav_set_warnings(bench_match)

@@ -71,7 +71,16 @@ int runMatch(const Argv& argv) {
     if (!args.has("no-heading") && std::isfinite(f.course_deg) && f.speed_mps >= 3.0) {
       o.heading_rad = degToRad(f.course_deg);
     }
-    if (every == 1) o.distance_since_prev_m = trace.odometer_step_m[i];
+    // The car's own motion since the previous kept fix: odometer distance and gyro turn.
+    if (i > 0) {
+      double odo = 0.0, turn = 0.0;
+      for (std::size_t k = i + 1 - std::min(i, every); k <= i; ++k) {
+        odo += trace.odometer_step_m[k];
+        turn += trace.turn_step_deg[k];
+      }
+      o.distance_since_prev_m = odo;
+      o.turn_since_prev_rad = degToRad(turn);
+    }
     obs.push_back(o);
     fix_index.push_back(i);
   }

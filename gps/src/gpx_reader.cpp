@@ -73,6 +73,7 @@ void XMLCALL onEnd(void* data, const char* name) {
     } else {
       s.trace->fixes.push_back(s.fix);
       s.trace->odometer_step_m.push_back(kNaN);
+      s.trace->turn_step_deg.push_back(kNaN);
       ++s.trace->counts.fixes;
     }
     return;

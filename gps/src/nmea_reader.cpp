@@ -114,6 +114,7 @@ GpsTrace readNmea(const std::string& path) {
     }
     trace.fixes.push_back(fix);
     trace.odometer_step_m.push_back(kNaN);
+    trace.turn_step_deg.push_back(kNaN);
     ++trace.counts.fixes;
   }
   if (sentences == 0) throw InputError(path, 0, "no NMEA sentence in the file");

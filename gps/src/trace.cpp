@@ -43,6 +43,9 @@ GpsTrace readDriveLogTrace(const std::string& path) {
   const bool has_odometer = reader.hasColumn(DriveColumn::kOdometer);
   const bool has_speed = reader.hasColumn(DriveColumn::kSpeed);
   double distance = 0.0, distance_at_fix = kNaN, first_odo = kNaN, speed = 0.0, last_t = kNaN;
+  const bool has_gyro = reader.hasColumn(DriveColumn::kYawRate);
+  double turn = 0.0, rate = 0.0;
+  bool turn_started = false;
   while (reader.next(row)) {
     const double t = row.time_s();
     if (has_odometer) {
@@ -53,6 +56,10 @@ GpsTrace readDriveLogTrace(const std::string& path) {
     } else if (has_speed) {
       if (std::isfinite(last_t)) distance += speed * (t - last_t);
       if (auto v = row.get(DriveColumn::kSpeed)) speed = *v;
+    }
+    if (has_gyro) {
+      if (std::isfinite(last_t)) turn += rate * (t - last_t);
+      if (auto w = row.get(DriveColumn::kYawRate)) rate = *w;
     }
     last_t = t;
     auto f = gpsFromRow(row);
@@ -65,6 +72,9 @@ GpsTrace readDriveLogTrace(const std::string& path) {
     trace.odometer_step_m.push_back(std::isfinite(distance_at_fix) ? distance - distance_at_fix
                                                                    : kNaN);
     if (has_odometer || has_speed) distance_at_fix = distance;
+    trace.turn_step_deg.push_back(has_gyro && turn_started ? turn : kNaN);
+    turn = 0.0;
+    turn_started = has_gyro;
     ++trace.counts.fixes;
   }
   return trace;

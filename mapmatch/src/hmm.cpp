@@ -44,8 +44,8 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
     return emission(a) > emission(b);
   };
   const std::size_t keep = std::min(found_.size(), cfg_.max_candidates);
-  std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(keep), found_.end(),
-                    better);
+  std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(keep),
+                    found_.end(), better);
   for (std::size_t i = 0; i < keep; ++i) {
     Candidate c;
     c.proj = found_[i];
@@ -80,13 +80,13 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
     c.forward = kNegInf;
     c.back = -1;
   }
-  const double straight = std::hypot(b.position.east_m - a.position.east_m,
-                                     b.position.north_m - a.position.north_m);
+  const double straight =
+      std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
   const double beta = odometer ? cfg_.odometer_beta_m : cfg_.beta_m;
   double bound = cfg_.route_factor * moved_m + cfg_.route_slack_m;
   if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-    bound = std::min(bound, std::max(cfg_.max_speed_mps * (b.time_s - a.time_s),
-                                     straight + cfg_.route_slack_m));
+    bound = std::min(
+        bound, std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m));
   }
   targets_.clear();
   for (const Candidate& c : cur) targets_.push_back({c.proj.edge, c.proj.offset_m});
@@ -99,7 +99,8 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
       for (std::size_t j = 0; j < cur.size(); ++j) {
         if (std::isfinite(dist_[j])) {
           any = relax(prev[i], static_cast<int>(i), cur[j], dist_[j], moved_m, beta, turn_rad,
-                      extra_cost) || any;
+                      extra_cost) ||
+                any;
         }
       }
     }
@@ -116,7 +117,8 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
       if (router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
                         tol, route_)) {
         any = relax(prev[i], static_cast<int>(i), c, route_.distance_m, moved_m, beta, kUnknown,
-                    0.0) || any;
+                    0.0) ||
+              any;
       }
     }
   }

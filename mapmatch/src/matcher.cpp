@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "nav/core/angles.hpp"
 #include "hmm.hpp"
+#include "nav/core/angles.hpp"
 #include "nav/maps/router.hpp"
 
 namespace nav::mapmatch {
@@ -124,8 +124,10 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
       bool odometer = true;
       double odo = 0.0, turn = 0.0;
       for (std::size_t k = prev_t + 1; k <= t; ++k) {
-        if (!std::isfinite(obs[k].distance_since_prev_m)) odometer = false;
-        else odo += obs[k].distance_since_prev_m;
+        if (!std::isfinite(obs[k].distance_since_prev_m))
+          odometer = false;
+        else
+          odo += obs[k].distance_since_prev_m;
         turn += obs[k].turn_since_prev_rad;  // NaN if any step has none
       }
       if (odometer) moved = odo;

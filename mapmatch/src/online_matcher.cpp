@@ -70,8 +70,10 @@ const OnlineMatch& OnlineMatcher::lagged() const { return s_->delayed; }
 
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   detail::OnlineState& s = *s_;
-  if (std::isfinite(o.distance_since_prev_m)) s.odo_since += o.distance_since_prev_m;
-  else s.odo_ok = false;
+  if (std::isfinite(o.distance_since_prev_m))
+    s.odo_since += o.distance_since_prev_m;
+  else
+    s.odo_ok = false;
   s.turn_since += o.turn_since_prev_rad;
   s.hmm.findCandidates(o, s.scratch);
   s.current = {};

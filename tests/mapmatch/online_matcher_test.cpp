@@ -41,7 +41,8 @@ const maps::MemoryRoadNetwork& kubicka() {
 }
 }  // namespace
 
-TEST(OnlineMatcher, GivenTheKubickaDriveWhenMatchedOnlineThenLaggedAndFilteredDecisionsAgreeWithOffline) {
+TEST(OnlineMatcher,
+     GivenTheKubickaDriveWhenMatchedOnlineThenLaggedAndFilteredDecisionsAgreeWithOffline) {
   const auto& net = kubicka();
   const auto obs = kubickaObservations(net);
   const MatchResult offline = matchTrace(net, obs);
@@ -72,9 +73,10 @@ TEST(OnlineMatcher, GivenTheKubickaDriveWhenMatchedOnlineThenLaggedAndFilteredDe
   }
   const double now_rate = static_cast<double>(same_now) / static_cast<double>(compared_now);
   const double lag_rate = static_cast<double>(same_lagged) / static_cast<double>(compared_lagged);
-  std::printf("[kubicka online] filtered: same road as offline %.4f of %zu; lag %zu: same edge "
-              "%.4f of %zu\n",
-              now_rate, compared_now, lag, lag_rate, compared_lagged);
+  std::printf(
+      "[kubicka online] filtered: same road as offline %.4f of %zu; lag %zu: same edge "
+      "%.4f of %zu\n",
+      now_rate, compared_now, lag, lag_rate, compared_lagged);
   EXPECT_GT(compared_lagged, 1400u);
   EXPECT_GE(now_rate, 0.97);
   EXPECT_GE(lag_rate, 0.995);
@@ -106,10 +108,11 @@ TEST(OnlineMatcher, GivenConfidenceWhenBinnedAgainstTheOfflineMatchThenItIsCalib
     }
   }
   const double n = static_cast<double>(hi_n + lo_n);
-  std::printf("[kubicka confidence] mean confidence %.3f vs fraction right %.3f; >= 0.9: %zu "
-              "epochs, %.3f right; < 0.9: %zu epochs, %.3f right; ambiguous %zu\n",
-              sum_conf / n, sum_ok / n, hi_n, static_cast<double>(hi_ok) / static_cast<double>(hi_n),
-              lo_n, lo_n ? static_cast<double>(lo_ok) / static_cast<double>(lo_n) : 0.0, amb_n);
+  std::printf(
+      "[kubicka confidence] mean confidence %.3f vs fraction right %.3f; >= 0.9: %zu "
+      "epochs, %.3f right; < 0.9: %zu epochs, %.3f right; ambiguous %zu\n",
+      sum_conf / n, sum_ok / n, hi_n, static_cast<double>(hi_ok) / static_cast<double>(hi_n), lo_n,
+      lo_n ? static_cast<double>(lo_ok) / static_cast<double>(lo_n) : 0.0, amb_n);
   EXPECT_GE(static_cast<double>(hi_ok) / static_cast<double>(hi_n), 0.98);
   EXPECT_NEAR(sum_conf / n, sum_ok / n, 0.05);
 }

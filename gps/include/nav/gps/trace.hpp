@@ -27,6 +27,9 @@ struct GpsTrace {
   /// Distance travelled since the previous fix by the car's odometer, when the trace came from a
   /// drive log with speed or odometer (NaN otherwise); used by the matcher's transitions.
   std::vector<double> odometer_step_m;
+  /// The gyro's heading change since the previous fix, degrees (drive logs with yaw_rate_dps;
+  /// NaN otherwise).
+  std::vector<double> turn_step_deg;
   TraceCounts counts;
   std::string format;  ///< "gpx", "nmea", "drive-log"
 };

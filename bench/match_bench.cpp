@@ -1,0 +1,109 @@
+// Map matching on the real Kubicka drive (1,500 fixes at 1 s, 18,196 directed arcs): offline
+// throughput by sampling interval and search radius, online step latency, whole process.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+
+#include "nav/gps/fix_quality.hpp"
+#include "nav/gps/trace.hpp"
+#include "nav/mapmatch/matcher.hpp"
+#include "nav/mapmatch/online_matcher.hpp"
+#include "nav/maps/memory_road_network.hpp"
+#include "nav/maps/osm_import.hpp"
+
+namespace {
+using namespace nav;
+
+const std::string kData = NAV_TEST_DATA_DIR;
+
+const maps::MemoryRoadNetwork& kubicka() {
+  static const maps::MemoryRoadNetwork net = [] {
+    maps::OsmImportStats stats;
+    return maps::MemoryRoadNetwork(
+        maps::importOsm(kData + "/kubicka/derived_00000000.osm.pbf", {}, stats));
+  }();
+  return net;
+}
+
+std::vector<mapmatch::Observation> observations(std::size_t every) {
+  const auto& net = kubicka();
+  const gps::GpsTrace trace = gps::readGpsTrace(kData + "/kubicka/00000000.gpx");
+  std::vector<mapmatch::Observation> obs;
+  for (std::size_t i = 0; i < trace.fixes.size(); i += every) {
+    mapmatch::Observation o;
+    o.time_s = trace.fixes[i].time_s;
+    o.position = net.frame().forward({trace.fixes[i].lat_deg, trace.fixes[i].lon_deg});
+    o.sigma_m = gps::horizontalSigmaM(trace.fixes[i], {});
+    obs.push_back(o);
+  }
+  mapmatch::deriveCourses(obs, {});
+  return obs;
+}
+
+void BM_MatchOffline(benchmark::State& state) {
+  const auto obs = observations(static_cast<std::size_t>(state.range(0)));
+  mapmatch::MatchConfig cfg;
+  cfg.search_radius_m = static_cast<double>(state.range(1));
+  cfg.min_search_radius_m = cfg.search_radius_m;  // the radius itself, not 5 sigma
+  for (auto _ : state) benchmark::DoNotOptimize(mapmatch::matchTrace(kubicka(), obs, cfg));
+  state.counters["points_per_s"] =
+      benchmark::Counter(static_cast<double>(obs.size()) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.SetLabel("every Nth fix, search radius m; GPS only, no precomputed table");
+}
+BENCHMARK(BM_MatchOffline)
+    ->ArgNames({"every", "radius_m"})
+    ->Args({1, 50})
+    ->Args({5, 50})
+    ->Args({10, 50})
+    ->Args({30, 50})
+    ->Args({1, 30})
+    ->Args({1, 100})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_OnlineStepLatency(benchmark::State& state) {
+  const auto obs = observations(1);
+  std::vector<double> ns;
+  ns.reserve(obs.size() * 64);
+  for (auto _ : state) {
+    mapmatch::OnlineMatcher m(kubicka());
+    for (const auto& o : obs) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(m.push(o));
+      ns.push_back(
+          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double p) {
+    return ns[static_cast<std::size_t>(p * static_cast<double>(ns.size() - 1))];
+  };
+  state.counters["median_us"] = pct(0.5) / 1000.0;
+  state.counters["p99_us"] = pct(0.99) / 1000.0;
+  state.counters["p999_us"] = pct(0.999) / 1000.0;
+  state.counters["max_us"] = ns.back() / 1000.0;
+  state.SetLabel("one push per 1 s fix, lag 5, times per step");
+}
+BENCHMARK(BM_OnlineStepLatency)->Unit(benchmark::kMillisecond);
+
+void BM_MatchWholeProcess(benchmark::State& state) {
+  static const std::string map = [] {
+    const std::string p = "/tmp/navigator_bench_kubicka.gpkg";
+    const std::string cmd = std::string(NAV_NAVIGATOR_EXE) + " import --quiet --osm " + kData +
+                            "/kubicka/derived_00000000.osm.pbf --out " + p + " > /dev/null";
+    if (std::system(cmd.c_str()) != 0) std::abort();
+    return p;
+  }();
+  const std::string cmd = std::string(NAV_NAVIGATOR_EXE) + " match --quiet --map " + map +
+                          " --gps " + kData + "/kubicka/00000000.gpx --route-out " +
+                          "/tmp/navigator_bench_route.csv > /dev/null";
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) state.SkipWithError("navigator match failed");
+  }
+  state.SetLabel("navigator match, 1,500 fixes, map load included");
+}
+BENCHMARK(BM_MatchWholeProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
