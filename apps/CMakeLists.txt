@@ -3,13 +3,13 @@ add_executable(navigator
   navigator/main.cpp
   navigator/args.cpp
   navigator/cmd_inspect.cpp
-  navigator/cmd_pending.cpp
   navigator/cmd_run.cpp
   navigator/cmd_import.cpp
   navigator/cmd_match.cpp
   navigator/cmd_eval.cpp
+  navigator/cmd_simulate.cpp
   navigator/run_options.cpp
   navigator/track_export.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
-target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion)
+target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim)
 nav_set_warnings(navigator)

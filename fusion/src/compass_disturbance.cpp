@@ -58,6 +58,7 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
         disturbed_ = true;
         ref_ = *e;
         recent_mean_ = r;
+        recent_var_ = 0.0;
         return Verdict::kDisturbed;
       }
     }
@@ -70,11 +71,17 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
     push({time_s, reading, gyro_angle_rad});
     return Verdict::kClean;
   }
-  // Mean of the last few seconds (exponential, ~2 s at 10 Hz).
-  recent_mean_ += 0.05 * (r - recent_mean_);
+  // Mean and spread of the last few seconds (exponential, ~2 s at 10 Hz). A new body
+  // magnetization is a steady shift; overlapping disturbances wander.
+  const Eigen::Vector2d dev = r - recent_mean_;
+  recent_mean_ += 0.05 * dev;
+  recent_var_ += 0.05 * (dev.squaredNorm() - recent_var_);
   if (time_s - ref_.time_s >= cfg_.persist_s) {
-    reset();
-    return Verdict::kMagnetizationChange;
+    const double steady = 3.0 * std::sqrt(2.0) * m.noise_sd;
+    if (recent_var_ <= steady * steady) {
+      reset();
+      return Verdict::kMagnetizationChange;
+    }
   }
   return Verdict::kDisturbed;
 }

@@ -407,8 +407,19 @@ MeasurementStatus HeadingFilter::updateGpsCourse(double course_deg, double speed
   const MeasurementStatus st = updateHeading(heading_deg, sd_deg);
   if (st == MeasurementStatus::kFused) {
     ++counters_.course_fused;
-  } else {
-    ++counters_.course_rejected;
+    course_rejections_ = 0;
+    return st;
+  }
+  ++counters_.course_rejected;
+  if (st == MeasurementStatus::kRejectedGate &&
+      ++course_rejections_ >= cfg_.course_rejections_to_reset) {
+    // The course, independent of magnetics, disagrees again and again: trust it, and learn the
+    // compass's offsets again rather than stay locked on a wrong heading.
+    initializeHeading(heading_deg, sd_deg);
+    if (compass_seen_) restartCalibration();
+    ++counters_.heading_resets;
+    course_rejections_ = 0;
+    return MeasurementStatus::kInitialized;
   }
   return st;
 }

@@ -1,15 +1,20 @@
 #include "nav/sim/drive_simulator.hpp"
 
 #include <cmath>
+#include <functional>
+#include <stdexcept>
 
 #include "nav/core/angles.hpp"
 #include "nav/core/drive_log.hpp"
 
 namespace nav::sim {
 
-SimulatedDriveSummary writeSimulatedDrive(const SimulatedDriveConfig& cfg, std::ostream& out) {
-  const LocalFrame frame(cfg.origin);
-  UrbanDrive drive(cfg.drive, cfg.seed);
+namespace {
+
+template <typename Drive>
+SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
+                                 const SimulatedDriveConfig& cfg, std::ostream& out,
+                                 const std::function<void(double)>& progress) {
   GyroSimulator gyro(cfg.gyro, cfg.seed + 1);
   CompassSimulator compass(cfg.compass, cfg.duration_s, cfg.seed + 2);
   OdometerSimulator odo(cfg.odometer, cfg.seed + 3);
@@ -69,9 +74,55 @@ SimulatedDriveSummary writeSimulatedDrive(const SimulatedDriveConfig& cfg, std::
     }
     w.write(row);
     ++sum.rows;
+    if (progress && (i & 1023) == 0) progress(static_cast<double>(i) / static_cast<double>(n));
   }
   sum.distance_m = drive.state().distance_m;
   return sum;
+}
+
+}  // namespace
+
+SimulatedDriveSummary writeSimulatedDrive(const SimulatedDriveConfig& cfg, std::ostream& out) {
+  const LocalFrame frame(cfg.origin);
+  UrbanDrive drive(cfg.drive, cfg.seed);
+  return writeDrive(drive, frame, cfg, out, {});
+}
+
+SimulatedDriveSummary writeRoadDrive(RoadDrive& drive, const maps::RoadNetwork& net,
+                                     const SimulatedDriveConfig& cfg, std::ostream& out,
+                                     const std::function<void(double)>& progress) {
+  return writeDrive(drive, net.frame(), cfg, out, progress);
+}
+
+SimulatedDriveConfig scenario(const std::string& name) {
+  SimulatedDriveConfig c;
+  c.gyro.bias_dps = 0.2;
+  c.gyro.noise_dps = 0.05;
+  c.compass.noise_ut = 0.3;
+  c.compass.off_x_ut = 4.0;
+  c.compass.off_y_ut = -6.0;
+  c.odometer.scale_error = 0.02;
+  c.odometer.pulse_m = 0.4;
+  c.gps.noise_m = 3.0;
+  if (name == "paper") {
+    c.gyro.bias_dps = 0.3;
+    c.gyro.bias_sine_amp_dps = 0.1;
+    c.compass.steps = {{300.0, 9.0, -2.0}};
+    c.compass.burst_mean_interval_s = 60.0;
+  } else if (name == "body-effect") {
+    c.compass.gain_x = 1.5;
+    c.compass.gain_y = 0.5;
+  } else if (name == "urban-canyon") {
+    c.gps.noise_m = 8.0;
+    c.gps.hdop = 2.5;
+    c.gps.outlier_probability = 0.05;
+    c.gps.outlier_m = 60.0;
+    c.compass.burst_mean_interval_s = 45.0;
+  } else if (name != "highway" && name != "urban" && !name.empty()) {
+    throw std::invalid_argument("unknown scenario '" + name +
+                                "' (urban, paper, body-effect, urban-canyon, highway)");
+  }
+  return c;
 }
 
 }  // namespace nav::sim

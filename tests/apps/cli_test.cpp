@@ -44,14 +44,6 @@ TEST(Cli, GivenBadUsageWhenRunThenExit2WithAMessage) {
   EXPECT_NE(r.output.find("/no/such/file.csv"), std::string::npos);
 }
 
-TEST(Cli, GivenASubcommandNotYetBuiltWhenRunThenExit1AndSaysSo) {
-  for (const char* sub : {"simulate"}) {
-    const auto r = runCommand(navigator() + " " + sub + " --map x.gpkg");
-    EXPECT_EQ(r.exit_code, 1) << sub;
-    EXPECT_NE(r.output.find("not implemented yet"), std::string::npos) << r.output;
-  }
-}
-
 TEST(Cli, GivenImportWithoutItsFilesWhenRunThenExit2AndNamesWhatIsMissing) {
   auto r = runCommand(navigator() + " import --out x.gpkg");
   EXPECT_EQ(r.exit_code, 2);

@@ -76,6 +76,7 @@ class CompassDisturbanceDetector {
   bool disturbed_ = false;
   Entry ref_{};
   Eigen::Vector2d recent_mean_ = Eigen::Vector2d::Zero();
+  double recent_var_ = 0.0;
 };
 
 }  // namespace nav::fusion

@@ -59,8 +59,11 @@ struct HeadingFilterConfig {
   double gps_speed_sd_mps = 0.3;  ///< course sd = atan(speed sd / speed)
   double gps_course_min_sd_deg = 1.0;
   double gps_course_gate_chi2 = 10.8;  ///< 1 dof, 99.9 %
-  double max_gyro_dt_s = 0.5;          ///< longer steps are gaps: not integrated
-  double declination_deg = 0.0;        ///< true = magnetic + declination (the paper's variance)
+  /// This many GPS courses in a row rejected: the heading (and the compass calibration that
+  /// steered it) went wrong. The heading restarts from the course.
+  int course_rejections_to_reset = 5;
+  double max_gyro_dt_s = 0.5;    ///< longer steps are gaps: not integrated
+  double declination_deg = 0.0;  ///< true = magnetic + declination (the paper's variance)
 };
 
 /// Result of offering a measurement to the filter.
@@ -177,6 +180,7 @@ class HeadingFilter {
   double gyro_angle_rad_ = 0.0;  ///< integrated bias-corrected rotation, for the detector
   double gyro_angle_at_fusion_rad_ = -1e9;  ///< gyro_angle_rad_ at the last fused reading
   double first_gate_reject_s_ = -1.0;       ///< start of the current run of gate rejections
+  int course_rejections_ = 0;               ///< GPS courses rejected in a row
   HeadingCounters counters_;
 };
 

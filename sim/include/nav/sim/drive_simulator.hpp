@@ -8,8 +8,12 @@
 #include <ostream>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/sim/road_drive.hpp"
 #include "nav/sim/sensor_models.hpp"
 #include "nav/sim/urban_drive.hpp"
+
+#include <functional>
+#include <string>
 
 namespace nav::sim {
 
@@ -35,7 +39,18 @@ struct SimulatedDriveSummary {
   double distance_m = 0.0;
 };
 
-/// Writes the drive log, with truth columns, to `out`.
+/// Writes the drive log, with truth columns, to `out` (an urban drive in the plane).
 SimulatedDriveSummary writeSimulatedDrive(const SimulatedDriveConfig& cfg, std::ostream& out);
+
+/// The same for a drive on a real road network (positions through the network's frame).
+SimulatedDriveSummary writeRoadDrive(RoadDrive& drive, const maps::RoadNetwork& net,
+                                     const SimulatedDriveConfig& cfg, std::ostream& out,
+                                     const std::function<void(double)>& progress);
+
+/// Sensor errors of a named scenario: `urban` (the default: bias 0.2 deg/s, body magnetization
+/// (4, -6) uT, 2 % odometer scale, GPS 3 m), `paper` (bias sine, a magnet at 300 s, disturbance
+/// bursts), `body-effect` (compass gains 1.5 and 0.5), `urban-canyon` (GPS multipath and noise,
+/// frequent disturbances), `highway`. Throws std::invalid_argument for another name.
+SimulatedDriveConfig scenario(const std::string& name);
 
 }  // namespace nav::sim

@@ -1,0 +1,118 @@
+// navigator simulate: a drive log with ground truth on a real road map.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "nav/core/atomic_file.hpp"
+#include "nav/core/magnetic_declination.hpp"
+#include "nav/mapmatch/route_output.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "nav/maps/memory_road_network.hpp"
+#include "nav/sim/drive_simulator.hpp"
+#include "progress.hpp"
+
+namespace nav::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "Usage: navigator simulate --map MAP.gpkg --out DRIVE.csv --duration S --seed N\n"
+    "                          [--scenario NAME] [--truth-route GT.csv] [--gps-outage A:B]\n"
+    "\n"
+    "Drives a random route on the real road network with a realistic speed profile (limits by\n"
+    "road class, slowing for turns, stops at some junctions), in its lane (right of a two-way\n"
+    "road's centreline), on roads that lie a few metres off the map (a smooth map error), and\n"
+    "writes what its sensors saw as a drive log with ground truth: gyro, compass, speed and\n"
+    "odometer at 10 Hz, GPS at 1 Hz. Scenarios: paper (bias sine, a magnet at 300 s,\n"
+    "disturbance bursts), body-effect, urban-canyon (GPS multipath), highway. The same seed gives\n"
+    "the same drive. Figures from these drives are simulated.\n"
+    "\n";
+
+}  // namespace
+
+int runSimulate(const Argv& argv) {
+  Args args("simulate",
+            {{"map", "MAP.gpkg", "road map made by navigator import; required"},
+             {"out", "DRIVE.csv", "drive log to write; required"},
+             {"duration", "S", "seconds to drive (default 1800)"},
+             {"seed", "N", "random seed (default 1)"},
+             {"scenario", "NAME", "urban (default), paper, body-effect, urban-canyon or highway"},
+             {"truth-route", "GT.csv", "the driven route as from_node_id,to_node_id"},
+             {"gps-outage", "A:B", "no GPS fix with A <= time_s < B", true},
+             {"date", "YYYY-MM-DD", "date for the compass's declination (default today)"},
+             {"quiet", "", "no progress line"}},
+            argv);
+  if (args.helpRequested()) {
+    std::cout << kHelp << args.optionsHelp();
+    return 0;
+  }
+  const std::string map_path = args.required("map");
+  const std::string out_path = args.required("out");
+  const double duration = args.number("duration").value_or(1800.0);
+  if (!(duration > 0.0)) throw UsageError("option --duration must be positive");
+  const auto seed = static_cast<std::uint64_t>(args.number("seed").value_or(1.0));
+  const std::string name = args.value("scenario").value_or("");
+  sim::SimulatedDriveConfig cfg;
+  try {
+    cfg = sim::scenario(name.empty() ? "urban" : name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("option --scenario: ") + e.what());
+  }
+  cfg.duration_s = duration;
+  cfg.seed = seed;
+  for (const auto& r : args.values("gps-outage")) {
+    const auto [a, b] = parseRange("gps-outage", r);
+    cfg.gps.outages.push_back({a, b});
+  }
+  const maps::MemoryRoadNetwork net(maps::readGeoPackage(map_path));
+  double year = decimalYearToday();
+  if (auto d = args.value("date")) {
+    auto y = decimalYearFromIsoDate(*d);
+    if (!y) throw UsageError("option --date: '" + *d + "' is not YYYY-MM-DD");
+    year = *y;
+  }
+  const LatLon centre = net.frame().origin();
+  const Declination dec = worldMagneticDeclination(centre.lat_deg, centre.lon_deg, year);
+  cfg.compass.declination_deg = dec.declination_deg;
+  cfg.compass.horizontal_field_ut = dec.horizontal_nt / 1000.0;
+  sim::RoadDriveConfig road;
+  road.prefer_highways = name == "highway";
+  if (road.prefer_highways) road.stop_probability = 0.02;
+  sim::RoadDrive drive(net, road, seed);
+  sim::SimulatedDriveSummary sum;
+  {
+    AtomicOutputFile out(out_path);
+    Progress progress("navigator simulate", args.has("quiet"));
+    sum = sim::writeRoadDrive(drive, net, cfg, out.stream(), [&](double f) { progress.update(f); });
+    progress.done();
+    if (interrupted()) return kExitInterrupted;
+    out.commit();
+  }
+  if (auto gt = args.value("truth-route")) {
+    mapmatch::RoutePiece piece;
+    piece.edges = drive.drivenEdges();
+    piece.start_offset_m = drive.startOffsetM();
+    piece.end_offset_m = drive.offsetM();
+    const auto nodes = mapmatch::routeNodes(net, {piece});
+    AtomicOutputFile out(*gt);
+    out.stream() << "from_node_id,to_node_id\n";
+    for (std::size_t i = 1; i < nodes.size(); ++i) {
+      if (nodes[i].node != nodes[i - 1].node) {
+        out.stream() << nodes[i - 1].node.value() << ',' << nodes[i].node.value() << '\n';
+      }
+    }
+    out.commit();
+  }
+  std::printf("navigator simulate: %s on %s, scenario %s, seed %llu (simulated data)\n",
+              out_path.c_str(), map_path.c_str(), name.empty() ? "urban" : name.c_str(),
+              static_cast<unsigned long long>(seed));
+  std::printf("%zu rows, %.0f s, %.1f km driven over %zu edges, %zu GPS fixes (%zu multipath)\n",
+              sum.rows, duration, sum.distance_m / 1000.0, drive.drivenEdges().size(),
+              sum.gps_fixes, sum.gps_outliers);
+  std::printf("compass: field %.1f uT, declination %.2f deg (%s)\n",
+              cfg.compass.horizontal_field_ut, cfg.compass.declination_deg, dec.model.c_str());
+  return 0;
+}
+
+}  // namespace nav::cli

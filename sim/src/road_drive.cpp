@@ -1,0 +1,179 @@
+#include "nav/sim/road_drive.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/maps/road_class.hpp"
+
+namespace nav::sim {
+namespace {
+
+double classSpeed(maps::RoadClass c) {
+  using maps::RoadClass;
+  switch (c) {
+    case RoadClass::kMotorway:
+      return 30.0;
+    case RoadClass::kTrunk:
+      return 25.0;
+    case RoadClass::kPrimary:
+      return 16.0;
+    case RoadClass::kSecondary:
+      return 14.0;
+    case RoadClass::kTertiary:
+      return 12.5;
+    case RoadClass::kMotorwayLink:
+    case RoadClass::kTrunkLink:
+      return 15.0;
+    case RoadClass::kPrimaryLink:
+    case RoadClass::kSecondaryLink:
+    case RoadClass::kTertiaryLink:
+      return 11.0;
+    case RoadClass::kLivingStreet:
+      return 5.0;
+    case RoadClass::kService:
+      return 6.0;
+    default:
+      return 11.0;
+  }
+}
+
+double classWeight(maps::RoadClass c, bool highways) {
+  const double v = classSpeed(c);
+  return highways ? v * v * v : v;
+}
+
+}  // namespace
+
+RoadDrive::RoadDrive(const maps::RoadNetwork& net, const RoadDriveConfig& cfg, std::uint64_t seed)
+    : net_(net), cfg_(cfg), rng_(seed) {
+  for (double& p : err_phase_) p = std::uniform_real_distribution<double>(0.0, 2.0 * kPi)(rng_);
+  // Start on a longish edge of a real road.
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(net.edgeCount() - 1));
+  EdgeIndex start = EdgeIndex(pick(rng_));
+  for (int tries = 0; tries < 1000; ++tries) {
+    const EdgeIndex e(pick(rng_));
+    if (net.edge(e).length_m > 100.0 && net.outEdges(net.edge(e).to).size() >= 2) {
+      start = e;
+      break;
+    }
+  }
+  route_.push_back(start);
+  start_offset_m_ = offset_m_ = 0.25 * net.edge(start).length_m;
+  const EastNorth p = lanePoint(start, offset_m_);
+  s_.east_m = p.east_m;
+  s_.north_m = p.north_m;
+  const EastNorth q = lanePoint(start, offset_m_ + 5.0);
+  s_.heading_deg = wrap360Deg(radToDeg(std::atan2(q.east_m - p.east_m, q.north_m - p.north_m)));
+}
+
+double RoadDrive::speedLimit(EdgeIndex e) const { return classSpeed(net_.edge(e).road_class); }
+
+EastNorth RoadDrive::lanePoint(EdgeIndex e, double offset) const {
+  const maps::EdgeProjection p = maps::pointAlongEdge(net_, e, offset);
+  const bool two_way = net_.edge(e).has_reverse;
+  const double lane = two_way ? cfg_.lane_offset_m : 0.0;
+  // Right of the direction of travel: (cos b, -sin b) in (east, north).
+  EastNorth q{p.snapped.east_m + lane * std::cos(p.bearing_rad),
+              p.snapped.north_m - lane * std::sin(p.bearing_rad)};
+  // The world differs from the map by a smooth error field.
+  const double k = 2.0 * kPi / cfg_.map_error_wavelength_m;
+  q.east_m += cfg_.map_error_m * std::sin(k * p.snapped.north_m + err_phase_[0]) *
+              std::cos(0.7 * k * p.snapped.east_m + err_phase_[1]);
+  q.north_m += cfg_.map_error_m * std::sin(0.8 * k * p.snapped.east_m + err_phase_[2]) *
+               std::cos(1.1 * k * p.snapped.north_m + err_phase_[3]);
+  return q;
+}
+
+double RoadDrive::turnAngleAtEnd(EdgeIndex e, EdgeIndex next) const {
+  const auto a = net_.geometry(e);
+  const auto b = net_.geometry(next);
+  const double in = std::atan2(a[a.size() - 1].east_m - a[a.size() - 2].east_m,
+                               a[a.size() - 1].north_m - a[a.size() - 2].north_m);
+  const double out = std::atan2(b[1].east_m - b[0].east_m, b[1].north_m - b[0].north_m);
+  return wrapPi(out - in);
+}
+
+EdgeIndex RoadDrive::chooseNext(EdgeIndex e) {
+  const auto outs = net_.outEdges(net_.edge(e).to);
+  std::vector<double> w;
+  std::vector<EdgeIndex> options;
+  for (EdgeIndex n : outs) {
+    const bool uturn = net_.edge(e).has_reverse && net_.edge(e).reverse == n;
+    if (uturn || !net_.turnAllowed(e, n)) continue;
+    options.push_back(n);
+    w.push_back(classWeight(net_.edge(n).road_class, cfg_.prefer_highways));
+  }
+  if (options.empty()) {  // dead end: turn round
+    return net_.edge(e).has_reverse ? net_.edge(e).reverse : outs.empty() ? e : outs[0];
+  }
+  std::discrete_distribution<std::size_t> d(w.begin(), w.end());
+  return options[d(rng_)];
+}
+
+const TruthState& RoadDrive::step(double dt_s) {
+  s_.time_s += dt_s;
+  // Make sure the route reaches far enough ahead for the look-ahead and the braking distance.
+  double ahead = net_.edge(route_[cursor_]).length_m - offset_m_;
+  for (std::size_t k = cursor_ + 1; k < route_.size(); ++k) ahead += net_.edge(route_[k]).length_m;
+  while (ahead < 300.0 || route_.size() < cursor_ + 3) {
+    route_.push_back(chooseNext(route_.back()));
+    ahead += net_.edge(route_.back()).length_m;
+  }
+  const EdgeIndex cur = route_[cursor_];
+  const double left_on_edge = net_.edge(cur).length_m - offset_m_;
+  // Speed: the road's limit, slowing for a sharp turn or a stop at the next junction.
+  double target = speedLimit(cur);
+  const EdgeIndex next = route_[cursor_ + 1];
+  const double turn = std::abs(turnAngleAtEnd(cur, next));
+  double end_speed =
+      turn > degToRad(30.0) ? cfg_.turn_speed_mps : std::min(target, speedLimit(next));
+  if (stopping_) end_speed = 0.0;
+  target = std::min(target, std::sqrt(end_speed * end_speed +
+                                      2.0 * cfg_.brake_mps2 * std::max(left_on_edge - 2.0, 0.0)));
+  if (stop_left_s_ > 0.0) {
+    stop_left_s_ -= dt_s;
+    target = 0.0;
+  }
+  const double dv =
+      std::clamp(target - s_.speed_mps, -cfg_.brake_mps2 * dt_s, cfg_.accel_mps2 * dt_s);
+  s_.speed_mps = std::max(0.0, s_.speed_mps + dv);
+  if (stopping_ && left_on_edge < 3.0 && s_.speed_mps < 0.5) {
+    s_.speed_mps = 0.0;
+    stopping_ = false;
+    stop_left_s_ = std::uniform_real_distribution<double>(cfg_.min_stop_s, cfg_.max_stop_s)(rng_);
+  }
+  // Progress along the path, then steer towards a look-ahead point on the lane (pure pursuit).
+  double d = s_.speed_mps * dt_s;
+  offset_m_ += d;
+  while (offset_m_ >= net_.edge(route_[cursor_]).length_m) {
+    offset_m_ -= net_.edge(route_[cursor_]).length_m;
+    ++cursor_;
+    stopping_ = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < cfg_.stop_probability;
+  }
+  double la = std::max(6.0, 0.9 * s_.speed_mps) + offset_m_;
+  std::size_t k = cursor_;
+  while (la > net_.edge(route_[k]).length_m && k + 1 < route_.size()) {
+    la -= net_.edge(route_[k]).length_m;
+    ++k;
+  }
+  const EastNorth target_pt = lanePoint(route_[k], std::min(la, net_.edge(route_[k]).length_m));
+  const double desired = std::atan2(target_pt.east_m - s_.east_m, target_pt.north_m - s_.north_m);
+  const double h = degToRad(s_.heading_deg);
+  // A car turns no tighter than its minimum radius: no yawing on the spot.
+  const double max_rate =
+      std::min(degToRad(cfg_.max_yaw_rate_dps), s_.speed_mps / cfg_.min_turn_radius_m);
+  const double rate = s_.speed_mps > 0.05 ? std::clamp(wrapPi(desired - h) / std::max(dt_s, 0.2),
+                                                       -max_rate, max_rate)
+                                          : 0.0;
+  const double h_mid = h + 0.5 * rate * dt_s;
+  s_.east_m += d * std::sin(h_mid);
+  s_.north_m += d * std::cos(h_mid);
+  s_.distance_m += d;
+  s_.heading_deg = wrap360Deg(radToDeg(h + rate * dt_s));
+  s_.yaw_rate_dps = radToDeg(rate);
+  return s_;
+}
+
+}  // namespace nav::sim

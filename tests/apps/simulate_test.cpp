@@ -1,0 +1,89 @@
+// navigator simulate on the real Monaco map.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "run_command.hpp"
+
+namespace nav {
+namespace {
+using test::dataPath;
+using test::navigator;
+using test::runCommand;
+using test::TempDir;
+
+double number(const std::string& out, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(pattern))) return -1.0;
+  return std::stod(m[1]);
+}
+
+class SimulateMonaco : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    map_ = dir_->file("monaco.gpkg");
+    ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
+                         " --out " + map_)
+                  .exit_code,
+              0);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static TempDir* dir_;
+  static std::string map_;
+};
+TempDir* SimulateMonaco::dir_ = nullptr;
+std::string SimulateMonaco::map_;
+}  // namespace
+
+TEST_F(SimulateMonaco, GivenASeedWhenSimulatedTwiceThenTheDrivesAreIdentical) {
+  const std::string a = dir_->file("a.csv"), b = dir_->file("b.csv");
+  const std::string base =
+      navigator() + " simulate --quiet --map " + map_ + " --duration 300 --seed 11";
+  ASSERT_EQ(runCommand(base + " --out " + a).exit_code, 0);
+  ASSERT_EQ(runCommand(base + " --out " + b).exit_code, 0);
+  EXPECT_EQ(runCommand("cmp " + a + " " + b + " && echo same").output, "same\n");
+  const std::string c = dir_->file("c12.csv");
+  ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ +
+                       " --duration 300 --seed 12 --out " + c)
+                .exit_code,
+            0);
+  EXPECT_EQ(runCommand("cmp -s " + a + " " + c + " || echo differ").output, "differ\n");
+}
+
+TEST_F(
+    SimulateMonaco,
+    GivenEachScenarioWhenSimulatedAndReplayedThenHeadingRmsUnder1DegAndOutageDriftUnder2Percent) {
+  for (const char* sc : {"urban", "paper", "body-effect", "urban-canyon", "highway"}) {
+    const std::string drive = dir_->file(std::string(sc) + ".csv");
+    const auto s = runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
+                              " --duration 1800 --seed 5 --scenario " + sc);
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+    const auto r = runCommand(navigator() + " run --quiet --drive " + drive + " --out " +
+                              dir_->file("t.csv") + " --gps-outage 600:1200");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double rms = number(r.output, "heading error: RMS ([0-9.]+)");
+    const double drift = number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
+    const double worst = number(r.output, "worst ([0-9.]+) m");
+    std::printf(
+        "[simulated %s, no map] heading RMS %.3f deg; 10-min outage: end %.2f %% of "
+        "distance, worst %.2f m\n",
+        sc, rms, drift, worst);
+    EXPECT_GE(rms, 0.0);
+    EXPECT_LT(rms, 1.0) << sc;
+    EXPECT_LT(drift, 2.0) << sc;
+  }
+}
+
+TEST_F(SimulateMonaco, GivenTheUrbanCanyonScenarioWhenSimulatedThenMultipathIsInTheLog) {
+  const auto s =
+      runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + dir_->file("c.csv") +
+                 " --duration 600 --seed 2 --scenario urban-canyon");
+  ASSERT_EQ(s.exit_code, 0);
+  EXPECT_GT(number(s.output, "GPS fixes \\(([0-9]+) multipath\\)"), 10.0) << s.output;
+  EXPECT_EQ(runCommand(navigator() + " simulate --map " + map_ + " --out x.csv --scenario mars")
+                .exit_code,
+            2);
+}
+
+}  // namespace nav
