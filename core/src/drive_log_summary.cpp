@@ -41,7 +41,8 @@ void DriveLogSummary::addSample(DriveSensor s, double t) {
     st.first_s = t;
   } else {
     const double gap = t - st.last_s;
-    if (gap > gap_threshold_s_ * (1.0 + 1e-9) + 1e-9) {  // fixes at exactly the threshold are no gap
+    if (gap >
+        gap_threshold_s_ * (1.0 + 1e-9) + 1e-9) {  // fixes at exactly the threshold are no gap
       ++st.gaps;
       st.longest_gap_s = std::max(st.longest_gap_s, gap);
       if (st.first_gaps.size() < kGapsKept) st.first_gaps.push_back({st.last_s, gap});

@@ -11,8 +11,9 @@ namespace nav {
 namespace {
 
 /// Reads a CSV with a header; calls `row` with the values of the named columns.
-void readColumns(const std::string& path, const std::vector<std::string>& names,
-                 const std::function<void(std::size_t line, const std::vector<std::int64_t>&)>& row) {
+void readColumns(
+    const std::string& path, const std::vector<std::string>& names,
+    const std::function<void(std::size_t line, const std::vector<std::int64_t>&)>& row) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open the file");
   std::string line;
@@ -42,8 +43,9 @@ void readColumns(const std::string& path, const std::vector<std::string>& names,
       const auto i = static_cast<std::size_t>(index[k]);
       const auto v = i < cells.size() ? parseFiniteDouble(cells[i]) : std::nullopt;
       if (!v || *v != std::floor(*v)) {
-        throw InputError(path, n, "column " + names[k] + ": '" + (i < cells.size() ? cells[i] : "") +
-                                      "' is not an integer id");
+        throw InputError(path, n,
+                         "column " + names[k] + ": '" + (i < cells.size() ? cells[i] : "") +
+                             "' is not an integer id");
       }
       values[k] = static_cast<std::int64_t>(*v);
     }
@@ -72,8 +74,10 @@ RouteScore scoreRoute(const std::vector<Segment>& truth, const std::vector<Segme
   for (const Segment& seg : t) {
     const double l = len(seg);
     s.truth_m += l;
-    if (m.count(seg)) s.common_m += l;
-    else s.missing_m += l;
+    if (m.count(seg))
+      s.common_m += l;
+    else
+      s.missing_m += l;
   }
   for (const Segment& seg : m) {
     const double l = len(seg);
@@ -96,8 +100,9 @@ std::vector<Segment> readRouteCsv(const std::string& path) {
 
 std::vector<Segment> readTruthRouteCsv(const std::string& path) {
   std::vector<Segment> out;
-  readColumns(path, {"from_node_id", "to_node_id"},
-              [&](std::size_t, const std::vector<std::int64_t>& v) { out.emplace_back(v[0], v[1]); });
+  readColumns(
+      path, {"from_node_id", "to_node_id"},
+      [&](std::size_t, const std::vector<std::int64_t>& v) { out.emplace_back(v[0], v[1]); });
   return out;
 }
 

@@ -327,6 +327,15 @@ MeasurementStatus HeadingFilter::updateCompass(double time_s, double mag_x, doub
         ++counters_.compass_rejected_disturbance;
         return MeasurementStatus::kRejectedDisturbance;
       case CompassDisturbanceDetector::Verdict::kMagnetizationChange:
+        if (last_relearn_s_ >= 0.0 && time_s - last_relearn_s_ < cfg_.relearn_min_interval_s) {
+          // Shifts one after another are no magnet: the calibration itself is off. Learn it
+          // again from turns while the gyro (and the GPS course) carry the heading.
+          restartCalibration();
+          last_relearn_s_ = -1.0;
+          first_gate_reject_s_ = -1.0;
+          return MeasurementStatus::kCalibrationOnly;
+        }
+        last_relearn_s_ = time_s;
         // The new magnetization is the old one plus the shift of the last seconds.
         x_(kMagOffX) += disturbance_.persistentShift()(0);
         x_(kMagOffY) += disturbance_.persistentShift()(1);

@@ -34,6 +34,7 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
   auto emission = [&](const maps::EdgeProjection& p) {
     const double z = p.distance_m / o.sigma_m;
     double e = -0.5 * z * z;
+    if (o.gps && net_.edge(p.edge).tunnel) e -= cfg_.tunnel_penalty;
     if (std::isfinite(o.heading_rad)) {
       const double dh = wrapPi(o.heading_rad - p.bearing_rad) / hsd;
       e += -0.5 * dh * dh;
@@ -106,22 +107,25 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
     }
     return any;
   };
-  if (forward_pass(0.0)) return Link::kForward;
-  // Standstill jitter: a fix a few metres behind the last one on a one-way road has no forward
-  // route short enough. Link it backwards rather than break (or loop round the block).
+  const bool forward = forward_pass(0.0);
+  // Standstill jitter: a fix a few metres behind the last one has no forward route short
+  // enough. Link it backwards rather than break, loop round the block, or take the jitter for
+  // a drive the other way: every candidate that got no forward link gets a backward one.
   const double tol = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
   bool any = false;
   for (Candidate& c : cur) {
+    if (c.score != kNegInf) continue;
     for (std::size_t i = 0; i < prev.size(); ++i) {
       if (prev[i].score == kNegInf) continue;
       if (router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
                         tol, route_)) {
         any = relax(prev[i], static_cast<int>(i), c, route_.distance_m, moved_m, beta, kUnknown,
-                    0.0) ||
+                    cfg_.backtrack_penalty_per_m * route_.distance_m) ||
               any;
       }
     }
   }
+  if (forward) return Link::kForward;
   if (any) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.
   router_.setAllowUTurns(true);

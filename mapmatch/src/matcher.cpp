@@ -105,9 +105,26 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
     piece_epochs.clear();
   };
 
+  // Multipath spikes: a fix far from both neighbours while they agree with each other.
+  std::vector<bool> spike(obs.size(), false);
+  for (std::size_t t = 1; t + 1 < obs.size(); ++t) {
+    const EastNorth& a = obs[t - 1].position;
+    const EastNorth& p = obs[t].position;
+    const EastNorth& b = obs[t + 1].position;
+    const EastNorth mid{0.5 * (a.east_m + b.east_m), 0.5 * (a.north_m + b.north_m)};
+    const double off = std::hypot(p.east_m - mid.east_m, p.north_m - mid.north_m);
+    const double span = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
+    spike[t] = off > cfg.spike_sigmas * obs[t].sigma_m + 0.5 * span;
+  }
+
   std::size_t prev_t = 0;
   bool have_prev = false;
   for (std::size_t t = 0; t < obs.size(); ++t) {
+    if (spike[t]) {
+      ++res.spikes;
+      ++res.unmatched;
+      continue;
+    }
     hmm.findCandidates(obs[t], cand[t]);
     if (cand[t].empty()) {
       ++res.unmatched;  // far from every road: skipped, the piece goes on past it

@@ -134,6 +134,7 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
     r.road_class = *cls;
     r.name = std::string(q.text(7));
     r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);
+    r.tunnel = q.int64(9) != 0;
     ++info.roads;
     info.edges += r.oneway == Oneway::kBoth ? 2 : 1;
     info.length_by_class_m[static_cast<std::size_t>(r.road_class)] += r.length_m;

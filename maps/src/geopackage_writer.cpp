@@ -45,7 +45,7 @@ CREATE TABLE roads (
   fid INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL, geom LINESTRING,
   way_id INTEGER NOT NULL, node_ids TEXT NOT NULL, length_m REAL NOT NULL,
   oneway INTEGER NOT NULL, road_class TEXT NOT NULL, name TEXT, maxspeed_kph REAL,
-  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL);
+  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL, tunnel INTEGER NOT NULL);
 CREATE TABLE nodes (node_id INTEGER PRIMARY KEY NOT NULL, lat REAL NOT NULL, lon REAL NOT NULL);
 CREATE TABLE edges (
   edge_id INTEGER PRIMARY KEY NOT NULL, road_fid INTEGER NOT NULL, forward INTEGER NOT NULL,
@@ -158,7 +158,7 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     db.exec("BEGIN");
     Stmt road(db,
               "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
-              "name, maxspeed_kph, from_node, to_node) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+              "name, maxspeed_kph, from_node, to_node, tunnel) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
     Stmt rtree(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)");
     Stmt edge(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)");
     Stmt node(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)");
@@ -180,6 +180,7 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
       else
         road.bindNull(9);
       road.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
+      road.bind(12, static_cast<std::int64_t>(r.tunnel));
       road.step();
       rtree.bind(1, fid).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
       for (int dir : {1, -1}) {

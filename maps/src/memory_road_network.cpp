@@ -81,6 +81,7 @@ MemoryRoadNetwork::MemoryRoadNetwork(const RoadNetworkData& data)
       e.road_class = r.road_class;
       e.road = static_cast<std::uint32_t>(ri);
       e.forward = forward;
+      e.tunnel = r.tunnel;
       e.reverse = EdgeIndex(static_cast<std::uint32_t>(edges_.size()));
       edges_.push_back(e);
       if (forward) {

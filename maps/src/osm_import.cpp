@@ -25,6 +25,7 @@ struct RawWay {
   RoadClass road_class;
   std::string name;
   double maxspeed_kph;
+  bool tunnel;
 };
 
 bool isOneOf(const char* v, std::initializer_list<const char*> options) {
@@ -80,6 +81,8 @@ class RoadHandler : public osmium::handler::Handler {
     const char* name = w.tags()["name"];
     cur.name = name ? name : (w.tags()["ref"] ? w.tags()["ref"] : "");
     cur.maxspeed_kph = maxspeedOf(w.tags()["maxspeed"]);
+    cur.tunnel = isOneOf(w.tags()["tunnel"], {"yes", "building_passage", "covered"}) ||
+                 isOneOf(w.tags()["covered"], {"yes"});
     for (const osmium::NodeRef& nr : w.nodes()) {
       if (!nr.location().valid()) {
         ++stats_.missing_nodes;
@@ -198,6 +201,7 @@ RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
       r.road_class = w.road_class;
       r.name = w.name;
       r.maxspeed_kph = w.maxspeed_kph;
+      r.tunnel = w.tunnel;
       out.roads.push_back(std::move(r));
       start = i;
     }

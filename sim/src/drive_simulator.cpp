@@ -54,7 +54,9 @@ SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
     row.set(DriveColumn::kTrueLon, truth.lon_deg);
     row.set(DriveColumn::kTrueHeading, s.heading_deg);
     if (cfg.write_gps) {
-      if (auto e = gps.step(s.time_s)) {
+      auto e = gps.step(s.time_s);
+      if (drive.inTunnel()) e.reset();  // no sky in a tunnel
+      if (e) {
         const LatLon fix = frame.reverse({s.east_m + e->east_m, s.north_m + e->north_m});
         row.set(DriveColumn::kGpsLat, fix.lat_deg);
         row.set(DriveColumn::kGpsLon, fix.lon_deg);

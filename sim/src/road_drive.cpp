@@ -132,6 +132,28 @@ const TruthState& RoadDrive::step(double dt_s) {
   if (stopping_) end_speed = 0.0;
   target = std::min(target, std::sqrt(end_speed * end_speed +
                                       2.0 * cfg_.brake_mps2 * std::max(left_on_edge - 2.0, 0.0)));
+  // Curves within and across edges: keep the lateral acceleration under a_lat on the tightest
+  // bend of the next 60 m (radius = 15 m of path / its change of bearing).
+  {
+    auto bearingAhead = [&](double dist) {
+      double off = offset_m_ + dist;
+      std::size_t k = cursor_;
+      while (off > net_.edge(route_[k]).length_m && k + 1 < route_.size()) {
+        off -= net_.edge(route_[k]).length_m;
+        ++k;
+      }
+      return maps::pointAlongEdge(net_, route_[k], std::min(off, net_.edge(route_[k]).length_m))
+          .bearing_rad;
+    };
+    for (double d0 = 0.0; d0 < 60.0; d0 += 5.0) {
+      const double turn_rad = std::abs(wrapPi(bearingAhead(d0 + 15.0) - bearingAhead(d0)));
+      if (turn_rad < 1e-3) continue;
+      const double radius = 15.0 / turn_rad;
+      const double v_curve = std::sqrt(cfg_.lateral_accel_mps2 * radius);
+      // Reachable by braking from here over d0 metres.
+      target = std::min(target, std::sqrt(v_curve * v_curve + 2.0 * cfg_.brake_mps2 * d0));
+    }
+  }
   if (stop_left_s_ > 0.0) {
     stop_left_s_ -= dt_s;
     target = 0.0;

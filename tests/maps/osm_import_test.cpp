@@ -230,7 +230,7 @@ TEST(InspectMap, GivenTheMonacoMapWhenInspectedThenCountsLengthsAndExtentArePrin
             0);
   const auto r = runCommand(navigator() + " inspect " + map);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("schema version: 1"), std::string::npos);
+  EXPECT_NE(r.output.find("schema version: 2"), std::string::npos);
   EXPECT_NE(r.output.find("motorway"), std::string::npos);
   EXPECT_NE(r.output.find("extent: lat 43.7"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("OpenStreetMap contributors"), std::string::npos);

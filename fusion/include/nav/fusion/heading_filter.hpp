@@ -49,6 +49,8 @@ struct HeadingFilterConfig {
   /// update moves the state a little and the linearisation stays valid while P is large.
   double uncalibrated_noise_factor = 5;
   CompassDisturbanceConfig disturbance;  ///< jump detector; see compass_disturbance.hpp
+  /// A second magnetization change sooner than this after one: recalibrate instead.
+  double relearn_min_interval_s = 120.0;
   /// Readings all rejected by the gates for this long: the calibration is lost; learn it again.
   double recalibrate_after_s = 60.0;
   int calibration_sectors = 7;  ///< of 12 heading sectors of 30 deg seen while calibrating
@@ -181,6 +183,7 @@ class HeadingFilter {
   double gyro_angle_at_fusion_rad_ = -1e9;  ///< gyro_angle_rad_ at the last fused reading
   double first_gate_reject_s_ = -1.0;       ///< start of the current run of gate rejections
   int course_rejections_ = 0;               ///< GPS courses rejected in a row
+  double last_relearn_s_ = -1.0;            ///< time of the last adopted magnetization change
   HeadingCounters counters_;
 };
 

@@ -22,9 +22,10 @@ inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 struct Observation {
   double time_s = kUnknown;
   EastNorth position;
-  double sigma_m = 5.0;                     ///< 1-sigma horizontal error of the fix
-  double heading_rad = kUnknown;            ///< the car's heading or course, clockwise from north
-  double heading_sd_rad = kUnknown;         ///< its sd (default from MatchConfig)
+  double sigma_m = 5.0;              ///< 1-sigma horizontal error of the fix
+  bool gps = true;                   ///< a GPS fix: the car is under open sky, not in a tunnel
+  double heading_rad = kUnknown;     ///< the car's heading or course, clockwise from north
+  double heading_sd_rad = kUnknown;  ///< its sd (default from MatchConfig)
   double distance_since_prev_m = kUnknown;  ///< odometer distance since the previous epoch
   double turn_since_prev_rad = kUnknown;    ///< gyro heading change since the previous epoch
 };
@@ -36,16 +37,25 @@ struct MatchConfig {
   double beta_m = 5.0;           ///< transition scale: exp(-|route - moved| / beta)
   double odometer_beta_m = 2.0;  ///< the same when the car's odometer gives the distance
   double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
-  double route_factor = 2.0;     ///< routes longer than factor * moved + slack are not searched
+  /// Log-probability cost of a tunnel candidate for a GPS fix (receivers see no satellites in
+  /// tunnels; a fix says the car is not in one).
+  double tunnel_penalty = 6.0;
+  double route_factor = 2.0;  ///< routes longer than factor * moved + slack are not searched
   double route_slack_m = 200.0;
   double max_speed_mps = 55.0;  ///< bounds routes across time gaps
   /// A fix this far (or 2 sigma) behind the last one is standstill jitter, not a loop round.
   double backtrack_tolerance_m = 10.0;
+  /// Log-probability cost per metre of such a backward link: jitter of a metre or two is cheap,
+  /// a steady backward drift (the other direction of a two-way road) is not.
+  double backtrack_penalty_per_m = 0.5;
   /// Log-probability cost of a U-turn at an intersection, tried only where nothing else links.
   double uturn_penalty = 10.0;
   /// Transition scale of the difference between the road's change of bearing and the gyro's
   /// change of heading: exp(-|difference| / scale).
   double turn_scale_deg = 15.0;
+  /// A fix further than this many sigma (plus half their spacing) from the midpoint of its two
+  /// neighbours is a multipath spike: left unmatched (offline matching).
+  double spike_sigmas = 4.0;
 };
 
 /// The match of one epoch.
@@ -72,6 +82,7 @@ struct MatchResult {
   std::vector<MatchedEpoch> epochs;
   std::vector<RoutePiece> pieces;
   std::size_t unmatched = 0;   ///< epochs far from every road
+  std::size_t spikes = 0;      ///< multipath spikes left out (counted in unmatched too)
   std::size_t breaks = 0;      ///< places where no route joined two epochs
   std::size_t backtracks = 0;  ///< epochs linked backwards (standstill jitter)
   std::size_t uturns = 0;      ///< epochs linked only by a U-turn at an intersection

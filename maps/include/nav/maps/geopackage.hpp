@@ -13,7 +13,7 @@
 namespace nav::maps {
 
 /// Schema version written by this build; readers refuse any other.
-inline constexpr int kMapSchemaVersion = 1;
+inline constexpr int kMapSchemaVersion = 2;
 
 /// What `navigator inspect MAP.gpkg` reports.
 struct MapInfo {

@@ -26,6 +26,7 @@ struct EdgeInfo {
   bool forward = true;     ///< along the OSM way's node order
   EdgeIndex reverse;       ///< the same road the other way, if drivable (else itself)
   bool has_reverse = false;
+  bool tunnel = false;  ///< no sky: a GPS fix is evidence against it
 };
 
 /// Where a point falls on an edge.

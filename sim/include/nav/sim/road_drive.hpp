@@ -24,7 +24,8 @@ struct RoadDriveConfig {
   double turn_speed_mps = 6.0;     ///< at junctions turning more than 30 degrees
   double stop_probability = 0.15;  ///< at a junction
   double min_stop_s = 5.0, max_stop_s = 25.0;
-  double max_yaw_rate_dps = 35.0;
+  double max_yaw_rate_dps = 60.0;
+  double lateral_accel_mps2 = 2.0;  ///< comfort limit on bends
   double min_turn_radius_m = 5.5;
   bool prefer_highways = false;
 };
@@ -42,6 +43,8 @@ class RoadDrive {
   }
   /// Offset along the first edge where the drive began.
   double startOffsetM() const { return start_offset_m_; }
+  /// The car is in a tunnel: no GPS.
+  bool inTunnel() const { return net_.edge(route_[cursor_]).tunnel; }
   /// Offset along the current edge.
   double offsetM() const { return offset_m_; }
 

@@ -43,6 +43,7 @@ class UrbanDrive {
   /// Advances by dt_s and returns the new truth.
   const TruthState& step(double dt_s);
   const TruthState& state() const { return s_; }
+  bool inTunnel() const { return false; }
 
  private:
   enum class Phase { kLeg, kTurn, kStopped };
