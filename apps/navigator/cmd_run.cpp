@@ -13,6 +13,9 @@
 #include "nav/core/track_score.hpp"
 #include "nav/core/track_writer.hpp"
 #include "nav/fusion/engine.hpp"
+#include "nav/mapmatch/route_output.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "nav/maps/memory_road_network.hpp"
 #include "progress.hpp"
 #include "run_options.hpp"
 #include "track_export.hpp"
@@ -70,11 +73,8 @@ int runRun(const Argv& argv) {
     return 0;
   }
   RunOptions opt = buildRunOptions(args);
-  if (opt.map_path) {
-    std::cerr << "navigator run: map matching (--map) is not implemented yet in this version; "
-                 "run without --map for heading and dead reckoning\n";
-    return 1;
-  }
+  std::optional<maps::MemoryRoadNetwork> map;
+  if (opt.map_path) map.emplace(maps::readGeoPackage(*opt.map_path));
 
   // Declination: flag, else the World Magnetic Model at the start or the first GPS fix.
   double declination = 0.0;
@@ -116,7 +116,9 @@ int runRun(const Argv& argv) {
     for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;
     std::cerr << '\n';
   }
-  fusion::Engine engine(opt.engine);
+  fusion::Engine engine(opt.engine, map ? &*map : nullptr);
+  std::vector<mapmatch::RoutePoint> route_points;
+  std::size_t last_epoch = 0;
   if (opt.start_lat) {
     engine.setStart({*opt.start_lat, *opt.start_lon}, 10.0, opt.start_heading_deg, 5.0);
   }
@@ -161,6 +163,12 @@ int runRun(const Argv& argv) {
       }
     }
     const Estimate e = engine.estimate();
+    if (const fusion::MapAid* aid = engine.mapAid();
+        aid && opt.route_out && aid->counters().epochs != last_epoch) {
+      last_epoch = aid->counters().epochs;
+      const mapmatch::OnlineMatch& m = aid->lastLagged();
+      if (m.matched) route_points.push_back({m.edge, m.offset_m, false});
+    }
     if (heading_init_t < 0.0 && engine.headingFilter().initialized()) heading_init_t = t;
     if (gyro) {
       writer.write(e);
@@ -180,6 +188,13 @@ int runRun(const Argv& argv) {
   }
   progress.done();
   out.commit();
+  if (opt.route_out) {
+    AtomicOutputFile route(*opt.route_out);
+    mapmatch::writeRouteCsv(
+        route.stream(),
+        mapmatch::routeNodes(*map, mapmatch::routeThrough(*map, route_points, 10.0, 20000.0)));
+    route.commit();
+  }
   if (opt.geojson_path) writeGeoJson(*opt.geojson_path, exported);
   if (opt.gpx_path) writeGpx(*opt.gpx_path, exported);
 
@@ -226,6 +241,14 @@ int runRun(const Argv& argv) {
       "odometer %zu; gps %zu); time jumps %zu\n",
       ec.skipped(), ec.gyro_invalid, ec.gyro_out_of_order, ec.compass_invalid, ec.speed_invalid,
       ec.odometer_invalid, ec.gps_invalid, ec.time_jumps);
+  if (const fusion::MapAid* aid = engine.mapAid()) {
+    const auto& mc = aid->counters();
+    std::printf(
+        "map: %zu matcher epochs, %zu matched; road heading fused %zu (rejected %zu), "
+        "across-road position fused %zu (rejected %zu)\n",
+        mc.epochs, mc.matched, mc.heading_fused, mc.heading_rejected, mc.position_fused,
+        mc.position_rejected);
+  }
   if (ec.skipped() > 0) {
     std::cerr << "navigator run: warning: " << ec.skipped() << " implausible samples skipped\n";
   }

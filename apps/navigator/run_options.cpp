@@ -138,7 +138,7 @@ std::vector<FlagSpec> runFlagSpecs() {
   return {
       {"drive", "DRIVE.csv", "recorded drive log (CSV v1); required"},
       {"out", "TRACK.csv", "track output, one row per gyro sample; required"},
-      {"map", "MAP.gpkg", "road map for map matching (not available in this version)"},
+      {"map", "MAP.gpkg", "road map: online matching, road heading and position feedback"},
       {"route-out", "ROUTE.csv", "matched route (needs --map)"},
       {"geojson", "G.json", "estimated track and GPS fixes as RFC 7946 GeoJSON"},
       {"gpx", "G.gpx", "estimated track as GPX 1.1"},
@@ -151,6 +151,7 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"gyro-sign", "1|-1", "-1 flips a gyro that reads positive turning left"},
       {"compass-axes", "SPEC", "file axes onto forward,left (default x,y; e.g. x,-y)"},
       {"gyro-scale", "", "also estimate the gyro scale error"},
+      {"no-road-feedback", "", "with --map: match, but feed nothing back to the filters"},
       {"config", "FILE", "sensor conventions and filter settings, key = value lines"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
       {"quiet", "", "no progress line"},
@@ -164,6 +165,7 @@ RunOptions buildRunOptions(const Args& args) {
   o.out_path = args.required("out");
   o.map_path = args.value("map");
   o.geojson_path = args.value("geojson");
+  o.route_out = args.value("route-out");
   o.gpx_path = args.value("gpx");
   if (args.has("route-out") && !o.map_path) {
     throw UsageError("option --route-out needs --map");
@@ -185,6 +187,10 @@ RunOptions buildRunOptions(const Args& args) {
     o.compass_axes = *ax;
   }
   if (args.has("gyro-scale")) o.engine.heading.estimate_gyro_scale = true;
+  if (args.has("no-road-feedback")) {
+    o.engine.map.heading_feedback = false;
+    o.engine.map.position_feedback = false;
+  }
   if (auto s = args.number("score-after")) o.score_after_s = *s;
   o.quiet = args.has("quiet");
   return o;

@@ -6,8 +6,13 @@
 
 namespace nav::fusion {
 
-Engine::Engine(const EngineConfig& cfg)
-    : cfg_(cfg), heading_(cfg.heading), position_(cfg.position) {}
+Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
+    : cfg_(cfg), heading_(cfg.heading), position_(cfg.position) {
+  if (map) {
+    frame_.emplace(map->frame());
+    map_aid_.emplace(*map, cfg.map);
+  }
+}
 
 bool Engine::stationary(double t) const {
   return t - speed_time_s_ <= cfg_.speed_timeout_s && speed_mps_ < cfg_.stationary_speed_mps;
@@ -59,9 +64,17 @@ void Engine::pushGyro(const GyroSample& s) {
     distance = speed_mps_ * dt * (reverse_ ? -1.0 : 1.0);
   }
   if (heading_.initialized() && position_.initialized()) {
-    const double mid = heading_before + 0.5 * wrapPi(heading_.state()(kTheta) - heading_before);
+    const double turn = wrapPi(heading_.state()(kTheta) - heading_before);
+    const double mid = heading_before + 0.5 * turn;
     position_.predict(distance, mid, heading_.headingVarianceRad2(), dt);
     if (source_ == PositionSource::kNone) source_ = PositionSource::kDeadReckoning;
+    if (map_aid_) {
+      map_aid_->addMotion(std::abs(distance) * position_.odoScale(), turn);
+      if (map_aid_->step(s.time_s, speed_mps_ * position_.odoScale(), reverse_, heading_,
+                         position_)) {
+        source_ = PositionSource::kMap;
+      }
+    }
   }
   distance_m_ += std::abs(distance) * position_.odoScale();
 }
@@ -112,6 +125,7 @@ void Engine::pushGps(const GpsFix& f) {
   const MeasurementStatus st = position_.updateGps(frame_->forward({f.lat_deg, f.lon_deg}), sigma);
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
+    if (map_aid_) map_aid_->noteGps(f.time_s);
   }
   if (st == MeasurementStatus::kRejectedGate) return;  // a multipath jump: its course is suspect
   if (cfg_.use_gps_course && std::isfinite(f.course_deg) && std::isfinite(f.speed_mps)) {
@@ -145,6 +159,10 @@ Estimate Engine::estimate() const {
     e.pos_sd_m = position_.positionSdM();
   }
   e.source = source_;
+  if (map_aid_ && map_aid_->lastMatch().matched) {
+    e.way_id = map_aid_->lastMatch().way_id.value();
+    e.match_conf = map_aid_->lastMatch().confidence;
+  }
   return e;
 }
 

@@ -96,6 +96,29 @@ MeasurementStatus PositionFilter::updateGps(const EastNorth& p, double sigma_m) 
   return MeasurementStatus::kFused;
 }
 
+MeasurementStatus PositionFilter::updateAcrossRoad(const EastNorth& on_road,
+                                                   double road_bearing_rad, double sd_m) {
+  if (!initialized_ || !std::isfinite(on_road.east_m) || !(sd_m > 0.0)) {
+    return MeasurementStatus::kRejectedInvalid;
+  }
+  // h = n . (p - on_road) with n the road's right normal (cos b, -sin b); measured 0.
+  Eigen::Matrix<double, 1, 3> H = Eigen::Matrix<double, 1, 3>::Zero();
+  H(0, kEast) = std::cos(road_bearing_rad);
+  H(0, kNorth) = -std::sin(road_bearing_rad);
+  const double y =
+      -(H(0, kEast) * (x_(kEast) - on_road.east_m) + H(0, kNorth) * (x_(kNorth) - on_road.north_m));
+  const double r = sd_m * sd_m;
+  const PositionVector PHt = P_ * H.transpose();
+  const double S = H.dot(PHt) + r;
+  if (y * y / S > cfg_.gps_gate_chi2) return MeasurementStatus::kRejectedGate;
+  const PositionVector K = PHt / S;
+  x_ += K * y;
+  const PositionMatrix A = PositionMatrix::Identity() - K * H;
+  P_ = (A * P_ * A.transpose() + K * r * K.transpose()).eval();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  return MeasurementStatus::kFused;
+}
+
 MeasurementStatus PositionFilter::updateGpsSpeed(double gps_speed_mps, double measured_speed_mps) {
   if (!std::isfinite(gps_speed_mps) || !std::isfinite(measured_speed_mps) ||
       gps_speed_mps < cfg_.gps_speed_min_mps || measured_speed_mps < cfg_.gps_speed_min_mps) {

@@ -5,6 +5,7 @@
 
 #include "hmm.hpp"
 #include "nav/core/angles.hpp"
+#include "nav/mapmatch/route_output.hpp"
 #include "nav/maps/router.hpp"
 
 namespace nav::mapmatch {
@@ -38,7 +39,6 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
   res.epochs.resize(obs.size());
   std::vector<std::vector<Candidate>> cand(obs.size());
   HmmStepper hmm(net, cfg);
-  maps::Router& router = hmm.router();
 
   // Decodes the piece that ends at epoch `last` and appends it to the result.
   std::vector<std::size_t> piece_epochs;
@@ -70,38 +70,15 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
       m.piece = piece;
       best = c.back;
     }
-    // The route: shortest paths between consecutive matched epochs. An epoch a little behind
-    // the last one (standstill jitter) adds nothing: the car did not drive a loop.
-    RoutePiece rp;
-    maps::RouteResult route;
-    const MatchedEpoch* ref = nullptr;
-    for (std::size_t t : piece_epochs) {
-      const MatchedEpoch& m = res.epochs[t];
-      if (!ref) {
-        rp.edges.push_back(m.edge);
-        rp.start_offset_m = m.offset_m;
-        rp.end_offset_m = m.offset_m;
-        ref = &m;
-        continue;
-      }
-      const double tol = std::max(cfg.backtrack_tolerance_m, 2.0 * obs[t].sigma_m);
-      const bool behind =
-          (m.edge == ref->edge && m.offset_m < ref->offset_m &&
-           ref->offset_m - m.offset_m <= tol) ||
-          (m.edge != ref->edge &&
-           router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, tol, route));
-      if (behind) continue;
-      const double far = cfg.route_factor * 1e4 + cfg.route_slack_m;
-      if (!router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, far, route)) {
-        router.setAllowUTurns(true);  // the decoder linked these with a U-turn
-        router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, far, route);
-        router.setAllowUTurns(false);
-      }
-      for (std::size_t i = 1; i < route.edges.size(); ++i) rp.edges.push_back(route.edges[i]);
-      rp.end_offset_m = m.offset_m;
-      ref = &m;
+    // The route: shortest paths between consecutive matched epochs.
+    std::vector<RoutePoint> points;
+    for (std::size_t t : piece_epochs)
+      points.push_back({res.epochs[t].edge, res.epochs[t].offset_m, false});
+    const double jitter = std::max(cfg.backtrack_tolerance_m, 2.0 * cfg.min_search_radius_m / 5.0);
+    for (RoutePiece& rp :
+         routeThrough(net, points, jitter, cfg.route_factor * 1e4 + cfg.route_slack_m)) {
+      res.pieces.push_back(std::move(rp));
     }
-    res.pieces.push_back(std::move(rp));
     piece_epochs.clear();
   };
 

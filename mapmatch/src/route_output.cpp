@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "nav/maps/router.hpp"
+
 namespace nav::mapmatch {
 namespace {
 
@@ -22,6 +24,56 @@ std::size_t segmentAt(const maps::RoadNetwork& net, EdgeIndex e, double offset_m
 }
 
 }  // namespace
+
+std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
+                                     const std::vector<RoutePoint>& points, double jitter_m,
+                                     double max_gap_m) {
+  std::vector<RoutePiece> pieces;
+  maps::Router router(net);
+  maps::RouteResult route;
+  const RoutePoint* ref = nullptr;
+  for (const RoutePoint& m : points) {
+    if (!ref || m.break_before) {
+      pieces.emplace_back();
+      pieces.back().edges.push_back(m.edge);
+      pieces.back().start_offset_m = pieces.back().end_offset_m = m.offset_m;
+      ref = &m;
+      continue;
+    }
+    RoutePiece& rp = pieces.back();
+    const bool behind =
+        (m.edge == ref->edge && m.offset_m <= ref->offset_m &&
+         ref->offset_m - m.offset_m <= jitter_m) ||
+        (m.edge != ref->edge &&
+         router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, jitter_m, route));
+    if (behind) continue;
+    bool ok = router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, max_gap_m, route);
+    if (!ok) {
+      router.setAllowUTurns(true);  // the decoder may have linked these with a U-turn
+      ok = router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, max_gap_m, route);
+      router.setAllowUTurns(false);
+    }
+    if (ok) {
+      // A point that only a long detour reaches (a momentary wrong direction or road) is an
+      // outlier of the decisions, not a loop the car drove: skip it.
+      const EastNorth a = maps::pointAlongEdge(net, ref->edge, ref->offset_m).snapped;
+      const EastNorth b = maps::pointAlongEdge(net, m.edge, m.offset_m).snapped;
+      const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
+      if (route.distance_m > 3.0 * straight + 60.0) continue;
+    }
+    if (!ok) {  // nothing joins them: a new piece
+      pieces.emplace_back();
+      pieces.back().edges.push_back(m.edge);
+      pieces.back().start_offset_m = pieces.back().end_offset_m = m.offset_m;
+      ref = &m;
+      continue;
+    }
+    for (std::size_t i = 1; i < route.edges.size(); ++i) rp.edges.push_back(route.edges[i]);
+    rp.end_offset_m = m.offset_m;
+    ref = &m;
+  }
+  return pieces;
+}
 
 std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,
                                   const std::vector<RoutePiece>& pieces) {

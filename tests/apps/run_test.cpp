@@ -140,12 +140,4 @@ TEST(Run, GivenBadOptionsWhenRunThenExit2WithTheReason) {
   EXPECT_NE(r.output.find(cfg + ":2: unknown setting 'wobble'"), std::string::npos) << r.output;
 }
 
-TEST(Run, GivenAMapWhenMatchingIsNotBuiltYetThenExit1AndSaysSo) {
-  TempDir dir;
-  const auto r = runCommand(navigator() + " run --map m.gpkg --drive " + dataPath("rav4_i280.csv") +
-                            " --out " + dir.file("t.csv"));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("not implemented yet"), std::string::npos);
-}
-
 }  // namespace nav

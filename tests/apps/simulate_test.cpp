@@ -86,4 +86,27 @@ TEST_F(SimulateMonaco, GivenTheUrbanCanyonScenarioWhenSimulatedThenMultipathIsIn
             2);
 }
 
+TEST_F(SimulateMonaco,
+       GivenAHighwayDriveWhenReplayedWithTheMapThenEveryEpochIsMatchedAndTheRouteFollowsTheTruth) {
+  const std::string drive = dir_->file("hw.csv"), gt = dir_->file("hw_gt.csv");
+  ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
+                       " --duration 1800 --seed 6 --scenario highway --truth-route " + gt)
+                .exit_code,
+            0);
+  const std::string route = dir_->file("hw_route.csv"), track = dir_->file("hw_track.csv");
+  const auto r = runCommand(navigator() + " run --quiet --map " + map_ + " --drive " + drive +
+                            " --out " + track + " --route-out " + route + " --gps-outage 600:1200");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::printf("[simulated highway, with map] %s", r.output.substr(r.output.find("map:")).c_str());
+  EXPECT_GT(number(r.output, "road heading fused ([0-9]+)"), 100.0);
+  EXPECT_GT(number(r.output, "across-road position fused ([0-9]+)"), 100.0);
+  const auto e =
+      runCommand(navigator() + " eval --route " + route + " --gt-route " + gt + " --map " + map_);
+  const double acc = number(e.output, "route accuracy: ([0-9.]+)");
+  std::printf("[simulated highway, with map] engine route accuracy %.4f\n", acc);
+  EXPECT_GE(acc, 0.99);
+  // Every track row after the first GPS fix names its road.
+  EXPECT_EQ(runCommand("tail -n +100 " + track + " | awk -F, '$15 == \"\"' | wc -l").output, "0\n");
+}
+
 }  // namespace nav

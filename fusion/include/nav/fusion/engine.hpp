@@ -16,6 +16,7 @@
 #include "nav/core/plausibility.hpp"
 #include "nav/core/samples.hpp"
 #include "nav/fusion/heading_filter.hpp"
+#include "nav/fusion/map_aid.hpp"
 #include "nav/fusion/position_filter.hpp"
 #include "nav/gps/fix_quality.hpp"
 
@@ -33,6 +34,7 @@ struct EngineConfig {
   double max_disorder_s = 0.05;        ///< samples this much older than the last are tolerated
   bool use_gps_course = true;
   bool use_gps_speed = true;  ///< GPS speed calibrates the odometer scale
+  MapAidConfig map;           ///< with a map: matching and feedback
 };
 
 /// What the engine counted: accepted and skipped samples by sensor and reason.
@@ -50,7 +52,9 @@ struct EngineCounters {
 
 class Engine {
  public:
-  explicit Engine(const EngineConfig& cfg = {});
+  /// `map` (optional, must outlive the engine): the road network to match to and feed back from.
+  /// With a map the engine works in the map's frame.
+  explicit Engine(const EngineConfig& cfg = {}, const maps::RoadNetwork* map = nullptr);
 
   void pushGyro(const GyroSample& s);
   void pushCompass(const CompassSample& s);
@@ -72,6 +76,8 @@ class Engine {
   const PositionFilter& positionFilter() const { return position_; }
   const EngineCounters& counters() const { return counters_; }
   const EngineConfig& config() const { return cfg_; }
+  /// The map aid (null without a map).
+  const MapAid* mapAid() const { return map_aid_ ? &*map_aid_ : nullptr; }
   /// Total distance driven so far by the odometry (scaled), metres.
   double distanceM() const { return distance_m_; }
 
@@ -83,6 +89,7 @@ class Engine {
   HeadingFilter heading_;
   PositionFilter position_;
   std::optional<LocalFrame> frame_;
+  std::optional<MapAid> map_aid_;
   EngineCounters counters_;
   double last_time_s_ = -1e300;
   double last_gyro_time_s_ = 0.0;

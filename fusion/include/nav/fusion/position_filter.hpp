@@ -53,6 +53,10 @@ class PositionFilter {
 
   /// A GPS fix in the local frame with its 1-sigma horizontal error.
   MeasurementStatus updateGps(const EastNorth& p, double sigma_m);
+  /// The car is on a road: its distance from the line through `on_road` with bearing
+  /// `road_bearing_rad` is zero, within `sd_m`. Corrects the position across the road only.
+  MeasurementStatus updateAcrossRoad(const EastNorth& on_road, double road_bearing_rad,
+                                     double sd_m);
   /// GPS speed against the speedometer's reading at the same instant: calibrates the scale.
   MeasurementStatus updateGpsSpeed(double gps_speed_mps, double measured_speed_mps);
 

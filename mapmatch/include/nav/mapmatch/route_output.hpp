@@ -15,6 +15,19 @@ struct RouteNode {
   int piece = 0;
 };
 
+/// A position on the road network that a route passes.
+struct RoutePoint {
+  EdgeIndex edge;
+  double offset_m = 0.0;
+  bool break_before = false;  ///< no route joins it to the previous point: a new piece
+};
+
+/// Joins matched positions into route pieces by shortest paths. A point a little behind the
+/// previous one (within `jitter_m`, standstill jitter) adds nothing: the car drove no loop.
+std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
+                                     const std::vector<RoutePoint>& points, double jitter_m,
+                                     double max_gap_m);
+
 /// The node rows of the matched pieces.
 std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,
                                   const std::vector<RoutePiece>& pieces);

@@ -1,0 +1,85 @@
+#pragma once
+/// @file map_aid.hpp
+/// What the road map gives back to the filters: the engine's position is matched to the road
+/// online (nav::mapmatch::OnlineMatcher, fed with the car's own odometer distance and gyro turn),
+/// and confident matches feed back as
+/// - a heading measurement: the road's bearing in the direction of travel, where the road has
+///   been straight over the recent distance (it also keeps the gyro bias and the compass
+///   calibrated on long straights);
+/// - a position measurement across the road (the car is on it), while GPS is quiet.
+/// Only unambiguous, confident matches feed back, so a wrong match cannot lock the car in; GPS,
+/// when it returns, corrects it. No allocation per step once the matcher's buffers have grown.
+
+#include <cstddef>
+
+#include "nav/fusion/heading_filter.hpp"
+#include "nav/fusion/position_filter.hpp"
+#include "nav/mapmatch/online_matcher.hpp"
+
+namespace nav::fusion {
+
+struct MapAidConfig {
+  double epoch_interval_s = 1.0;  ///< one matcher epoch per this much time
+  double min_confidence = 0.9;    ///< posterior needed to feed back
+  bool heading_feedback = true;
+  bool position_feedback = true;
+  double straight_window_m = 20.0;  ///< the road must be straight this far back and ahead
+  double straight_max_turn_deg = 3.0;
+  double road_heading_sd_deg = 1.5;    ///< map accuracy of a straight road's bearing
+  double road_lateral_sd_m = 3.0;      ///< lane and map error across the road
+  double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
+  double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
+  double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission
+  mapmatch::MatchConfig match;
+};
+
+struct MapAidCounters {
+  std::size_t epochs = 0;
+  std::size_t matched = 0;
+  std::size_t heading_fused = 0;
+  std::size_t heading_rejected = 0;
+  std::size_t position_fused = 0;
+  std::size_t position_rejected = 0;
+};
+
+class MapAid {
+ public:
+  MapAid(const maps::RoadNetwork& net, const MapAidConfig& cfg);
+
+  /// Adds the car's motion over one gyro step: distance driven and heading change.
+  void addMotion(double distance_m, double turn_rad) {
+    distance_since_m_ += distance_m;
+    turn_since_rad_ += turn_rad;
+  }
+  /// Notes a GPS fix (the car is under open sky then).
+  void noteGps(double time_s) {
+    last_gps_s_ = time_s;
+    gps_since_ = true;
+  }
+  /// Runs a matcher epoch when one is due and feeds back. Returns true if the position was
+  /// corrected by the map.
+  bool step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
+            PositionFilter& position);
+
+  const mapmatch::OnlineMatch& lastMatch() const { return last_; }
+  /// The fixed-lag (smoothed) decision of the matcher, a few epochs back: for route output.
+  const mapmatch::OnlineMatch& lastLagged() const { return matcher_.lagged(); }
+  const MapAidCounters& counters() const { return counters_; }
+  const maps::RoadNetwork& network() const { return net_; }
+
+ private:
+  bool roadStraight(EdgeIndex e, double offset_m) const;
+  const maps::RoadNetwork& net_;
+  MapAidConfig cfg_;
+  mapmatch::OnlineMatcher matcher_;
+  mapmatch::OnlineMatch last_;
+  MapAidCounters counters_;
+  double next_epoch_s_ = -1e300;
+  double distance_since_m_ = 0.0;
+  double turn_since_rad_ = 0.0;
+  double last_gps_s_ = -1e300;
+  bool gps_since_ = false;
+  bool first_ = true;
+};
+
+}  // namespace nav::fusion

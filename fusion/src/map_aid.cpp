@@ -1,0 +1,68 @@
+#include "nav/fusion/map_aid.hpp"
+
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+
+namespace nav::fusion {
+
+MapAid::MapAid(const maps::RoadNetwork& net, const MapAidConfig& cfg)
+    : net_(net), cfg_(cfg), matcher_(net, cfg.match, 5) {}
+
+bool MapAid::roadStraight(EdgeIndex e, double offset_m) const {
+  const double len = net_.edge(e).length_m;
+  const double w = cfg_.straight_window_m;
+  if (offset_m < w || offset_m > len - w) return false;  // near a junction: not for heading
+  const double b0 = maps::pointAlongEdge(net_, e, offset_m - w).bearing_rad;
+  const double b1 = maps::pointAlongEdge(net_, e, offset_m).bearing_rad;
+  const double b2 = maps::pointAlongEdge(net_, e, offset_m + w).bearing_rad;
+  const double lim = degToRad(cfg_.straight_max_turn_deg);
+  return std::abs(wrapPi(b1 - b0)) < lim && std::abs(wrapPi(b2 - b1)) < lim;
+}
+
+bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
+                  PositionFilter& position) {
+  if (time_s < next_epoch_s_ || !heading.initialized() || !position.initialized()) return false;
+  next_epoch_s_ = time_s + cfg_.epoch_interval_s;
+  ++counters_.epochs;
+  mapmatch::Observation o;
+  o.time_s = time_s;
+  o.position = position.position();
+  o.sigma_m = std::max(position.positionSdM(), 3.0);
+  o.heading_rad = degToRad(heading.headingDeg()) + (reverse ? kPi : 0.0);
+  // The road bends where the car cuts corners and changes lanes: a loose heading term.
+  o.heading_sd_rad = degToRad(heading.headingSdDeg() + cfg_.heading_match_sd_deg);
+  o.distance_since_prev_m = first_ ? mapmatch::kUnknown : distance_since_m_;
+  o.turn_since_prev_rad = first_ ? mapmatch::kUnknown : turn_since_rad_;
+  o.gps = gps_since_;
+  first_ = false;
+  distance_since_m_ = 0.0;
+  turn_since_rad_ = 0.0;
+  gps_since_ = false;
+  last_ = matcher_.push(o);
+  if (!last_.matched) return false;
+  ++counters_.matched;
+  if (last_.ambiguous || last_.confidence < cfg_.min_confidence || speed_mps < cfg_.min_speed_mps) {
+    return false;
+  }
+  if (cfg_.heading_feedback && roadStraight(last_.edge, last_.offset_m)) {
+    const double road_deg = radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0);
+    const auto st = heading.updateHeading(road_deg, cfg_.road_heading_sd_deg);
+    if (st == MeasurementStatus::kFused)
+      ++counters_.heading_fused;
+    else
+      ++counters_.heading_rejected;
+  }
+  if (cfg_.position_feedback && time_s - last_gps_s_ > cfg_.gps_quiet_s) {
+    const auto st =
+        position.updateAcrossRoad(last_.snapped, last_.bearing_rad, cfg_.road_lateral_sd_m);
+    if (st == MeasurementStatus::kFused) {
+      ++counters_.position_fused;
+      return true;
+    }
+    ++counters_.position_rejected;
+  }
+  return false;
+}
+
+}  // namespace nav::fusion
