@@ -76,7 +76,16 @@ int runRun(const Argv& argv) {
   std::optional<maps::MemoryRoadNetwork> map;
   if (opt.map_path) map.emplace(maps::readGeoPackage(*opt.map_path));
 
-  // Declination: flag, else the World Magnetic Model at the start or the first GPS fix.
+  // Warm start: the state file of the last drive.
+  std::optional<fusion::EngineState> state;
+  if (opt.state_path) {
+    std::string why;
+    state = fusion::readEngineState(*opt.state_path, why);
+    if (!state) std::cerr << "navigator run: warning: " << why << "; cold start\n";
+  }
+
+  // Declination: flag, else the World Magnetic Model at the start, the first GPS fix or the
+  // position of the state file.
   double declination = 0.0;
   std::string declination_note = "from --declination-deg";
   if (opt.declination_deg) {
@@ -87,6 +96,8 @@ int runRun(const Argv& argv) {
       where = LatLon{*opt.start_lat, *opt.start_lon};
     else if (auto f = firstFix(opt))
       where = LatLon{f->lat_deg, f->lon_deg};
+    else if (state && state->has_position)
+      where = LatLon{state->lat_deg, state->lon_deg};
     if (where) {
       double year = decimalYearToday();
       if (opt.date) {
@@ -119,6 +130,8 @@ int runRun(const Argv& argv) {
   fusion::Engine engine(opt.engine, map ? &*map : nullptr);
   std::vector<mapmatch::RoutePoint> route_points;
   std::size_t last_epoch = 0;
+  if (state) engine.restoreState(*state);
+  const bool warm = state.has_value();
   if (opt.start_lat) {
     engine.setStart({*opt.start_lat, *opt.start_lon}, 10.0, opt.start_heading_deg, 5.0);
   }
@@ -196,6 +209,7 @@ int runRun(const Argv& argv) {
     route.commit();
   }
   if (opt.geojson_path) writeGeoJson(*opt.geojson_path, exported);
+  if (opt.state_path) fusion::writeEngineState(*opt.state_path, engine.saveState());
   if (opt.gpx_path) writeGpx(*opt.gpx_path, exported);
 
   // Summary.
@@ -204,8 +218,8 @@ int runRun(const Argv& argv) {
   const auto& ec = engine.counters();
   const Estimate e = engine.estimate();
   std::printf("navigator run: %s -> %s\n", opt.drive_path.c_str(), opt.out_path.c_str());
-  std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven\n", track_rows,
-              last_t - first_t, engine.distanceM());
+  std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven%s\n", track_rows,
+              last_t - first_t, engine.distanceM(), warm ? "; warm start from the state file" : "");
   std::printf("declination: %.2f deg (%s)\n", declination, declination_note.c_str());
   char calibrated[64] = "never (not enough turning)";
   if (hc.calibrated_at_s >= 0.0) {

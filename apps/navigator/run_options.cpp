@@ -153,6 +153,7 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"gyro-scale", "", "also estimate the gyro scale error"},
       {"no-road-feedback", "", "with --map: match, but feed nothing back to the filters"},
       {"config", "FILE", "sensor conventions and filter settings, key = value lines"},
+      {"state", "FILE", "warm start: read calibration and last position, update it at the end"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
       {"quiet", "", "no progress line"},
   };
@@ -166,6 +167,7 @@ RunOptions buildRunOptions(const Args& args) {
   o.map_path = args.value("map");
   o.geojson_path = args.value("geojson");
   o.route_out = args.value("route-out");
+  o.state_path = args.value("state");
   o.gpx_path = args.value("gpx");
   if (args.has("route-out") && !o.map_path) {
     throw UsageError("option --route-out needs --map");

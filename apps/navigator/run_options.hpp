@@ -29,6 +29,7 @@ struct RunOptions {
   std::string out_path;
   std::optional<std::string> map_path;
   std::optional<std::string> route_out;
+  std::optional<std::string> state_path;
   std::optional<std::string> geojson_path;
   std::optional<std::string> gpx_path;
   bool gps_off = false;

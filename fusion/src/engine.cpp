@@ -137,6 +137,40 @@ void Engine::pushGps(const GpsFix& f) {
   }
 }
 
+EngineState Engine::saveState() const {
+  EngineState s;
+  s.gyro_bias_dps = heading_.gyroBiasDps();
+  s.compass_calibrated = heading_.compassCalibrated();
+  s.mag_off_x = heading_.magOffX();
+  s.mag_off_y = heading_.magOffY();
+  s.mag_amp_x = heading_.magAmpX();
+  s.mag_amp_y = heading_.magAmpY();
+  s.odo_scale = position_.odoScale();
+  const Estimate e = estimate();
+  s.has_position = std::isfinite(e.lat_deg);
+  s.lat_deg = e.lat_deg;
+  s.lon_deg = e.lon_deg;
+  s.has_heading = heading_.initialized();
+  s.heading_deg = e.heading_deg;
+  return s;
+}
+
+void Engine::restoreState(const EngineState& s) {
+  heading_.setGyroBias(s.gyro_bias_dps, 0.05);
+  if (s.compass_calibrated) {
+    const double amp = 0.5 * (s.mag_amp_x + s.mag_amp_y);
+    heading_.setCompassCalibration(s.mag_off_x, s.mag_off_y, s.mag_amp_x, s.mag_amp_y, 0.03 * amp,
+                                   0.02 * amp);
+  }
+  position_.setOdoScale(s.odo_scale, 0.005);
+  if (s.has_position) {
+    setStart({s.lat_deg, s.lon_deg}, 5.0,
+             s.has_heading ? std::optional<double>(s.heading_deg) : std::nullopt, 3.0);
+  } else if (s.has_heading) {
+    heading_.initializeHeading(s.heading_deg, 3.0);
+  }
+}
+
 Estimate Engine::estimate() const {
   Estimate e;
   e.time_s = last_gyro_time_s_;

@@ -140,4 +140,38 @@ TEST(Run, GivenBadOptionsWhenRunThenExit2WithTheReason) {
   EXPECT_NE(r.output.find(cfg + ":2: unknown setting 'wobble'"), std::string::npos) << r.output;
 }
 
+TEST(
+    RunWarmStart,
+    GivenTheStateOfAnEarlierDriveWhenTheNextStartsWithoutGpsThenItStartsFromThatCalibrationAndPosition) {
+  TempDir dir;
+  const std::string state = dir.file("car.state");
+  const std::string base = navigator() + " run --quiet --date 2018-08-02 --drive " +
+                           dataPath("rav4_i280.csv") + " --state " + state + " --out ";
+  auto r = runCommand(base + dir.file("t1.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no state file"), std::string::npos);  // first drive: cold start
+  std::ifstream in(state);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const double bias = number(text, "gyro_bias_dps = ([-0-9.]+)");
+  const double lat = number(text, "lat_deg = ([-0-9.]+)");
+  EXPECT_NEAR(bias, -0.03, 0.01);  // the RAV4 gyro's bias (data README: about -0.03 deg/s)
+  r = runCommand(base + dir.file("t2.csv") + " --gps off");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warm start from the state file"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("declination 0 assumed"),
+            std::string::npos);  // WMM at the state's position
+  std::ifstream t2(dir.file("t2.csv"));
+  std::string header, row;
+  std::getline(t2, header);
+  std::getline(t2, row);
+  // time_s, lat_deg, ...: the first row is where the last drive ended, with its bias.
+  EXPECT_NEAR(std::stod(row.substr(row.find(',') + 1)), lat, 1e-7) << row;
+  EXPECT_NE(row.find(",dr,"), std::string::npos) << row;
+  // A corrupt state file: a warning and a cold start, never a failure.
+  runCommand("echo garbage > " + state);
+  r = runCommand(base + dir.file("t3.csv"));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("not a navigator state file"), std::string::npos) << r.output;
+}
+
 }  // namespace nav

@@ -15,6 +15,7 @@
 #include "nav/core/local_frame.hpp"
 #include "nav/core/plausibility.hpp"
 #include "nav/core/samples.hpp"
+#include "nav/fusion/engine_state.hpp"
 #include "nav/fusion/heading_filter.hpp"
 #include "nav/fusion/map_aid.hpp"
 #include "nav/fusion/position_filter.hpp"
@@ -67,6 +68,12 @@ class Engine {
                 double heading_sd_deg);
   /// Declination to use from now on (true = magnetic + declination), degrees east.
   void setDeclinationDeg(double d) { heading_.setDeclinationDeg(d); }
+
+  /// The calibration, position and heading to save for the next drive.
+  EngineState saveState() const;
+  /// Starts from a saved state (warm start): calibration, and the last position and heading
+  /// with the uncertainty of a car that may have been moved a little.
+  void restoreState(const EngineState& s);
 
   /// The current estimate (position NaN until known).
   Estimate estimate() const;

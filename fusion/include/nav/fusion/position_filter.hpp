@@ -60,6 +60,13 @@ class PositionFilter {
   /// GPS speed against the speedometer's reading at the same instant: calibrates the scale.
   MeasurementStatus updateGpsSpeed(double gps_speed_mps, double measured_speed_mps);
 
+  /// Sets the odometer scale and its sd (warm start).
+  void setOdoScale(double scale, double sd) {
+    x_(kOdoScale) = scale;
+    P_.row(kOdoScale).setZero();
+    P_.col(kOdoScale).setZero();
+    P_(kOdoScale, kOdoScale) = sd * sd;
+  }
   EastNorth position() const { return {x_(kEast), x_(kNorth)}; }
   /// 1-sigma along the longer axis of the horizontal error ellipse.
   double positionSdM() const;

@@ -1,0 +1,30 @@
+#pragma once
+/// @file engine_state.hpp
+/// The engine's warm-start state: calibration (gyro bias, compass offsets and semi-axes,
+/// odometer scale) and the last position and heading, saved at the end of a drive and read at
+/// the start of the next, as a car does after a night in the garage with no GPS.
+/// A small `key = value` text file, written atomically.
+
+#include <optional>
+#include <string>
+
+namespace nav::fusion {
+
+struct EngineState {
+  double gyro_bias_dps = 0.0;
+  bool compass_calibrated = false;
+  double mag_off_x = 0.0, mag_off_y = 0.0, mag_amp_x = 0.0, mag_amp_y = 0.0;
+  double odo_scale = 1.0;
+  bool has_position = false;
+  double lat_deg = 0.0, lon_deg = 0.0;
+  bool has_heading = false;
+  double heading_deg = 0.0;
+};
+
+/// Reads a state file. nullopt (with `why` set) for a missing or corrupt file: the caller then
+/// starts cold, with a warning; never a failure.
+std::optional<EngineState> readEngineState(const std::string& path, std::string& why);
+/// Writes the state atomically. Throws nav::InputError if the file cannot be written.
+void writeEngineState(const std::string& path, const EngineState& s);
+
+}  // namespace nav::fusion
