@@ -23,3 +23,10 @@ target_compile_definitions(bench_match PRIVATE NAV_TEST_DATA_DIR="${PROJECT_SOUR
   NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
 add_dependencies(bench_match navigator)
 nav_set_warnings(bench_match)
+
+add_executable(bench_engine engine_bench.cpp)
+target_link_libraries(bench_engine PRIVATE nav::fusion nav::sim nav::maps benchmark::benchmark_main)
+target_compile_definitions(bench_engine PRIVATE NAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
+add_dependencies(bench_engine navigator)
+nav_set_warnings(bench_engine)

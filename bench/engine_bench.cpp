@@ -1,0 +1,101 @@
+// The engine with a map (Monaco, real OSM): per-step latency of the push API and the whole
+// `navigator run --map` replay of a simulated 50-minute drive, with its peak memory.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+
+#include "nav/fusion/engine.hpp"
+#include "nav/maps/geopackage.hpp"
+#include "nav/maps/memory_road_network.hpp"
+#include "nav/maps/osm_import.hpp"
+#include "nav/sim/road_drive.hpp"
+#include "nav/sim/sensor_models.hpp"
+
+namespace {
+using namespace nav;
+const std::string kData = NAV_TEST_DATA_DIR;
+const std::string kExe = NAV_NAVIGATOR_EXE;
+
+const std::string& monacoMap() {
+  static const std::string p = [] {
+    const std::string path = "/tmp/navigator_bench_engine_monaco.gpkg";
+    if (std::system((kExe + " import --quiet --osm " + kData + "/osm/monaco.osm.pbf --out " + path +
+                     " > /dev/null")
+                        .c_str()) != 0) {
+      std::abort();
+    }
+    return path;
+  }();
+  return p;
+}
+
+void BM_EngineStepWithMap(benchmark::State& state) {
+  const maps::MemoryRoadNetwork net(maps::readGeoPackage(monacoMap()));
+  std::vector<double> ns;
+  for (auto _ : state) {
+    fusion::Engine engine({}, &net);
+    sim::RoadDrive drive(net, {}, 7);
+    sim::GyroSimulator gyro({}, 8);
+    sim::OdometerSimulator odo({}, 9);
+    ns.clear();
+    ns.reserve(30000);
+    for (int i = 0; i < 30000; ++i) {  // 50 minutes at 10 Hz
+      const sim::TruthState& s = drive.step(0.1);
+      const auto t0 = std::chrono::steady_clock::now();
+      engine.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
+      if (i % 10 == 0) {
+        GpsFix f;
+        f.time_s = s.time_s;
+        const LatLon p = net.frame().reverse({s.east_m, s.north_m});
+        f.lat_deg = p.lat_deg;
+        f.lon_deg = p.lon_deg;
+        f.speed_mps = s.speed_mps;
+        f.course_deg = s.heading_deg;
+        if (s.time_s < 600.0 || s.time_s > 1200.0) engine.pushGps(f);
+      }
+      engine.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
+      benchmark::DoNotOptimize(engine.estimate());
+      ns.push_back(
+          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double p) {
+    return ns[static_cast<std::size_t>(p * static_cast<double>(ns.size() - 1))];
+  };
+  state.counters["median_us"] = pct(0.5) / 1000.0;
+  state.counters["p999_us"] = pct(0.999) / 1000.0;
+  state.counters["max_us"] = ns.back() / 1000.0;
+  state.SetLabel("speed + gyro (+ GPS at 1 Hz) push and estimate, matcher epoch every 1 s");
+}
+BENCHMARK(BM_EngineStepWithMap)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_RunWithMapWholeProcess50Min(benchmark::State& state) {
+  static const std::string drive = [] {
+    const std::string p = "/tmp/navigator_bench_drive_map_50min.csv";
+    if (std::system((kExe + " simulate --quiet --map " + monacoMap() + " --out " + p +
+                     " --duration 3000 --seed 4 > /dev/null")
+                        .c_str()) != 0) {
+      std::abort();
+    }
+    return p;
+  }();
+  const std::string cmd =
+      kExe + " run --quiet --map " + monacoMap() + " --drive " + drive +
+      " --out /tmp/navigator_bench_track_map.csv --gps-outage 600:1200 > /dev/null";
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) state.SkipWithError("navigator run failed");
+  }
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  state.counters["realtime_x"] = benchmark::Counter(
+      3000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["children_max_rss_MiB"] = static_cast<double>(u.ru_maxrss) / 1024.0;
+  state.SetLabel("3000 s simulated on Monaco, 10 Hz, map load included");
+}
+BENCHMARK(BM_RunWithMapWholeProcess50Min)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
