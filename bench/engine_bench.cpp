@@ -1,7 +1,9 @@
 // The engine with a map (Monaco, real OSM): per-step latency of the push API and the whole
 // `navigator run --map` replay of a simulated 50-minute drive, with its peak memory.
 #include <benchmark/benchmark.h>
+
 #include <sys/resource.h>
+#include "latency.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -62,13 +64,7 @@ void BM_EngineStepWithMap(benchmark::State& state) {
           std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double p) {
-    return ns[static_cast<std::size_t>(p * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["median_us"] = pct(0.5) / 1000.0;
-  state.counters["p999_us"] = pct(0.999) / 1000.0;
-  state.counters["max_us"] = ns.back() / 1000.0;
+  bench::reportLatency(state, ns);
   state.SetLabel("speed + gyro (+ GPS at 1 Hz) push and estimate, matcher epoch every 1 s");
 }
 BENCHMARK(BM_EngineStepWithMap)->Unit(benchmark::kMillisecond)->Iterations(3);

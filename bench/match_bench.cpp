@@ -2,6 +2,8 @@
 // throughput by sampling interval and search radius, online step latency, whole process.
 #include <benchmark/benchmark.h>
 
+#include "latency.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -76,14 +78,7 @@ void BM_OnlineStepLatency(benchmark::State& state) {
           std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double p) {
-    return ns[static_cast<std::size_t>(p * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["median_us"] = pct(0.5) / 1000.0;
-  state.counters["p99_us"] = pct(0.99) / 1000.0;
-  state.counters["p999_us"] = pct(0.999) / 1000.0;
-  state.counters["max_us"] = ns.back() / 1000.0;
+  bench::reportLatency(state, ns);
   state.SetLabel("one push per 1 s fix, lag 5, times per step");
 }
 BENCHMARK(BM_OnlineStepLatency)->Unit(benchmark::kMillisecond);

@@ -13,9 +13,7 @@ using test::runCommand;
 using test::TempDir;
 
 double number(const std::string& out, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex(pattern))) return -1.0;
-  return std::stod(m[1]);
+  return test::capturedNumber(out, pattern);
 }
 
 class SimulateMonaco : public ::testing::Test {

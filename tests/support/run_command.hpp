@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <string>
 
 namespace nav::test {
@@ -27,6 +28,13 @@ inline CommandResult runCommand(const std::string& cmd) {
 }
 
 inline std::string navigator() { return NAV_NAVIGATOR_EXE; }
+
+/// The first capture of `pattern` in `text` as a number; -1 when absent.
+inline double capturedNumber(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) return -1.0;
+  return std::stod(m[1]);
+}
 inline std::string dataPath(const std::string& name) {
   return std::string(NAV_TEST_DATA_DIR) + "/" + name;
 }
