@@ -32,8 +32,10 @@ std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
   maps::Router router(net);
   maps::RouteResult route;
   const RoutePoint* ref = nullptr;
+  int skipped = 0;  // detour points skipped in a row
   for (const RoutePoint& m : points) {
-    if (!ref || m.break_before) {
+    if (!ref || m.break_before || skipped >= 3) {  // a wrong reference must not block the rest
+      skipped = 0;
       pieces.emplace_back();
       pieces.back().edges.push_back(m.edge);
       pieces.back().start_offset_m = pieces.back().end_offset_m = m.offset_m;
@@ -59,8 +61,12 @@ std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
       const EastNorth a = maps::pointAlongEdge(net, ref->edge, ref->offset_m).snapped;
       const EastNorth b = maps::pointAlongEdge(net, m.edge, m.offset_m).snapped;
       const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
-      if (route.distance_m > 3.0 * straight + 60.0) continue;
+      if (route.distance_m > 3.0 * straight + 60.0) {
+        ++skipped;
+        continue;
+      }
     }
+    skipped = 0;
     if (!ok) {  // nothing joins them: a new piece
       pieces.emplace_back();
       pieces.back().edges.push_back(m.edge);
