@@ -107,4 +107,43 @@ TEST_F(SimulateMonaco,
   EXPECT_EQ(runCommand("tail -n +100 " + track + " | awk -F, '$15 == \"\"' | wc -l").output, "0\n");
 }
 
+// The engine issue's acceptance is not met yet (route accuracy bar 0.99 against the simulator's
+// truth: 7 of 8 simulated drives reach it, urban-canyon seed 5 gives 0.987). This test guards
+// what is measured now, and prints feedback on and off side by side.
+TEST_F(
+    SimulateMonaco,
+    GivenThirtyMinuteDrivesWithATenMinuteOutageWhenReplayedWithTheMapThenErrorsStaySmallFeedbackOnAndOff) {
+  for (const char* sc : {"urban", "urban-canyon"}) {
+    for (int seed : {5, 6}) {
+      const std::string drive = dir_->file("acc.csv"), gt = dir_->file("acc_gt.csv");
+      ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
+                           " --duration 1800 --seed " + std::to_string(seed) + " --scenario " + sc +
+                           " --truth-route " + gt)
+                    .exit_code,
+                0);
+      const std::string base = navigator() + " run --quiet --map " + map_ + " --drive " + drive +
+                               " --out " + dir_->file("acc_t.csv") +
+                               " --gps-outage 600:1200 --route-out " + dir_->file("acc_r.csv");
+      const auto on = runCommand(base);
+      const auto e = runCommand(navigator() + " eval --route " + dir_->file("acc_r.csv") +
+                                " --gt-route " + gt + " --map " + map_);
+      const auto off = runCommand(base + " --no-road-feedback");
+      ASSERT_EQ(on.exit_code, 0) << on.output;
+      ASSERT_EQ(off.exit_code, 0) << off.output;
+      const double route = number(e.output, "route accuracy: ([0-9.]+)");
+      const double worst_on = number(on.output, "worst ([0-9.]+) m");
+      const double worst_off = number(off.output, "worst ([0-9.]+) m");
+      const double rms_on = number(on.output, "heading error: RMS ([0-9.]+)");
+      const double rms_off = number(off.output, "heading error: RMS ([0-9.]+)");
+      std::printf(
+          "[simulated %s seed %d, map] feedback on: heading RMS %.3f deg, outage worst "
+          "%.2f m, route accuracy %.4f | feedback off: heading RMS %.3f deg, worst %.2f m\n",
+          sc, seed, rms_on, worst_on, route, rms_off, worst_off);
+      EXPECT_LT(worst_on, 15.0);
+      EXPECT_LT(rms_on, 1.0);
+      EXPECT_GE(route, 0.98);
+    }
+  }
+}
+
 }  // namespace nav

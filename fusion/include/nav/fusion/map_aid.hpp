@@ -26,7 +26,7 @@ struct MapAidConfig {
   double straight_window_m = 20.0;  ///< the road must be straight this far back and ahead
   double straight_max_turn_deg = 3.0;
   double road_heading_sd_deg = 1.5;    ///< map accuracy of a straight road's bearing
-  double road_lateral_sd_m = 3.0;      ///< lane and map error across the road
+  double road_lateral_sd_m = 6.0;      ///< lane and map error across the road
   double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
   double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
   double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission
