@@ -9,14 +9,11 @@
 
 namespace nav {
 namespace {
+using test::capturedNumber;
 using test::dataPath;
 using test::navigator;
 using test::runCommand;
 using test::TempDir;
-
-double number(const std::string& out, const std::string& pattern) {
-  return test::capturedNumber(out, pattern);
-}
 
 std::size_t lines(const std::string& path) {
   std::ifstream in(path);
@@ -39,19 +36,20 @@ TEST(
   // One row per gyro sample (6256) plus the header.
   EXPECT_EQ(lines(track), 6257u);
   // The raw compass (hard iron 7x the field, no turns) is never fused into the heading.
-  EXPECT_EQ(number(r.output, "compass readings: 592: fused ([0-9]+)"), 0.0);
+  EXPECT_EQ(capturedNumber(r.output, "compass readings: 592: fused ([0-9]+)"), 0.0);
   EXPECT_NE(r.output.find("compass calibrated never"), std::string::npos);
-  const double heading_max = number(
+  const double heading_max = capturedNumber(
       r.output, "heading error: RMS [0-9.]+, median [0-9.]+, 95th pct [0-9.]+, max ([0-9.]+) deg");
   EXPECT_GE(heading_max, 0.0);
   EXPECT_LT(heading_max, 2.0);
-  const double drift_pct = number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
-  const double driven = number(r.output, "gps outage 20.0-50.0 s: ([0-9.]+) m driven");
+  const double drift_pct =
+      capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
+  const double driven = capturedNumber(r.output, "gps outage 20.0-50.0 s: ([0-9.]+) m driven");
   EXPECT_GT(driven, 400.0);
   EXPECT_GE(drift_pct, 0.0);
   EXPECT_LT(drift_pct, 2.0);
   // CAN speed reads ~0.8 % low: the odometer scale is learned from GPS speed.
-  EXPECT_NEAR(number(r.output, "odometer scale ([0-9.]+)"), 1.008, 0.004);
+  EXPECT_NEAR(capturedNumber(r.output, "odometer scale ([0-9.]+)"), 1.008, 0.004);
 }
 
 TEST(RunSimulated, GivenASimulatedUrbanDriveWhenReplayedThenHeadingRmsUnder1DegAndTrackComplete) {
@@ -74,8 +72,8 @@ TEST(RunSimulated, GivenASimulatedUrbanDriveWhenReplayedThenHeadingRmsUnder1DegA
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::printf("[simulated] %s", r.output.c_str());
   EXPECT_EQ(lines(track), 9001u);
-  EXPECT_LT(number(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
-  EXPECT_LT(number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)"), 2.0);
+  EXPECT_LT(capturedNumber(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
+  EXPECT_LT(capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)"), 2.0);
   std::ifstream json(dir.file("t.json"));
   std::string text((std::istreambuf_iterator<char>(json)), {});
   EXPECT_NE(text.find("\"FeatureCollection\""), std::string::npos);
@@ -150,8 +148,8 @@ TEST(
   EXPECT_NE(r.output.find("no state file"), std::string::npos);  // first drive: cold start
   std::ifstream in(state);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
-  const double bias = number(text, "gyro_bias_dps = ([-0-9.]+)");
-  const double lat = number(text, "lat_deg = ([-0-9.]+)");
+  const double bias = capturedNumber(text, "gyro_bias_dps = ([-0-9.]+)");
+  const double lat = capturedNumber(text, "lat_deg = ([-0-9.]+)");
   EXPECT_NEAR(bias, -0.03, 0.01);  // the RAV4 gyro's bias (data README: about -0.03 deg/s)
   r = runCommand(base + dir.file("t2.csv") + " --gps off");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -7,14 +7,11 @@
 
 namespace nav {
 namespace {
+using test::capturedNumber;
 using test::dataPath;
 using test::navigator;
 using test::runCommand;
 using test::TempDir;
-
-double number(const std::string& out, const std::string& pattern) {
-  return test::capturedNumber(out, pattern);
-}
 
 class SimulateMonaco : public ::testing::Test {
  protected:
@@ -60,9 +57,10 @@ TEST_F(
     const auto r = runCommand(navigator() + " run --quiet --drive " + drive + " --out " +
                               dir_->file("t.csv") + " --gps-outage 600:1200");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const double rms = number(r.output, "heading error: RMS ([0-9.]+)");
-    const double drift = number(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
-    const double worst = number(r.output, "worst ([0-9.]+) m");
+    const double rms = capturedNumber(r.output, "heading error: RMS ([0-9.]+)");
+    const double drift =
+        capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
+    const double worst = capturedNumber(r.output, "worst ([0-9.]+) m");
     std::printf(
         "[simulated %s, no map] heading RMS %.3f deg; 10-min outage: end %.2f %% of "
         "distance, worst %.2f m\n",
@@ -78,7 +76,7 @@ TEST_F(SimulateMonaco, GivenTheUrbanCanyonScenarioWhenSimulatedThenMultipathIsIn
       runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + dir_->file("c.csv") +
                  " --duration 600 --seed 2 --scenario urban-canyon");
   ASSERT_EQ(s.exit_code, 0);
-  EXPECT_GT(number(s.output, "GPS fixes \\(([0-9]+) multipath\\)"), 10.0) << s.output;
+  EXPECT_GT(capturedNumber(s.output, "GPS fixes \\(([0-9]+) multipath\\)"), 10.0) << s.output;
   EXPECT_EQ(runCommand(navigator() + " simulate --map " + map_ + " --out x.csv --scenario mars")
                 .exit_code,
             2);
@@ -96,11 +94,11 @@ TEST_F(SimulateMonaco,
                             " --out " + track + " --route-out " + route + " --gps-outage 600:1200");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::printf("[simulated highway, with map] %s", r.output.substr(r.output.find("map:")).c_str());
-  EXPECT_GT(number(r.output, "road heading fused ([0-9]+)"), 100.0);
-  EXPECT_GT(number(r.output, "across-road position fused ([0-9]+)"), 100.0);
+  EXPECT_GT(capturedNumber(r.output, "road heading fused ([0-9]+)"), 100.0);
+  EXPECT_GT(capturedNumber(r.output, "across-road position fused ([0-9]+)"), 100.0);
   const auto e =
       runCommand(navigator() + " eval --route " + route + " --gt-route " + gt + " --map " + map_);
-  const double acc = number(e.output, "route accuracy: ([0-9.]+)");
+  const double acc = capturedNumber(e.output, "route accuracy: ([0-9.]+)");
   std::printf("[simulated highway, with map] engine route accuracy %.4f\n", acc);
   EXPECT_GE(acc, 0.99);
   // Every track row after the first GPS fix names its road.
@@ -130,11 +128,11 @@ TEST_F(
       const auto off = runCommand(base + " --no-road-feedback");
       ASSERT_EQ(on.exit_code, 0) << on.output;
       ASSERT_EQ(off.exit_code, 0) << off.output;
-      const double route = number(e.output, "route accuracy: ([0-9.]+)");
-      const double worst_on = number(on.output, "worst ([0-9.]+) m");
-      const double worst_off = number(off.output, "worst ([0-9.]+) m");
-      const double rms_on = number(on.output, "heading error: RMS ([0-9.]+)");
-      const double rms_off = number(off.output, "heading error: RMS ([0-9.]+)");
+      const double route = capturedNumber(e.output, "route accuracy: ([0-9.]+)");
+      const double worst_on = capturedNumber(on.output, "worst ([0-9.]+) m");
+      const double worst_off = capturedNumber(off.output, "worst ([0-9.]+) m");
+      const double rms_on = capturedNumber(on.output, "heading error: RMS ([0-9.]+)");
+      const double rms_off = capturedNumber(off.output, "heading error: RMS ([0-9.]+)");
       std::printf(
           "[simulated %s seed %d, map] feedback on: heading RMS %.3f deg, outage worst "
           "%.2f m, route accuracy %.4f | feedback off: heading RMS %.3f deg, worst %.2f m\n",

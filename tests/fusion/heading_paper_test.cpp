@@ -29,6 +29,20 @@ void printErrors(const char* name, const ScenarioTrace& tr) {
       c.calibrated_at_s);
 }
 
+/// The drive of Fig. 7: bias 0.3 deg/s + 0.1 deg/s sine, body magnetization (4, -6) uT changed
+/// to (9, -2) at 300 s, disturbance bursts every ~60 s.
+PaperScenario fig7(std::uint64_t seed) {
+  PaperScenario sc;
+  sc.seed = seed;
+  sc.gyro.bias_dps = 0.3;
+  sc.gyro.bias_sine_amp_dps = 0.1;
+  sc.compass.off_x_ut = 4.0;
+  sc.compass.off_y_ut = -6.0;
+  sc.compass.steps = {{300.0, 9.0, -2.0}};
+  sc.compass.burst_mean_interval_s = 60.0;
+  return sc;
+}
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
@@ -108,14 +122,7 @@ TEST(HeadingPaper, GivenDriftingGyroBiasWhenDriving50MinutesThenBiasFollowedAndH
 // Fig. 7: the 50-minute drive with all of the above plus disturbance bursts every ~60 s,
 // 2-10 s long, 5-25 uT. The paper stayed under 10 degrees.
 TEST(HeadingPaper, GivenDisturbanceBurstsWhenDriving50MinutesThenHeadingMaxUnder3RmsUnder1) {
-  PaperScenario sc;
-  sc.gyro.bias_dps = 0.3;
-  sc.gyro.bias_sine_amp_dps = 0.1;
-  sc.compass.off_x_ut = 4.0;
-  sc.compass.off_y_ut = -6.0;
-  sc.compass.steps = {{300.0, 9.0, -2.0}};
-  sc.compass.burst_mean_interval_s = 60.0;
-  const ScenarioTrace tr = runPaperScenario(sc);
+  const ScenarioTrace tr = runPaperScenario(fig7(1));
   printErrors("fig7", tr);
   EXPECT_LT(tr.maxAfter(120.0), 3.0);
   EXPECT_LT(tr.rmsAfter(120.0), 1.0);
@@ -130,15 +137,7 @@ TEST(HeadingPaper, GivenDisturbanceBurstsWhenDriving50MinutesThenHeadingMaxUnder
 // The same drive on other seeds: the bars hold for drives that turn in their first minutes.
 TEST(HeadingPaper, GivenFiveSeedsOfTheFig7DriveWhenFilteredThenEveryOneMeetsTheBars) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    PaperScenario sc;
-    sc.seed = seed;
-    sc.gyro.bias_dps = 0.3;
-    sc.gyro.bias_sine_amp_dps = 0.1;
-    sc.compass.off_x_ut = 4.0;
-    sc.compass.off_y_ut = -6.0;
-    sc.compass.steps = {{300.0, 9.0, -2.0}};
-    sc.compass.burst_mean_interval_s = 60.0;
-    const ScenarioTrace tr = runPaperScenario(sc);
+    const ScenarioTrace tr = runPaperScenario(fig7(seed));
     std::printf("[fig7 seed %llu] RMS %.2f max %.2f deg\n", static_cast<unsigned long long>(seed),
                 tr.rmsAfter(120.0), tr.maxAfter(120.0));
     EXPECT_LT(tr.maxAfter(120.0), 3.0) << "seed " << seed;
