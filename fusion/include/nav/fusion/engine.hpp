@@ -32,7 +32,6 @@ struct EngineConfig {
   double stationary_speed_mps = 0.05;  ///< below this the car stands: zero-rate updates
   double speed_timeout_s = 1.0;        ///< a speed older than this is not trusted for standstill
   double max_time_jump_s = 5.0;        ///< a longer gap between gyro samples resets timing
-  double max_disorder_s = 0.05;        ///< samples this much older than the last are tolerated
   bool use_gps_course = true;
   bool use_gps_speed = true;  ///< GPS speed calibrates the odometer scale
   MapAidConfig map;           ///< with a map: matching and feedback
@@ -98,7 +97,6 @@ class Engine {
   std::optional<LocalFrame> frame_;
   std::optional<MapAid> map_aid_;
   EngineCounters counters_;
-  double last_time_s_ = -1e300;
   double last_gyro_time_s_ = 0.0;
   bool have_gyro_ = false;
   double speed_mps_ = 0.0;
