@@ -177,7 +177,7 @@ int runRun(const Argv& argv) {
     }
     const Estimate e = engine.estimate();
     if (const fusion::MapAid* aid = engine.mapAid();
-        aid && opt.route_out && aid->counters().epochs != last_epoch) {
+        aid && (opt.route_out || opt.geojson_path) && aid->counters().epochs != last_epoch) {
       last_epoch = aid->counters().epochs;
       const mapmatch::OnlineMatch& m = aid->lastLagged();
       if (m.matched) route_points.push_back({m.edge, m.offset_m, false});
@@ -201,12 +201,18 @@ int runRun(const Argv& argv) {
   }
   progress.done();
   out.commit();
-  if (opt.route_out) {
-    AtomicOutputFile route(*opt.route_out);
-    mapmatch::writeRouteCsv(
-        route.stream(),
-        mapmatch::routeNodes(*map, mapmatch::routeThrough(*map, route_points, 10.0, 20000.0)));
-    route.commit();
+  if (map && (opt.route_out || opt.geojson_path)) {
+    const auto pieces = mapmatch::routeThrough(*map, route_points, 10.0, 20000.0);
+    if (opt.route_out) {
+      AtomicOutputFile route(*opt.route_out);
+      mapmatch::writeRouteCsv(route.stream(), mapmatch::routeNodes(*map, pieces));
+      route.commit();
+    }
+    for (const auto& line : mapmatch::routeGeometry(*map, pieces)) {
+      auto& ll = exported.route.emplace_back();
+      ll.reserve(line.size());
+      for (const EastNorth& p : line) ll.push_back(map->frame().reverse(p));
+    }
   }
   if (opt.geojson_path) writeGeoJson(*opt.geojson_path, exported);
   if (opt.state_path) fusion::writeEngineState(*opt.state_path, engine.saveState());

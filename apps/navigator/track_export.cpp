@@ -24,13 +24,27 @@ std::string coords(const std::vector<LatLon>& pts) {
 void writeGeoJson(const std::string& path, const TrackExport& t) {
   AtomicOutputFile f(path);
   auto& o = f.stream();
+  const auto feature = [&o](const char* layer, const char* type, const std::string& coordinates,
+                            std::size_t count) {
+    o << "{\"type\":\"Feature\",\"properties\":{\"layer\":\"" << layer << "\",\"count\":" << count
+      << "},\"geometry\":{\"type\":\"" << type << "\",\"coordinates\":" << coordinates << "}}";
+  };
   o << "{\"type\":\"FeatureCollection\",\"features\":[";
-  o << "{\"type\":\"Feature\",\"properties\":{\"name\":\"estimated track\"},"
-       "\"geometry\":{\"type\":\"LineString\",\"coordinates\":"
-    << coords(t.track) << "}}";
-  o << ",{\"type\":\"Feature\",\"properties\":{\"name\":\"GPS fixes\"},"
-       "\"geometry\":{\"type\":\"MultiPoint\",\"coordinates\":"
-    << coords(t.fixes) << "}}";
+  // RFC 7946 3.1.4: a LineString has two or more positions.
+  if (t.track.size() >= 2) {
+    feature("estimated track", "LineString", coords(t.track), t.track.size());
+    o << ',';
+  }
+  feature("GPS fixes", "MultiPoint", coords(t.fixes), t.fixes.size());
+  if (!t.route.empty()) {
+    std::string lines = "[";
+    for (std::size_t i = 0; i < t.route.size(); ++i) {
+      if (i) lines += ',';
+      lines += coords(t.route[i]);
+    }
+    o << ',';
+    feature("matched route", "MultiLineString", lines + "]", t.route.size());
+  }
   o << "]}\n";
   f.commit();
 }

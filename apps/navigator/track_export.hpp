@@ -1,5 +1,6 @@
 #pragma once
-// GeoJSON (RFC 7946) and GPX 1.1 exports of an estimated track and the GPS fixes.
+// GeoJSON (RFC 7946) and GPX 1.1 exports of an estimated track, the GPS fixes and the matched
+// route.
 #include <string>
 #include <vector>
 
@@ -10,9 +11,13 @@ namespace nav::cli {
 struct TrackExport {
   std::vector<LatLon> track;  ///< estimated positions, decimated
   std::vector<LatLon> fixes;  ///< GPS fixes used
+  /// The matched route, one line per piece (empty without a map).
+  std::vector<std::vector<LatLon>> route;
 };
 
-/// Writes atomically; throws InputError on failure.
+/// Writes atomically; throws InputError on failure. GeoJSON: one feature each for the track
+/// (LineString), the fixes (MultiPoint) and, with a map, the matched route (MultiLineString),
+/// told apart by the property "layer".
 void writeGeoJson(const std::string& path, const TrackExport& t);
 void writeGpx(const std::string& path, const TrackExport& t);
 

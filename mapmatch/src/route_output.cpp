@@ -1,5 +1,6 @@
 #include "nav/mapmatch/route_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nav/maps/router.hpp"
@@ -7,14 +8,20 @@
 namespace nav::mapmatch {
 namespace {
 
-/// Index of the segment (between node k and k+1) holding `offset_m` along the edge.
-std::size_t segmentAt(const maps::RoadNetwork& net, EdgeIndex e, double offset_m) {
+/// Edge length over its plane polyline length: turns plane steps into offsets along the edge.
+double planeScale(const maps::RoadNetwork& net, EdgeIndex e) {
   const auto g = net.geometry(e);
   double plane = 0.0;
   for (std::size_t i = 1; i < g.size(); ++i) {
     plane += std::hypot(g[i].east_m - g[i - 1].east_m, g[i].north_m - g[i - 1].north_m);
   }
-  const double scale = plane > 0.0 ? net.edge(e).length_m / plane : 1.0;
+  return plane > 0.0 ? net.edge(e).length_m / plane : 1.0;
+}
+
+/// Index of the segment (between node k and k+1) holding `offset_m` along the edge.
+std::size_t segmentAt(const maps::RoadNetwork& net, EdgeIndex e, double offset_m) {
+  const auto g = net.geometry(e);
+  const double scale = planeScale(net, e);
   double walked = 0.0;
   for (std::size_t i = 1; i < g.size(); ++i) {
     walked += scale * std::hypot(g[i].east_m - g[i - 1].east_m, g[i].north_m - g[i - 1].north_m);
@@ -23,7 +30,44 @@ std::size_t segmentAt(const maps::RoadNetwork& net, EdgeIndex e, double offset_m
   return 0;
 }
 
+/// Appends the part of edge `e` between the offsets `from_m` and `to_m` to `line`.
+void appendEdgePart(const maps::RoadNetwork& net, EdgeIndex e, double from_m, double to_m,
+                    std::vector<EastNorth>& line) {
+  const auto g = net.geometry(e);
+  const double scale = planeScale(net, e);
+  const auto add = [&line](const EastNorth& p) {
+    if (line.empty() ||
+        std::hypot(p.east_m - line.back().east_m, p.north_m - line.back().north_m) > 1e-3) {
+      line.push_back(p);
+    }
+  };
+  add(maps::pointAlongEdge(net, e, from_m).snapped);
+  double walked = 0.0;
+  for (std::size_t i = 1; i + 1 < g.size(); ++i) {
+    walked += scale * std::hypot(g[i].east_m - g[i - 1].east_m, g[i].north_m - g[i - 1].north_m);
+    if (walked > from_m && walked < to_m) add(g[i]);
+  }
+  add(maps::pointAlongEdge(net, e, to_m).snapped);
+}
+
 }  // namespace
+
+std::vector<std::vector<EastNorth>> routeGeometry(const maps::RoadNetwork& net,
+                                                  const std::vector<RoutePiece>& pieces) {
+  std::vector<std::vector<EastNorth>> lines;
+  for (const RoutePiece& rp : pieces) {
+    if (rp.edges.empty()) continue;
+    std::vector<EastNorth> line;
+    for (std::size_t k = 0; k < rp.edges.size(); ++k) {
+      const EdgeIndex e = rp.edges[k];
+      const double from = k == 0 ? rp.start_offset_m : 0.0;
+      const double to = k + 1 == rp.edges.size() ? rp.end_offset_m : net.edge(e).length_m;
+      appendEdgePart(net, e, from, std::max(from, to), line);
+    }
+    if (line.size() >= 2) lines.push_back(std::move(line));
+  }
+  return lines;
+}
 
 std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
                                      const std::vector<RoutePoint>& points, double jitter_m,

@@ -31,6 +31,28 @@ TempDir* SimulateMonaco::dir_ = nullptr;
 std::string SimulateMonaco::map_;
 }  // namespace
 
+TEST_F(SimulateMonaco,
+       GivenADriveReplayedWithTheMapWhenExportedAsGeoJsonThenGdalReadsTrackFixesAndMatchedRoute) {
+  const std::string drive = dir_->file("gj.csv"), json = dir_->file("gj.json");
+  ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
+                       " --duration 300 --seed 3")
+                .exit_code,
+            0);
+  const auto r = runCommand(navigator() + " run --quiet --map " + map_ + " --drive " + drive +
+                            " --out " + dir_->file("gj_t.csv") + " --geojson " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto info = runCommand("ogrinfo -ro -al " + json);
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_EQ(capturedNumber(info.output, "Feature Count: ([0-9]+)"), 3.0) << info.output;
+  EXPECT_NE(info.output.find("layer (String) = estimated track"), std::string::npos);
+  EXPECT_NE(info.output.find("layer (String) = GPS fixes"), std::string::npos);
+  EXPECT_NE(info.output.find("layer (String) = matched route"), std::string::npos);
+  EXPECT_NE(info.output.find("MULTILINESTRING (("), std::string::npos);
+  // A 300 s drive is one route piece.
+  EXPECT_EQ(capturedNumber(info.output, "matched route\\s+count \\(Integer\\) = ([0-9]+)"), 1.0)
+      << info.output.substr(0, 3000);
+}
+
 TEST_F(SimulateMonaco, GivenASeedWhenSimulatedTwiceThenTheDrivesAreIdentical) {
   const std::string a = dir_->file("a.csv"), b = dir_->file("b.csv");
   const std::string base =

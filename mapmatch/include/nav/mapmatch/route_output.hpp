@@ -31,6 +31,10 @@ std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
 /// The node rows of the matched pieces.
 std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,
                                   const std::vector<RoutePiece>& pieces);
+/// The matched pieces as polylines in the network's frame, one per piece, the first and last
+/// edges cut at the piece's offsets (for maps: the GeoJSON of `navigator run`).
+std::vector<std::vector<EastNorth>> routeGeometry(const maps::RoadNetwork& net,
+                                                  const std::vector<RoutePiece>& pieces);
 /// Writes the header and the rows.
 void writeRouteCsv(std::ostream& out, const std::vector<RouteNode>& nodes);
 
