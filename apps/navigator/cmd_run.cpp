@@ -180,7 +180,7 @@ int runRun(const Argv& argv) {
         aid && (opt.route_out || opt.geojson_path) && aid->counters().epochs != last_epoch) {
       last_epoch = aid->counters().epochs;
       const mapmatch::OnlineMatch& m = aid->lastLagged();
-      if (m.matched) route_points.push_back({m.edge, m.offset_m, false});
+      if (m.matched) route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
     }
     if (heading_init_t < 0.0 && engine.headingFilter().initialized()) heading_init_t = t;
     if (gyro) {
@@ -258,9 +258,14 @@ int runRun(const Argv& argv) {
   }
   std::printf(
       "skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
-      "odometer %zu; gps %zu); time jumps %zu\n",
+      "odometer %zu; gps %zu; stale %zu); time jumps %zu\n",
       ec.skipped(), ec.gyro_invalid, ec.gyro_out_of_order, ec.compass_invalid, ec.speed_invalid,
-      ec.odometer_invalid, ec.gps_invalid, ec.time_jumps);
+      ec.odometer_invalid, ec.gps_invalid, ec.stale, ec.time_jumps);
+  if (ec.time_jumps > 0) {
+    std::cerr << "navigator run: warning: the gyro's clock jumped " << ec.time_jumps
+              << " times (gaps over " << opt.engine.max_time_jump_s
+              << " s or steps back); the engine widened its uncertainty and went on\n";
+  }
   if (const fusion::MapAid* aid = engine.mapAid()) {
     const auto& mc = aid->counters();
     std::printf(

@@ -1,5 +1,6 @@
 #include "nav/fusion/engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nav/core/angles.hpp"
@@ -16,6 +17,33 @@ Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
 
 bool Engine::stationary(double t) const {
   return t - speed_time_s_ <= cfg_.speed_timeout_s && speed_mps_ < cfg_.stationary_speed_mps;
+}
+
+bool Engine::stale(double time_s, double max_age_s) {
+  if (!have_gyro_ || time_s >= last_gyro_time_s_ - max_age_s) return false;
+  ++counters_.stale;
+  return true;
+}
+
+void Engine::onTimeJump(double gap_s) {
+  ++counters_.time_jumps;
+  const bool was_moving =
+      !stationary(last_gyro_time_s_) && last_gyro_time_s_ - speed_time_s_ <= cfg_.speed_timeout_s;
+  // Backwards the length is unknown: take the shortest gap that counts as a jump.
+  const double gap = gap_s > 0.0 ? gap_s : cfg_.max_time_jump_s;
+  if (was_moving) {
+    heading_.widenHeading(std::min(cfg_.jump_turn_rate_dps * gap, cfg_.jump_max_heading_sd_deg));
+    position_.inflate(speed_mps_ * position_.odoScale() * gap);
+  } else {
+    // Standing: only the error of the bias estimate turns the heading over the gap.
+    const double bias_sd_dps = radToDeg(std::sqrt(heading_.covariance()(kGyroBias, kGyroBias)));
+    heading_.widenHeading(std::min(bias_sd_dps * gap, cfg_.jump_max_heading_sd_deg));
+    position_.inflate(1.0);
+  }
+  heading_.resetClock();
+  if (map_aid_) map_aid_->resetClock();
+  pending_odometer_m_ = 0.0;
+  speed_time_s_ = -1e300;  // the last speed belongs to the old time
 }
 
 void Engine::ensureFrame(const LatLon& p) {
@@ -35,21 +63,21 @@ void Engine::pushGyro(const GyroSample& s) {
     ++counters_.gyro_invalid;
     return;
   }
-  if (have_gyro_ && s.time_s < last_gyro_time_s_) {
+  if (have_gyro_ && s.time_s < last_gyro_time_s_ &&
+      s.time_s >= last_gyro_time_s_ - cfg_.max_disorder_s) {
     ++counters_.gyro_out_of_order;
     return;
   }
   ++counters_.gyro;
-  double dt = have_gyro_ ? s.time_s - last_gyro_time_s_ : 0.0;
-  last_gyro_time_s_ = s.time_s;
-  have_gyro_ = true;
-  if (dt > cfg_.max_time_jump_s) {
-    // A jump in time: nothing is integrated over it; the heading filter widens its heading.
-    ++counters_.time_jumps;
-    heading_.predict(dt, 0.0, false);
-    pending_odometer_m_ = 0.0;
+  const double dt = have_gyro_ ? s.time_s - last_gyro_time_s_ : 0.0;
+  if (dt > cfg_.max_time_jump_s || dt < 0.0) {
+    // A jump of the clock: nothing is integrated over it.
+    onTimeJump(dt);
+    last_gyro_time_s_ = s.time_s;
     return;
   }
+  last_gyro_time_s_ = s.time_s;
+  have_gyro_ = true;
   const double rate = cfg_.gyro_sign * s.yaw_rate_dps;
   const bool still = stationary(s.time_s);
   const double heading_before = heading_.state()(kTheta);
@@ -84,6 +112,7 @@ void Engine::pushCompass(const CompassSample& s) {
     ++counters_.compass_invalid;
     return;
   }
+  if (stale(s.time_s, cfg_.max_disorder_s)) return;
   ++counters_.compass;
   heading_.updateCompass(s.time_s, s.mag_x, s.mag_y);
 }
@@ -93,6 +122,7 @@ void Engine::pushSpeed(const SpeedSample& s) {
     ++counters_.speed_invalid;
     return;
   }
+  if (stale(s.time_s, cfg_.max_disorder_s)) return;
   ++counters_.speed;
   speed_mps_ = s.speed_mps;
   speed_time_s_ = s.time_s;
@@ -105,6 +135,7 @@ void Engine::pushOdometer(const OdometerSample& s) {
     ++counters_.odometer_invalid;
     return;
   }
+  if (stale(s.time_s, cfg_.max_disorder_s)) return;
   ++counters_.odometer;
   if (have_odometer_) {
     pending_odometer_m_ += (s.odometer_m - last_odometer_m_) * (s.reverse ? -1.0 : 1.0);
@@ -119,6 +150,7 @@ void Engine::pushGps(const GpsFix& f) {
     ++counters_.gps_invalid;
     return;
   }
+  if (stale(f.time_s, cfg_.max_gps_age_s)) return;
   ++counters_.gps;
   ensureFrame({f.lat_deg, f.lon_deg});
   const double sigma = gps::horizontalSigmaM(f, cfg_.gps_quality);

@@ -445,4 +445,16 @@ MeasurementStatus HeadingFilter::updateHeading(double heading_deg, double sd_deg
   return MeasurementStatus::kFused;
 }
 
+void HeadingFilter::resetClock() {
+  disturbance_.reset();
+  first_gate_reject_s_ = -1.0;
+  last_relearn_s_ = -1.0;
+}
+
+void HeadingFilter::widenHeading(double sd_deg) {
+  if (!initialized_ || !(sd_deg > 0.0)) return;
+  const double sd = degToRad(sd_deg);
+  P_(kTheta, kTheta) += sd * sd;
+}
+
 }  // namespace nav::fusion

@@ -20,6 +20,17 @@ bool MapAid::roadStraight(EdgeIndex e, double offset_m) const {
   return std::abs(wrapPi(b1 - b0)) < lim && std::abs(wrapPi(b2 - b1)) < lim;
 }
 
+void MapAid::resetClock() {
+  matcher_.reset();
+  last_ = {};
+  next_epoch_s_ = -1e300;
+  last_gps_s_ = -1e300;
+  distance_since_m_ = 0.0;
+  turn_since_rad_ = 0.0;
+  gps_since_ = false;
+  first_ = true;
+}
+
 bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
                   PositionFilter& position) {
   if (time_s < next_epoch_s_ || !heading.initialized() || !position.initialized()) return false;

@@ -29,6 +29,12 @@ double PositionFilter::positionSdM() const {
   return std::sqrt(std::max(l_max, 0.0));
 }
 
+void PositionFilter::inflate(double sd_m) {
+  if (!initialized_ || !(sd_m > 0.0)) return;
+  P_(kEast, kEast) += sd_m * sd_m;
+  P_(kNorth, kNorth) += sd_m * sd_m;
+}
+
 void PositionFilter::predict(double distance_m, double heading_rad, double heading_var_rad2,
                              double dt_s) {
   if (!initialized_) return;

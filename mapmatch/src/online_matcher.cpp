@@ -9,6 +9,7 @@ namespace detail {
 
 struct Slot {
   Observation obs;
+  double travelled_m = kUnknown;
   std::vector<Candidate> cand;
 };
 
@@ -29,6 +30,7 @@ class OnlineState {
   std::vector<Candidate> scratch;
   double odo_since = 0.0, turn_since = 0.0;
   bool odo_ok = true;
+  double travelled = 0.0;  ///< odometer total since the start (NaN once a step was unknown)
   std::size_t breaks = 0;
   OnlineMatch current, delayed;
 
@@ -42,6 +44,7 @@ class OnlineState {
     m.snapped = c.proj.snapped;
     m.bearing_rad = c.proj.bearing_rad;
     m.candidates = s.cand.size();
+    m.travelled_m = s.travelled_m;
     double second = 0.0;
     m.confidence = std::exp(c.forward);
     for (std::size_t k = 0; k < s.cand.size(); ++k) {
@@ -61,6 +64,7 @@ void OnlineMatcher::reset() {
   s_->filled = 0;
   s_->odo_since = s_->turn_since = 0.0;
   s_->odo_ok = true;
+  s_->travelled = 0.0;
   s_->current = {};
   s_->delayed = {};
 }
@@ -70,10 +74,14 @@ const OnlineMatch& OnlineMatcher::lagged() const { return s_->delayed; }
 
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   detail::OnlineState& s = *s_;
-  if (std::isfinite(o.distance_since_prev_m))
+  if (std::isfinite(o.distance_since_prev_m)) {
     s.odo_since += o.distance_since_prev_m;
-  else
+    s.travelled += o.distance_since_prev_m;
+  } else {
     s.odo_ok = false;
+    // The very first epoch has no previous one; any later gap makes the total unknown.
+    if (s.filled > 0 || s.current.matched) s.travelled = kUnknown;
+  }
   s.turn_since += o.turn_since_prev_rad;
   s.hmm.findCandidates(o, s.scratch);
   s.current = {};
@@ -83,6 +91,7 @@ const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   const std::size_t next = s.filled == 0 ? 0 : (s.head + 1) % s.ring.size();
   detail::Slot& slot = s.ring[next];
   slot.obs = o;
+  slot.travelled_m = s.travelled;
   slot.cand.swap(s.scratch);  // both keep their capacity: no allocation
   detail::Link link = detail::Link::kNone;
   if (s.filled > 0) {

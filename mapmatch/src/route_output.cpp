@@ -105,7 +105,10 @@ std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
       const EastNorth a = maps::pointAlongEdge(net, ref->edge, ref->offset_m).snapped;
       const EastNorth b = maps::pointAlongEdge(net, m.edge, m.offset_m).snapped;
       const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
-      if (route.distance_m > 3.0 * straight + 60.0) {
+      const double driven = m.travelled_m - ref->travelled_m;  // NaN without an odometer
+      const bool too_far_for_odometer =
+          std::isfinite(driven) && route.distance_m > 2.0 * driven + 30.0;
+      if (route.distance_m > 3.0 * straight + 60.0 || too_far_for_odometer) {
         ++skipped;
         continue;
       }

@@ -120,9 +120,19 @@ SimulatedDriveConfig scenario(const std::string& name) {
     c.gps.outlier_probability = 0.05;
     c.gps.outlier_m = 60.0;
     c.compass.burst_mean_interval_s = 45.0;
+  } else if (name == "gyro-only") {
+    // Dead reckoning as most cars fit it: no compass, a cheap MEMS gyro whose bias wanders
+    // with temperature, a gyro scale error.
+    c.write_compass = false;
+    c.gyro.bias_dps = 0.5;
+    c.gyro.bias_sine_amp_dps = 0.15;
+    c.gyro.bias_sine_period_s = 1500.0;
+    c.gyro.bias_walk_dps_sqrt_s = 0.002;
+    c.gyro.scale_error = 0.01;
+    c.gyro.noise_dps = 0.1;
   } else if (name != "highway" && name != "urban" && !name.empty()) {
     throw std::invalid_argument("unknown scenario '" + name +
-                                "' (urban, paper, body-effect, urban-canyon, highway)");
+                                "' (urban, paper, body-effect, urban-canyon, highway, gyro-only)");
   }
   return c;
 }

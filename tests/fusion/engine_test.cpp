@@ -148,7 +148,7 @@ TEST(Engine, GivenBadSamplesWhenPushedThenCountedSkippedAndEstimateStaysFinite) 
   for (int i = 1; i <= 100; ++i) e.pushGyro({0.1 * i, 0.5});
   e.pushGyro({10.1, std::nan("")});
   e.pushGyro({10.2, 5000.0});
-  e.pushGyro({5.0, 0.0});  // out of order
+  e.pushGyro({9.8, 0.0});  // out of order, within the tolerated disorder
   e.pushSpeed({10.2, -3.0, false});
   e.pushCompass({10.2, std::nan(""), 1.0});
   e.pushCompass({10.2, 0.0, 0.0});
@@ -177,6 +177,60 @@ TEST(Engine, GivenATimeJumpWhenGyroResumesThenJumpCountedAndHeadingWidened) {
   EXPECT_EQ(e.counters().time_jumps, 1u);
   EXPECT_GT(e.estimate().heading_sd_deg, sd_before);
   EXPECT_TRUE(std::isfinite(e.estimate().heading_deg));
+}
+
+TEST(Engine, GivenTheClockStepsBackWhenGyroResumesThenAJumpIsCountedAndTheDriveGoesOn) {
+  Engine e;
+  GpsFix f;
+  f.time_s = 0.0;
+  f.lat_deg = 35.0;
+  f.lon_deg = 139.0;
+  e.pushGps(f);
+  e.pushCompass({0.0, 30.0, 0.0});
+  for (int i = 1; i <= 100; ++i) {
+    e.pushSpeed({0.1 * i, 10.0, false});
+    e.pushGyro({0.1 * i, 0.0});
+  }
+  const double heading_sd = e.estimate().heading_sd_deg;
+  const double pos_sd = e.estimate().pos_sd_m;
+  // The clock restarts at 1000 s below (a receiver reboot, a new time base).
+  e.pushGyro({-990.0, 0.0});
+  EXPECT_EQ(e.counters().time_jumps, 1u);
+  EXPECT_EQ(e.counters().gyro_out_of_order, 0u);
+  EXPECT_GT(e.estimate().heading_sd_deg, heading_sd + 10.0);  // moving: it may have turned
+  EXPECT_GT(e.estimate().pos_sd_m, pos_sd + 20.0);            // and driven 10 m/s * 5 s
+  // After it, samples on the new clock integrate again.
+  const double before = e.distanceM();
+  for (int i = 1; i <= 50; ++i) {
+    e.pushSpeed({-990.0 + 0.1 * i, 10.0, false});
+    e.pushGyro({-990.0 + 0.1 * i, 0.0});
+  }
+  EXPECT_EQ(e.counters().gyro, 151u);
+  EXPECT_NEAR(e.distanceM() - before, 50.0, 1.0);
+  EXPECT_EQ(e.counters().skipped(), 0u);
+}
+
+TEST(Engine, GivenSensorsSlightlyOutOfOrderWhenPushedThenTheyAreUsedAndOnlyStaleOnesSkipped) {
+  Engine e;
+  GpsFix f;
+  f.time_s = 0.0;
+  f.lat_deg = 35.0;
+  f.lon_deg = 139.0;
+  e.pushGps(f);
+  for (int i = 1; i <= 20; ++i) e.pushGyro({0.1 * i, 0.0});
+  e.pushCompass({1.8, 30.0, 0.0});  // 0.2 s behind the gyro: used
+  e.pushSpeed({1.7, 5.0, false});   // 0.3 s behind: used
+  f.time_s = 1.0;                   // a fix delivered 1 s late: used
+  e.pushGps(f);
+  EXPECT_EQ(e.counters().compass, 1u);
+  EXPECT_EQ(e.counters().speed, 1u);
+  EXPECT_EQ(e.counters().gps, 2u);
+  EXPECT_EQ(e.counters().stale, 0u);
+  e.pushCompass({1.0, 30.0, 0.0});  // 1 s behind: stale
+  f.time_s = 0.0;                   // 2 s late: stale
+  e.pushGps(f);
+  EXPECT_EQ(e.counters().stale, 2u);
+  EXPECT_EQ(e.counters().skipped(), 2u);
 }
 
 TEST(Engine, GivenStandstillWithBiasedGyroWhenZeroRateUpdatesRunThenBiasFoundAndHeadingHeld) {

@@ -5,9 +5,16 @@
 /// `navigator run` and any live use go through this one class.
 ///
 /// Real-time rules: after construction no member function allocates or throws; each push is
-/// O(1). A sample that is NaN, out of range or out of order is counted and skipped.
-/// Thread-safety: none inside. One thread pushes; another may read estimate() only under the
-/// caller's own lock (or by copying the Estimate out on the pushing thread).
+/// O(1). A sample that is NaN, out of range, out of order or stale is counted and skipped.
+/// Time: the gyro's timestamps are the engine's clock. Samples of the other sensors may
+/// arrive a little out of order against it (EngineConfig::max_disorder_s, max_gps_age_s); a
+/// gap or a backwards step of the gyro's clock is a time jump: counted in
+/// EngineCounters::time_jumps, the uncertainty widened, the timers and the map matcher
+/// restarted, and the drive goes on.
+/// Thread-safety: none inside; the class is not thread-safe. One thread pushes and reads; to
+/// show the estimate on another thread, copy the Estimate out (a small value type) on the
+/// pushing thread and hand it over under the caller's own lock. Engines on different threads
+/// may share one const RoadNetwork (its queries do not modify it).
 
 #include <cstddef>
 #include <optional>
@@ -31,7 +38,18 @@ struct EngineConfig {
   double gyro_sign = 1.0;              ///< -1 flips a gyro that is positive turning left
   double stationary_speed_mps = 0.05;  ///< below this the car stands: zero-rate updates
   double speed_timeout_s = 1.0;        ///< a speed older than this is not trusted for standstill
-  double max_time_jump_s = 5.0;        ///< a longer gap between gyro samples resets timing
+  /// A longer gap between gyro samples is a time jump: nothing is integrated over it, the
+  /// heading and position widen by what the car could have done in it, the timers restart.
+  double max_time_jump_s = 5.0;
+  /// Small disorder tolerated between sensors: a gyro sample up to this much older than the
+  /// newest is skipped (counted out of order); further back the clock jumped (see above). A
+  /// compass or speed sample older than the newest gyro by more than this is stale: skipped.
+  double max_disorder_s = 0.5;
+  /// A GPS fix older than the newest gyro sample by more than this is stale (receivers deliver
+  /// fixes late; within this the fix is applied now).
+  double max_gps_age_s = 1.5;
+  double jump_turn_rate_dps = 10.0;  ///< heading widening per second of a jump while moving
+  double jump_max_heading_sd_deg = 90.0;
   bool use_gps_course = true;
   bool use_gps_speed = true;  ///< GPS speed calibrates the odometer scale
   MapAidConfig map;           ///< with a map: matching and feedback
@@ -39,14 +57,16 @@ struct EngineConfig {
 
 /// What the engine counted: accepted and skipped samples by sensor and reason.
 struct EngineCounters {
-  std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0, time_jumps = 0;
+  std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0;
+  std::size_t time_jumps = 0;  ///< forward gaps over max_time_jump_s and clock resets backwards
   std::size_t compass = 0, compass_invalid = 0;
   std::size_t speed = 0, speed_invalid = 0;
   std::size_t odometer = 0, odometer_invalid = 0;
   std::size_t gps = 0, gps_invalid = 0;
+  std::size_t stale = 0;  ///< compass, speed, odometer or GPS samples too old for the clock
   std::size_t skipped() const {
     return gyro_invalid + gyro_out_of_order + compass_invalid + speed_invalid + odometer_invalid +
-           gps_invalid;
+           gps_invalid + stale;
   }
 };
 
@@ -89,6 +109,10 @@ class Engine {
 
  private:
   bool stationary(double t) const;
+  /// True (and counted) when a non-gyro sample is older than the clock by more than `max_age_s`.
+  bool stale(double time_s, double max_age_s);
+  /// A jump of the clock by `gap_s` (negative: backwards, length unknown).
+  void onTimeJump(double gap_s);
   void ensureFrame(const LatLon& p);
 
   EngineConfig cfg_;

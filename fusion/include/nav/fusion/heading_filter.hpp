@@ -147,6 +147,11 @@ class HeadingFilter {
   /// Sets the compass calibration (warm start): offsets, semi-axes and their sd.
   void setCompassCalibration(double off_x, double off_y, double amp_x, double amp_y,
                              double offset_sd, double amp_sd);
+  /// Forgets the timers of the compass-disturbance logic (the clock jumped); the state and the
+  /// calibration are kept.
+  void resetClock();
+  /// Widens the heading by `sd_deg` (the car may have turned unseen); nothing else changes.
+  void widenHeading(double sd_deg);
   /// Sets the gyro bias (warm start).
   void setGyroBias(double bias_dps, double sd_dps);
 

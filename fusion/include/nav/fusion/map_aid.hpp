@@ -61,6 +61,9 @@ class MapAid {
   bool step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
             PositionFilter& position);
 
+  /// Starts matching afresh (the clock jumped: the history no longer joins the present).
+  void resetClock();
+
   const mapmatch::OnlineMatch& lastMatch() const { return last_; }
   /// The fixed-lag (smoothed) decision of the matcher, a few epochs back: for route output.
   const mapmatch::OnlineMatch& lastLagged() const { return matcher_.lagged(); }

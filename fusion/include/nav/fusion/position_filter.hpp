@@ -46,6 +46,8 @@ class PositionFilter {
   /// Starts at a known point with a 1-sigma radius.
   void initialize(const EastNorth& p, double sd_m);
   bool initialized() const { return initialized_; }
+  /// Widens the position by `sd_m` in every direction (the car may have moved unseen).
+  void inflate(double sd_m);
 
   /// Integrates `distance_m` of measured travel (negative in reverse) along the true heading
   /// `heading_rad` whose variance is `heading_var_rad2`; `dt_s` drives the scale's random walk.

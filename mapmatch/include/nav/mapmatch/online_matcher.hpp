@@ -24,6 +24,8 @@ struct OnlineMatch {
   double confidence = 0.0;   ///< posterior of the chosen candidate
   bool ambiguous = true;     ///< another candidate is nearly as likely
   std::size_t candidates = 0;
+  /// The odometer distance driven from the first epoch to this one (kUnknown without one).
+  double travelled_m = kUnknown;
 };
 
 namespace detail {

@@ -20,6 +20,10 @@ struct RoutePoint {
   EdgeIndex edge;
   double offset_m = 0.0;
   bool break_before = false;  ///< no route joins it to the previous point: a new piece
+  /// Odometer distance driven up to this point from any fixed origin (kUnknown without one):
+  /// a route between two points much longer than what the car drove between them is a
+  /// wrong decision, not a loop it drove.
+  double travelled_m = kUnknown;
 };
 
 /// Joins matched positions into route pieces by shortest paths. A point a little behind the

@@ -50,7 +50,8 @@ SimulatedDriveSummary writeRoadDrive(RoadDrive& drive, const maps::RoadNetwork& 
 /// Sensor errors of a named scenario: `urban` (the default: bias 0.2 deg/s, body magnetization
 /// (4, -6) uT, 2 % odometer scale, GPS 3 m), `paper` (bias sine, a magnet at 300 s, disturbance
 /// bursts), `body-effect` (compass gains 1.5 and 0.5), `urban-canyon` (GPS multipath and noise,
-/// frequent disturbances), `highway`. Throws std::invalid_argument for another name.
+/// frequent disturbances), `highway`, `gyro-only` (no compass; a MEMS gyro with a wandering
+/// bias and a 1 % scale error). Throws std::invalid_argument for another name.
 SimulatedDriveConfig scenario(const std::string& name);
 
 }  // namespace nav::sim
