@@ -247,14 +247,15 @@ int runRun(const Argv& argv) {
       hc.course_rejected);
   if (engine.headingFilter().compassCalibrated()) {
     std::printf(
-        "calibration: gyro bias %.4f deg/s, compass offset (%.3f, %.3f), semi-axes "
-        "(%.3f, %.3f), odometer scale %.5f\n",
-        e.gyro_bias_dps, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y, e.odo_scale);
+        "calibration: gyro bias %.4f deg/s, gyro scale error %.4f, compass offset (%.3f, %.3f), "
+        "semi-axes (%.3f, %.3f), odometer scale %.5f\n",
+        e.gyro_bias_dps, e.gyro_scale, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y,
+        e.odo_scale);
   } else {
     std::printf(
-        "calibration: gyro bias %.4f deg/s, odometer scale %.5f; compass not calibrated "
-        "(its offsets and semi-axes are not observable yet)\n",
-        e.gyro_bias_dps, e.odo_scale);
+        "calibration: gyro bias %.4f deg/s, gyro scale error %.4f, odometer scale %.5f; compass "
+        "not calibrated (its offsets and semi-axes are not observable yet)\n",
+        e.gyro_bias_dps, e.gyro_scale, e.odo_scale);
   }
   std::printf(
       "skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
@@ -269,10 +270,10 @@ int runRun(const Argv& argv) {
   if (const fusion::MapAid* aid = engine.mapAid()) {
     const auto& mc = aid->counters();
     std::printf(
-        "map: %zu matcher epochs, %zu matched; road heading fused %zu (rejected %zu), "
-        "across-road position fused %zu (rejected %zu)\n",
-        mc.epochs, mc.matched, mc.heading_fused, mc.heading_rejected, mc.position_fused,
-        mc.position_rejected);
+        "map: %zu matcher epochs, %zu matched; road heading fused %zu (rejected %zu, "
+        "overconfident heading widened %zu), across-road position fused %zu (rejected %zu)\n",
+        mc.epochs, mc.matched, mc.heading_fused, mc.heading_rejected, mc.heading_resets,
+        mc.position_fused, mc.position_rejected);
   }
   if (ec.skipped() > 0) {
     std::cerr << "navigator run: warning: " << ec.skipped() << " implausible samples skipped\n";

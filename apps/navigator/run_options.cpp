@@ -151,8 +151,9 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"date", "YYYY-MM-DD", "date of the drive for the magnetic model (default today)"},
       {"gyro-sign", "1|-1", "-1 flips a gyro that reads positive turning left"},
       {"compass-axes", "SPEC", "file axes onto forward,left (default x,y; e.g. x,-y)"},
-      {"gyro-scale", "", "also estimate the gyro scale error"},
+      {"no-gyro-scale", "", "do not estimate the gyro scale error (the paper's six states)"},
       {"no-road-feedback", "", "with --map: match, but feed nothing back to the filters"},
+      {"no-road-heading", "", "with --map: feed the road position back, not its heading"},
       {"config", "FILE", "sensor conventions and filter settings, key = value lines"},
       {"state", "FILE", "warm start: read calibration and last position, update it at the end"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
@@ -189,11 +190,12 @@ RunOptions buildRunOptions(const Args& args) {
     if (!ax) throw UsageError("option --compass-axes: '" + *a + "' is not like x,-y");
     o.compass_axes = *ax;
   }
-  if (args.has("gyro-scale")) o.engine.heading.estimate_gyro_scale = true;
+  if (args.has("no-gyro-scale")) o.engine.heading.estimate_gyro_scale = false;
   if (args.has("no-road-feedback")) {
     o.engine.map.heading_feedback = false;
     o.engine.map.position_feedback = false;
   }
+  if (args.has("no-road-heading")) o.engine.map.heading_feedback = false;
   if (auto s = args.number("score-after")) o.score_after_s = *s;
   o.quiet = args.has("quiet");
   return o;

@@ -178,6 +178,7 @@ EngineState Engine::saveState() const {
   s.mag_amp_x = heading_.magAmpX();
   s.mag_amp_y = heading_.magAmpY();
   s.odo_scale = position_.odoScale();
+  s.gyro_scale_error = heading_.gyroScale();
   const Estimate e = estimate();
   s.has_position = std::isfinite(e.lat_deg);
   s.lat_deg = e.lat_deg;
@@ -189,6 +190,7 @@ EngineState Engine::saveState() const {
 
 void Engine::restoreState(const EngineState& s) {
   heading_.setGyroBias(s.gyro_bias_dps, 0.05);
+  if (cfg_.heading.estimate_gyro_scale) heading_.setGyroScale(s.gyro_scale_error, 0.005);
   if (s.compass_calibrated) {
     const double amp = 0.5 * (s.mag_amp_x + s.mag_amp_y);
     heading_.setCompassCalibration(s.mag_off_x, s.mag_off_y, s.mag_amp_x, s.mag_amp_y, 0.03 * amp,

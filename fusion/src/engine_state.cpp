@@ -58,6 +58,9 @@ std::optional<EngineState> readEngineState(const std::string& path, std::string&
       get("mag_amp_y", s.mag_amp_y) && s.mag_amp_x > 0.0 && s.mag_amp_y > 0.0) {
     s.compass_calibrated = true;
   }
+  if (!get("gyro_scale_error", s.gyro_scale_error) || std::abs(s.gyro_scale_error) > 0.2) {
+    s.gyro_scale_error = 0.0;
+  }
   s.has_position = get("lat_deg", s.lat_deg) && get("lon_deg", s.lon_deg) &&
                    std::abs(s.lat_deg) <= 90.0 && std::abs(s.lon_deg) <= 180.0;
   s.has_heading = get("heading_deg", s.heading_deg);
@@ -73,6 +76,8 @@ void writeEngineState(const std::string& path, const EngineState& s) {
                 "mag_off_x = %.6f\nmag_off_y = %.6f\nmag_amp_x = %.6f\nmag_amp_y = %.6f\n",
                 kMagic, s.gyro_bias_dps, s.odo_scale, s.compass_calibrated ? 1 : 0, s.mag_off_x,
                 s.mag_off_y, s.mag_amp_x, s.mag_amp_y);
+  o << buf;
+  std::snprintf(buf, sizeof(buf), "gyro_scale_error = %.6f\n", s.gyro_scale_error);
   o << buf;
   if (s.has_position) {
     std::snprintf(buf, sizeof(buf), "lat_deg = %.8f\nlon_deg = %.8f\n", s.lat_deg, s.lon_deg);

@@ -70,6 +70,14 @@ void HeadingFilter::setGyroBias(double bias_dps, double sd_dps) {
   P_(kGyroBias, kGyroBias) = degToRad(sd_dps) * degToRad(sd_dps);
 }
 
+void HeadingFilter::setGyroScale(double scale_error, double sd) {
+  if (!cfg_.estimate_gyro_scale) return;
+  x_(kGyroScale) = scale_error;
+  P_.row(kGyroScale).setZero();
+  P_.col(kGyroScale).setZero();
+  P_(kGyroScale, kGyroScale) = sd * sd;
+}
+
 void HeadingFilter::setCompassCalibration(double off_x, double off_y, double amp_x, double amp_y,
                                           double offset_sd, double amp_sd) {
   x_(kMagOffX) = off_x;

@@ -151,6 +151,7 @@ TEST(
   const double bias = capturedNumber(text, "gyro_bias_dps = ([-0-9.]+)");
   const double lat = capturedNumber(text, "lat_deg = ([-0-9.]+)");
   EXPECT_NEAR(bias, -0.03, 0.01);  // the RAV4 gyro's bias (data README: about -0.03 deg/s)
+  EXPECT_LT(std::abs(capturedNumber(text, "gyro_scale_error = ([-0-9.]+)")), 0.05);
   r = runCommand(base + dir.file("t2.csv") + " --gps off");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("warm start from the state file"), std::string::npos) << r.output;

@@ -53,6 +53,10 @@ struct EngineConfig {
   bool use_gps_course = true;
   bool use_gps_speed = true;  ///< GPS speed calibrates the odometer scale
   MapAidConfig map;           ///< with a map: matching and feedback
+  /// The engine estimates the gyro scale error too (the 7th state, eq. 4's e): many turns in
+  /// one direction (roundabouts, hairpins, ramps) otherwise leave the heading wrong and the
+  /// filter overconfident. The bare HeadingFilter keeps the paper's six states by default.
+  EngineConfig() { heading.estimate_gyro_scale = true; }
 };
 
 /// What the engine counted: accepted and skipped samples by sensor and reason.

@@ -1,9 +1,9 @@
 #pragma once
 /// @file engine_state.hpp
-/// The engine's warm-start state: calibration (gyro bias, compass offsets and semi-axes,
-/// odometer scale) and the last position and heading, saved at the end of a drive and read at
-/// the start of the next, as a car does after a night in the garage with no GPS.
-/// A small `key = value` text file, written atomically.
+/// The engine's warm-start state: calibration (gyro bias and scale error, compass offsets and
+/// semi-axes, odometer scale) and the last position and heading, saved at the end of a drive and
+/// read at the start of the next, as a car does after a night in the garage with no GPS. A small
+/// `key = value` text file, written atomically.
 
 #include <optional>
 #include <string>
@@ -15,6 +15,7 @@ struct EngineState {
   bool compass_calibrated = false;
   double mag_off_x = 0.0, mag_off_y = 0.0, mag_amp_x = 0.0, mag_amp_y = 0.0;
   double odo_scale = 1.0;
+  double gyro_scale_error = 0.0;  ///< e of eq. 4 (optional key: older files lack it)
   bool has_position = false;
   double lat_deg = 0.0, lon_deg = 0.0;
   bool has_heading = false;

@@ -154,6 +154,8 @@ class HeadingFilter {
   void widenHeading(double sd_deg);
   /// Sets the gyro bias (warm start).
   void setGyroBias(double bias_dps, double sd_dps);
+  /// Sets the gyro scale error e of eq. 4 (warm start); only with estimate_gyro_scale.
+  void setGyroScale(double scale_error, double sd);
 
  private:
   double amplitude() const;

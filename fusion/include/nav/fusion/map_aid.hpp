@@ -10,6 +10,7 @@
 /// Only unambiguous, confident matches feed back, so a wrong match cannot lock the car in; GPS,
 /// when it returns, corrects it. No allocation per step once the matcher's buffers have grown.
 
+#include <array>
 #include <cstddef>
 
 #include "nav/fusion/heading_filter.hpp"
@@ -25,11 +26,21 @@ struct MapAidConfig {
   bool position_feedback = true;
   double straight_window_m = 20.0;  ///< the road must be straight this far back and ahead
   double straight_max_turn_deg = 3.0;
+  /// The car must have driven straight too (its own gyro turn over the last kTurnEpochs
+  /// epochs below straight_max_turn_deg): after a hairpin it aligns with the road only slowly.
+  bool require_car_straight = true;
   double road_heading_sd_deg = 1.5;    ///< map accuracy of a straight road's bearing
   double road_lateral_sd_m = 6.0;      ///< lane and map error across the road
   double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
   double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
   double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission
+  /// After this many road headings in a row rejected on the same side, the heading filter is
+  /// taken to be overconfident (an unmodelled gyro scale error over many turns, say): its
+  /// heading is widened by the disagreement and the road heading fused (no lock-in). Not
+  /// while the compass is calibrated and fusing: then the disagreeing road is the suspect.
+  int heading_reset_after = 3;
+  double compass_recent_s = 30.0;       ///< a compass fused this recently vouches for the heading
+  double heading_reset_max_deg = 60.0;  ///< a bigger disagreement is a wrong match, not a drift
   mapmatch::MatchConfig match;
 };
 
@@ -38,6 +49,7 @@ struct MapAidCounters {
   std::size_t matched = 0;
   std::size_t heading_fused = 0;
   std::size_t heading_rejected = 0;
+  std::size_t heading_resets = 0;  ///< overconfident heading widened to accept the road
   std::size_t position_fused = 0;
   std::size_t position_rejected = 0;
 };
@@ -72,6 +84,7 @@ class MapAid {
 
  private:
   bool roadStraight(EdgeIndex e, double offset_m) const;
+  void feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading);
   const maps::RoadNetwork& net_;
   MapAidConfig cfg_;
   mapmatch::OnlineMatcher matcher_;
@@ -83,6 +96,13 @@ class MapAid {
   double last_gps_s_ = -1e300;
   bool gps_since_ = false;
   bool first_ = true;
+  std::size_t compass_fused_seen_ = 0;  ///< the heading filter's count at the last epoch
+  double compass_fused_at_s_ = -1e300;  ///< when that count last grew
+  static constexpr std::size_t kTurnEpochs = 3;
+  std::array<double, kTurnEpochs> recent_turn_rad_{};  ///< the gyro's turn in the last epochs
+  std::size_t turn_slot_ = 0;
+  int rejections_in_row_ = 0;  ///< road headings rejected in a row, all on the same side
+  double last_rejection_sign_ = 0.0;
 };
 
 }  // namespace nav::fusion
