@@ -20,7 +20,7 @@ nav_add_test(test_core
 
 nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
 
-nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp apps/simulate_test.cpp
+nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp apps/simulate_test.cpp apps/engine_acceptance_test.cpp
   LIBS nav::core nav::sim)
 add_dependencies(test_cli navigator)
 

@@ -200,6 +200,12 @@ int runRun(const Argv& argv) {
     }
   }
   progress.done();
+  // The smoothed decisions trail by the matcher's lag: the drive's last metres come from the
+  // newest (filtered) match.
+  if (const fusion::MapAid* aid = engine.mapAid(); aid && aid->lastMatch().matched) {
+    const mapmatch::OnlineMatch& m = aid->lastMatch();
+    route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
+  }
   out.commit();
   if (map && (opt.route_out || opt.geojson_path)) {
     const auto pieces = mapmatch::routeThrough(*map, route_points, 10.0, 20000.0);

@@ -61,6 +61,14 @@ const std::map<std::string, Setter>& numericKeys() {
       {"gps_uere_m", [](auto& c, double v) { c.gps_quality.uere_m = v; }},
       {"gps_default_sigma_m", [](auto& c, double v) { c.gps_quality.default_sigma_m = v; }},
       {"stationary_speed_mps", [](auto& c, double v) { c.stationary_speed_mps = v; }},
+      {"max_time_jump_s", [](auto& c, double v) { c.max_time_jump_s = v; }},
+      {"map_min_confidence", [](auto& c, double v) { c.map.min_confidence = v; }},
+      {"road_heading_sd_deg", [](auto& c, double v) { c.map.road_heading_sd_deg = v; }},
+      {"road_lateral_sd_m", [](auto& c, double v) { c.map.road_lateral_sd_m = v; }},
+      {"lane_offset_m", [](auto& c, double v) { c.map.lane_offset_m = v; }},
+      {"road_straight_window_m", [](auto& c, double v) { c.map.straight_window_m = v; }},
+      {"road_straight_max_turn_deg", [](auto& c, double v) { c.map.straight_max_turn_deg = v; }},
+      {"map_min_speed_mps", [](auto& c, double v) { c.map.min_speed_mps = v; }},
   };
   return keys;
 }

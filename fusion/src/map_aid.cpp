@@ -100,8 +100,12 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
                     heading);
   }
   if (cfg_.position_feedback && time_s - last_gps_s_ > cfg_.gps_quiet_s) {
-    const auto st =
-        position.updateAcrossRoad(last_.snapped, last_.bearing_rad, cfg_.road_lateral_sd_m);
+    EastNorth lane = last_.snapped;
+    if (net_.edge(last_.edge).has_reverse) {  // keep to the lane: right of the bearing
+      lane.east_m += cfg_.lane_offset_m * std::cos(last_.bearing_rad);
+      lane.north_m -= cfg_.lane_offset_m * std::sin(last_.bearing_rad);
+    }
+    const auto st = position.updateAcrossRoad(lane, last_.bearing_rad, cfg_.road_lateral_sd_m);
     if (st == MeasurementStatus::kFused) {
       ++counters_.position_fused;
       return true;

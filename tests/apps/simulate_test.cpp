@@ -68,31 +68,6 @@ TEST_F(SimulateMonaco, GivenASeedWhenSimulatedTwiceThenTheDrivesAreIdentical) {
   EXPECT_EQ(runCommand("cmp -s " + a + " " + c + " || echo differ").output, "differ\n");
 }
 
-TEST_F(
-    SimulateMonaco,
-    GivenEachScenarioWhenSimulatedAndReplayedThenHeadingRmsUnder1DegAndOutageDriftUnder2Percent) {
-  for (const char* sc : {"urban", "paper", "body-effect", "urban-canyon", "highway"}) {
-    const std::string drive = dir_->file(std::string(sc) + ".csv");
-    const auto s = runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
-                              " --duration 1800 --seed 5 --scenario " + sc);
-    ASSERT_EQ(s.exit_code, 0) << s.output;
-    const auto r = runCommand(navigator() + " run --quiet --drive " + drive + " --out " +
-                              dir_->file("t.csv") + " --gps-outage 600:1200");
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    const double rms = capturedNumber(r.output, "heading error: RMS ([0-9.]+)");
-    const double drift =
-        capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
-    const double worst = capturedNumber(r.output, "worst ([0-9.]+) m");
-    std::printf(
-        "[simulated %s, no map] heading RMS %.3f deg; 10-min outage: end %.2f %% of "
-        "distance, worst %.2f m\n",
-        sc, rms, drift, worst);
-    EXPECT_GE(rms, 0.0);
-    EXPECT_LT(rms, 1.0) << sc;
-    EXPECT_LT(drift, 2.0) << sc;
-  }
-}
-
 TEST_F(SimulateMonaco, GivenTheUrbanCanyonScenarioWhenSimulatedThenMultipathIsInTheLog) {
   const auto s =
       runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + dir_->file("c.csv") +
@@ -125,45 +100,6 @@ TEST_F(SimulateMonaco,
   EXPECT_GE(acc, 0.99);
   // Every track row after the first GPS fix names its road.
   EXPECT_EQ(runCommand("tail -n +100 " + track + " | awk -F, '$15 == \"\"' | wc -l").output, "0\n");
-}
-
-// The engine issue's acceptance is not met yet (route accuracy bar 0.99 against the simulator's
-// truth: 7 of 8 simulated drives reach it, urban-canyon seed 5 gives 0.987). This test guards
-// what is measured now, and prints feedback on and off side by side.
-TEST_F(
-    SimulateMonaco,
-    GivenThirtyMinuteDrivesWithATenMinuteOutageWhenReplayedWithTheMapThenErrorsStaySmallFeedbackOnAndOff) {
-  for (const char* sc : {"urban", "urban-canyon"}) {
-    for (int seed : {5, 6}) {
-      const std::string drive = dir_->file("acc.csv"), gt = dir_->file("acc_gt.csv");
-      ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
-                           " --duration 1800 --seed " + std::to_string(seed) + " --scenario " + sc +
-                           " --truth-route " + gt)
-                    .exit_code,
-                0);
-      const std::string base = navigator() + " run --quiet --map " + map_ + " --drive " + drive +
-                               " --out " + dir_->file("acc_t.csv") +
-                               " --gps-outage 600:1200 --route-out " + dir_->file("acc_r.csv");
-      const auto on = runCommand(base);
-      const auto e = runCommand(navigator() + " eval --route " + dir_->file("acc_r.csv") +
-                                " --gt-route " + gt + " --map " + map_);
-      const auto off = runCommand(base + " --no-road-feedback");
-      ASSERT_EQ(on.exit_code, 0) << on.output;
-      ASSERT_EQ(off.exit_code, 0) << off.output;
-      const double route = capturedNumber(e.output, "route accuracy: ([0-9.]+)");
-      const double worst_on = capturedNumber(on.output, "worst ([0-9.]+) m");
-      const double worst_off = capturedNumber(off.output, "worst ([0-9.]+) m");
-      const double rms_on = capturedNumber(on.output, "heading error: RMS ([0-9.]+)");
-      const double rms_off = capturedNumber(off.output, "heading error: RMS ([0-9.]+)");
-      std::printf(
-          "[simulated %s seed %d, map] feedback on: heading RMS %.3f deg, outage worst "
-          "%.2f m, route accuracy %.4f | feedback off: heading RMS %.3f deg, worst %.2f m\n",
-          sc, seed, rms_on, worst_on, route, rms_off, worst_off);
-      EXPECT_LT(worst_on, 15.0);
-      EXPECT_LT(rms_on, 1.0);
-      EXPECT_GE(route, 0.98);
-    }
-  }
 }
 
 }  // namespace nav

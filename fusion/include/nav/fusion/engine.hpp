@@ -56,7 +56,13 @@ struct EngineConfig {
   /// The engine estimates the gyro scale error too (the 7th state, eq. 4's e): many turns in
   /// one direction (roundabouts, hairpins, ramps) otherwise leave the heading wrong and the
   /// filter overconfident. The bare HeadingFilter keeps the paper's six states by default.
-  EngineConfig() { heading.estimate_gyro_scale = true; }
+  /// The bias may wander as an automotive MEMS gyro's does with temperature (about 0.05 deg/s
+  /// over a drive), five times the bare filter's default; a better gyro can say so in the
+  /// config file (gyro_bias_walk_dps_sqrt_s).
+  EngineConfig() {
+    heading.estimate_gyro_scale = true;
+    heading.gyro_bias_walk_dps_sqrt_s = 1e-3;
+  }
 };
 
 /// What the engine counted: accepted and skipped samples by sensor and reason.

@@ -29,8 +29,11 @@ struct MapAidConfig {
   /// The car must have driven straight too (its own gyro turn over the last kTurnEpochs
   /// epochs below straight_max_turn_deg): after a hairpin it aligns with the road only slowly.
   bool require_car_straight = true;
-  double road_heading_sd_deg = 1.5;    ///< map accuracy of a straight road's bearing
-  double road_lateral_sd_m = 6.0;      ///< lane and map error across the road
+  double road_heading_sd_deg = 1.5;  ///< map accuracy of a straight road's bearing
+  double road_lateral_sd_m = 6.0;    ///< lane and map error across the road
+  /// Where the car drives on a two-way road: this far right of the centreline (negative:
+  /// left-hand traffic). One-way roads: on the centreline.
+  double lane_offset_m = 1.75;
   double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
   double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
   double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission

@@ -1,0 +1,142 @@
+// The position engine's acceptance on simulated 30-minute drives over the real maps of the
+// repository (Monaco, north Bayreuth), with a 10-minute GPS outage: with the map, with its
+// road-heading feedback off, with all feedback off, and without the map, side by side.
+// Every figure printed here is simulated.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "run_command.hpp"
+
+namespace nav {
+namespace {
+using test::capturedNumber;
+using test::dataPath;
+using test::navigator;
+using test::runCommand;
+using test::TempDir;
+
+/// What one replay of a drive gave against the simulator's truth.
+struct Figures {
+  double heading_rms_deg = -1.0;
+  double outage_worst_m = -1.0;
+  double outage_drift_pct = -1.0;
+  double route_accuracy = -1.0;  ///< with --map only
+};
+
+class EngineOnRealMap : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    map_ = dir_.file("map.gpkg");
+    ASSERT_EQ(
+        runCommand(navigator() + " import --quiet --osm " + dataPath(GetParam()) + " --out " + map_)
+            .exit_code,
+        0);
+  }
+
+  /// Simulates `scenario` for 30 minutes with `seed`, writing the drive and its truth route.
+  void simulate(const std::string& scenario, int seed) {
+    ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive() +
+                         " --duration 1800 --seed " + std::to_string(seed) + " --scenario " +
+                         scenario + " --truth-route " + truth())
+                  .exit_code,
+              0);
+  }
+
+  /// Replays the drive with GPS withheld from 600 s to 1200 s. `flags`: "--map" variants.
+  Figures replay(const std::string& flags, bool with_map) {
+    const std::string route = dir_.file("route.csv");
+    std::string cmd = navigator() + " run --quiet --drive " + drive() + " --out " +
+                      dir_.file("track.csv") + " --gps-outage 600:1200 " + flags;
+    if (with_map) cmd += " --map " + map_ + " --route-out " + route;
+    const auto r = runCommand(cmd);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    Figures f;
+    f.heading_rms_deg = capturedNumber(r.output, "heading error: RMS ([0-9.]+)");
+    f.outage_worst_m = capturedNumber(r.output, "worst ([0-9.]+) m");
+    f.outage_drift_pct =
+        capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
+    if (with_map) {
+      const auto e = runCommand(navigator() + " eval --route " + route + " --gt-route " + truth() +
+                                " --map " + map_);
+      f.route_accuracy = capturedNumber(e.output, "route accuracy: ([0-9.]+)");
+    }
+    return f;
+  }
+
+  std::string drive() const { return dir_.file("drive.csv"); }
+  std::string truth() const { return dir_.file("truth_route.csv"); }
+  std::string mapName() const {
+    const std::string p = GetParam();
+    return p.substr(p.find('/') + 1, p.find('.') - p.find('/') - 1);
+  }
+
+  TempDir dir_;
+  std::string map_;
+};
+
+TEST_P(
+    EngineOnRealMap,
+    GivenEachScenarioWithATenMinuteOutageWhenReplayedWithTheMapThenWorstUnder15mHeadingUnder1DegRouteOver099) {
+  for (const char* sc : {"urban", "paper", "body-effect", "urban-canyon", "highway"}) {
+    for (int seed : {5, 6}) {
+      simulate(sc, seed);
+      const Figures on = replay("", true);
+      const Figures heading_off = replay("--no-road-heading", true);
+      const Figures all_off = replay("--no-road-feedback", true);
+      const Figures no_map = replay("", false);
+      std::printf(
+          "[simulated %s %s seed %d] with map: heading RMS %.3f deg, outage worst %.2f m, "
+          "route %.4f | road heading off: %.3f deg, %.2f m | all feedback off: %.3f deg, "
+          "%.2f m | no map: worst %.2f m, end %.2f %% of distance\n",
+          mapName().c_str(), sc, seed, on.heading_rms_deg, on.outage_worst_m, on.route_accuracy,
+          heading_off.heading_rms_deg, heading_off.outage_worst_m, all_off.heading_rms_deg,
+          all_off.outage_worst_m, no_map.outage_worst_m, no_map.outage_drift_pct);
+      EXPECT_GE(on.outage_worst_m, 0.0) << sc << ' ' << seed;
+      EXPECT_LE(on.outage_worst_m, 15.0) << sc << ' ' << seed;
+      EXPECT_GE(on.heading_rms_deg, 0.0) << sc << ' ' << seed;
+      EXPECT_LE(on.heading_rms_deg, 1.0) << sc << ' ' << seed;
+      EXPECT_GE(on.route_accuracy, 0.99) << sc << ' ' << seed;
+      EXPECT_GE(no_map.outage_drift_pct, 0.0) << sc << ' ' << seed;
+      EXPECT_LE(no_map.outage_drift_pct, 2.0) << sc << ' ' << seed;
+    }
+  }
+}
+
+// Without a compass (as most cars fit dead reckoning) and with a MEMS gyro whose bias wanders,
+// the road's heading is what keeps the heading, and with it the position, in the outage.
+TEST_P(EngineOnRealMap,
+       GivenAGyroOnlyCarInATenMinuteOutageWhenRoadFeedbackIsOnThenHeadingAndPositionErrorsShrink) {
+  for (int seed : {5, 6}) {
+    simulate("gyro-only", seed);
+    const Figures on = replay("", true);
+    const Figures heading_off = replay("--no-road-heading", true);
+    const Figures all_off = replay("--no-road-feedback", true);
+    std::printf(
+        "[simulated %s gyro-only seed %d] with map: heading RMS %.3f deg, outage worst %.2f m, "
+        "route %.4f | road heading off: %.3f deg, %.2f m, route %.4f | all feedback off: "
+        "%.3f deg, %.2f m, route %.4f\n",
+        mapName().c_str(), seed, on.heading_rms_deg, on.outage_worst_m, on.route_accuracy,
+        heading_off.heading_rms_deg, heading_off.outage_worst_m, heading_off.route_accuracy,
+        all_off.heading_rms_deg, all_off.outage_worst_m, all_off.route_accuracy);
+    EXPECT_GE(on.heading_rms_deg, 0.0);
+    EXPECT_LT(on.heading_rms_deg, 0.8 * heading_off.heading_rms_deg) << seed;
+    EXPECT_LE(on.outage_worst_m, 15.0) << seed;
+    EXPECT_LT(3.0 * on.outage_worst_m, all_off.outage_worst_m) << seed;
+    EXPECT_GE(on.route_accuracy, all_off.route_accuracy) << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RealMaps, EngineOnRealMap,
+                         ::testing::Values("osm/monaco.osm.pbf", "osm/north-bayreuth.osm.gz"),
+                         [](const auto& param_info) {
+                           const std::string p = param_info.param;
+                           return p.substr(p.find('/') + 1, p.find('.') - p.find('/') - 1) ==
+                                          "monaco"
+                                      ? std::string("Monaco")
+                                      : std::string("NorthBayreuth");
+                         });
+
+}  // namespace
+}  // namespace nav
