@@ -97,7 +97,8 @@ void Engine::pushGyro(const GyroSample& s) {
     position_.predict(distance, mid, heading_.headingVarianceRad2(), dt);
     if (source_ == PositionSource::kNone) source_ = PositionSource::kDeadReckoning;
     if (map_aid_) {
-      map_aid_->addMotion(std::abs(distance) * position_.odoScale(), turn);
+      map_aid_->addMotion(std::abs(distance) * position_.odoScale(), turn, heading_.state()(kTheta),
+                          position_.position());
       if (map_aid_->step(s.time_s, speed_mps_ * position_.odoScale(), reverse_, heading_,
                          position_)) {
         source_ = PositionSource::kMap;

@@ -7,7 +7,56 @@
 namespace nav::fusion {
 
 MapAid::MapAid(const maps::RoadNetwork& net, const MapAidConfig& cfg)
-    : net_(net), cfg_(cfg), matcher_(net, cfg.match, 5) {}
+    : net_(net), cfg_(cfg), matcher_(net, cfg.match, 5), turns_(cfg.turns) {}
+
+template <typename F>
+MeasurementStatus MapAid::corrected(PositionFilter& position, F&& correct) {
+  const EastNorth before = position.position();
+  const MeasurementStatus st = correct();
+  const EastNorth after = position.position();
+  corrections_ += Eigen::Vector2d(after.east_m - before.east_m, after.north_m - before.north_m);
+  return st;
+}
+
+Eigen::Vector2d MapAid::lanePoint(EdgeIndex e, double offset_m) const {
+  const maps::EdgeProjection p = maps::pointAlongEdge(net_, e, offset_m);
+  Eigen::Vector2d v(p.snapped.east_m, p.snapped.north_m);
+  if (net_.edge(e).has_reverse) {  // keep to the lane: right of the bearing
+    v += cfg_.lane_offset_m * Eigen::Vector2d(std::cos(p.bearing_rad), -std::sin(p.bearing_rad));
+  }
+  return v;
+}
+
+bool MapAid::feedTurn(PositionFilter& position) {
+  const TurnEvent ev = *pending_turn_;
+  if (recent_edge_count_ < 2) return false;
+  const EdgeIndex out = recent_edges_[0];
+  EdgeIndex in;
+  bool found = false;
+  for (std::size_t k = 1; k < recent_edge_count_ && !found; ++k) {
+    const maps::EdgeInfo& e = net_.edge(recent_edges_[k]);
+    found = e.to == net_.edge(out).from && !(e.has_reverse && e.reverse == out);
+    in = recent_edges_[k];
+  }
+  if (!found) return false;  // the way in is not one junction before the way out
+  const double in_bearing = maps::pointAlongEdge(net_, in, net_.edge(in).length_m).bearing_rad;
+  const double out_bearing = maps::pointAlongEdge(net_, out, 0.0).bearing_rad;
+  const double road_turn = wrapPi(out_bearing - in_bearing);
+  if (std::abs(wrapPi(road_turn - ev.turn_rad)) > degToRad(cfg_.turn_match_max_deg)) return false;
+  // The car passed the junction where its turn was half done: in the corner of the two lanes.
+  const EastNorth node = maps::pointAlongEdge(net_, out, 0.0).snapped;
+  const Eigen::Vector2d corner = lanePoint(in, net_.edge(in).length_m) + lanePoint(out, 0.0) -
+                                 Eigen::Vector2d(node.east_m, node.north_m);
+  const Eigen::Vector2d was = ev.position_at_half + ev.correction_since;
+  const auto st = corrected(
+      position, [&] { return position.updateOffset(corner - was, cfg_.turn_point_sd_m); });
+  if (st == MeasurementStatus::kFused) {
+    ++counters_.turn_fused;
+    return true;
+  }
+  ++counters_.turn_rejected;
+  return false;
+}
 
 bool MapAid::roadStraight(EdgeIndex e, double offset_m) const {
   const double len = net_.edge(e).length_m;
@@ -56,6 +105,9 @@ void MapAid::resetClock() {
   turn_since_rad_ = 0.0;
   gps_since_ = false;
   first_ = true;
+  turns_.reset();
+  pending_turn_.reset();
+  recent_edge_count_ = 0;
 }
 
 bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
@@ -88,6 +140,11 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
   turn_since_rad_ = 0.0;
   gps_since_ = false;
   last_ = matcher_.push(o);
+  // A turn waits at most a few epochs for a confident match after it.
+  if (pending_turn_ && ++pending_turn_epochs_ > kTurnWaitEpochs) {
+    pending_turn_.reset();
+    pending_turn_epochs_ = 0;
+  }
   if (!last_.matched) return false;
   ++counters_.matched;
   if (last_.ambiguous || last_.confidence < cfg_.min_confidence || speed_mps < cfg_.min_speed_mps) {
@@ -99,19 +156,30 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
     feedRoadHeading(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0), compass_vouches,
                     heading);
   }
-  if (cfg_.position_feedback && time_s - last_gps_s_ > cfg_.gps_quiet_s) {
-    EastNorth lane = last_.snapped;
-    if (net_.edge(last_.edge).has_reverse) {  // keep to the lane: right of the bearing
-      lane.east_m += cfg_.lane_offset_m * std::cos(last_.bearing_rad);
-      lane.north_m -= cfg_.lane_offset_m * std::sin(last_.bearing_rad);
-    }
-    const auto st = position.updateAcrossRoad(lane, last_.bearing_rad, cfg_.road_lateral_sd_m);
-    if (st == MeasurementStatus::kFused) {
-      ++counters_.position_fused;
-      return true;
-    }
+  if (recent_edge_count_ == 0 || recent_edges_[0] != last_.edge) {
+    for (std::size_t k = kEdgeHistory - 1; k > 0; --k) recent_edges_[k] = recent_edges_[k - 1];
+    recent_edges_[0] = last_.edge;
+    recent_edge_count_ = std::min(recent_edge_count_ + 1, kEdgeHistory);
+  }
+  if (!cfg_.position_feedback || time_s - last_gps_s_ <= cfg_.gps_quiet_s) return false;
+  bool moved = false;
+  if (cfg_.turn_feedback && pending_turn_ && !reverse && feedTurn(position)) {
+    pending_turn_.reset();
+    moved = true;
+  }
+  if (!cfg_.across_feedback) return moved;
+  const Eigen::Vector2d lane = lanePoint(last_.edge, last_.offset_m);
+  const auto st = corrected(position, [&] {
+    return position.updateAcrossRoad({lane.x(), lane.y()}, last_.bearing_rad,
+                                     cfg_.road_lateral_sd_m);
+  });
+  if (st == MeasurementStatus::kFused) {
+    ++counters_.position_fused;
+    moved = true;
+  } else {
     ++counters_.position_rejected;
   }
+  return moved;
   return false;
 }
 

@@ -73,10 +73,7 @@ MeasurementStatus PositionFilter::updateGps(const EastNorth& p, double sigma_m) 
     return MeasurementStatus::kInitialized;
   }
   const Eigen::Vector2d y(p.east_m - x_(kEast), p.north_m - x_(kNorth));
-  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma_m * sigma_m;
-  const Eigen::Matrix2d S = P_.topLeftCorner<2, 2>() + R;
-  const double d2 = y.dot(S.ldlt().solve(y));
-  if (d2 > cfg_.gps_gate_chi2) {
+  if (fusePosition(y, sigma_m) == MeasurementStatus::kRejectedGate) {
     ++counters_.gps_rejected_outlier;
     if (++consecutive_rejections_ < cfg_.gps_reset_after_rejections) {
       return MeasurementStatus::kRejectedGate;
@@ -88,6 +85,24 @@ MeasurementStatus PositionFilter::updateGps(const EastNorth& p, double sigma_m) 
     return MeasurementStatus::kInitialized;
   }
   consecutive_rejections_ = 0;
+  distance_since_fix_m_ = 0.0;
+  ++counters_.gps_fused;
+  return MeasurementStatus::kFused;
+}
+
+MeasurementStatus PositionFilter::updateOffset(const Eigen::Vector2d& correction, double sd_m) {
+  if (!initialized_ || !correction.allFinite() || !(sd_m > 0.0)) {
+    return MeasurementStatus::kRejectedInvalid;
+  }
+  const MeasurementStatus st = fusePosition(correction, sd_m);
+  if (st == MeasurementStatus::kFused) distance_since_fix_m_ = 0.0;
+  return st;
+}
+
+MeasurementStatus PositionFilter::fusePosition(const Eigen::Vector2d& y, double sd_m) {
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sd_m * sd_m;
+  const Eigen::Matrix2d S = P_.topLeftCorner<2, 2>() + R;
+  if (y.dot(S.ldlt().solve(y)) > cfg_.gps_gate_chi2) return MeasurementStatus::kRejectedGate;
   // H = [I2 0]; K = P H^T S^-1; Joseph form.
   const Eigen::Matrix<double, 3, 2> PHt = P_.leftCols<2>();
   const Eigen::Matrix<double, 3, 2> K = PHt * S.inverse();
@@ -97,8 +112,6 @@ MeasurementStatus PositionFilter::updateGps(const EastNorth& p, double sigma_m) 
   const PositionMatrix A = PositionMatrix::Identity() - K * H;
   P_ = (A * P_ * A.transpose() + K * R * K.transpose()).eval();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
-  distance_since_fix_m_ = 0.0;
-  ++counters_.gps_fused;
   return MeasurementStatus::kFused;
 }
 

@@ -6,15 +6,19 @@
 /// - a heading measurement: the road's bearing in the direction of travel, where the road has
 ///   been straight over the recent distance (it also keeps the gyro bias and the compass
 ///   calibrated on long straights);
-/// - a position measurement across the road (the car is on it), while GPS is quiet.
+/// - a position measurement across the road (the car is on it), while GPS is quiet;
+/// - a position measurement along the road at turns: where the gyro says the car turned is
+///   the junction node the match turned at (TurnDetector), while GPS is quiet.
 /// Only unambiguous, confident matches feed back, so a wrong match cannot lock the car in; GPS,
 /// when it returns, corrects it. No allocation per step once the matcher's buffers have grown.
 
 #include <array>
 #include <cstddef>
+#include <optional>
 
 #include "nav/fusion/heading_filter.hpp"
 #include "nav/fusion/position_filter.hpp"
+#include "nav/fusion/turn_detector.hpp"
 #include "nav/mapmatch/online_matcher.hpp"
 
 namespace nav::fusion {
@@ -34,7 +38,12 @@ struct MapAidConfig {
   /// Where the car drives on a two-way road: this far right of the centreline (negative:
   /// left-hand traffic). One-way roads: on the centreline.
   double lane_offset_m = 1.75;
-  double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
+  double gps_quiet_s = 2.0;          ///< position feedback only after this long without GPS
+  bool across_feedback = true;       ///< position across the matched road
+  bool turn_feedback = true;         ///< along-road position at junctions the car turned at
+  double turn_point_sd_m = 4.0;      ///< where in a junction the car's turn is half done
+  double turn_match_max_deg = 30.0;  ///< gyro turn against the road's turn at the node
+  TurnDetectorConfig turns;
   double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
   double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission
   /// After this many road headings in a row rejected on the same side, the heading filter is
@@ -55,16 +64,27 @@ struct MapAidCounters {
   std::size_t heading_resets = 0;  ///< overconfident heading widened to accept the road
   std::size_t position_fused = 0;
   std::size_t position_rejected = 0;
+  std::size_t turns_detected = 0;  ///< turns the gyro saw
+  std::size_t turn_fused = 0;      ///< matched to a junction and fused along the road
+  std::size_t turn_rejected = 0;   ///< matched, but the correction failed the gate
 };
 
 class MapAid {
  public:
   MapAid(const maps::RoadNetwork& net, const MapAidConfig& cfg);
 
-  /// Adds the car's motion over one gyro step: distance driven and heading change.
-  void addMotion(double distance_m, double turn_rad) {
+  /// Adds the car's motion over one gyro step: distance driven, heading change, and the
+  /// heading (rad) and estimated position after it.
+  void addMotion(double distance_m, double turn_rad, double heading_rad,
+                 const EastNorth& position) {
     distance_since_m_ += distance_m;
     turn_since_rad_ += turn_rad;
+    if (auto ev = turns_.add(distance_m, heading_rad, {position.east_m, position.north_m},
+                             corrections_)) {
+      pending_turn_ = ev;
+      pending_turn_epochs_ = 0;
+      ++counters_.turns_detected;
+    }
   }
   /// Notes a GPS fix (the car is under open sky then).
   void noteGps(double time_s) {
@@ -88,6 +108,13 @@ class MapAid {
  private:
   bool roadStraight(EdgeIndex e, double offset_m) const;
   void feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading);
+  /// Fuses the pending turn if the match turned at a junction by as much. True if fused.
+  bool feedTurn(PositionFilter& position);
+  /// Applies `correct` to `position`, adding what it moved to corrections_.
+  template <typename F>
+  MeasurementStatus corrected(PositionFilter& position, F&& correct);
+  /// Where on `e`'s lane (not its centreline) the car drives at `offset_m`.
+  Eigen::Vector2d lanePoint(EdgeIndex e, double offset_m) const;
   const maps::RoadNetwork& net_;
   MapAidConfig cfg_;
   mapmatch::OnlineMatcher matcher_;
@@ -106,6 +133,16 @@ class MapAid {
   std::size_t turn_slot_ = 0;
   int rejections_in_row_ = 0;  ///< road headings rejected in a row, all on the same side
   double last_rejection_sign_ = 0.0;
+  TurnDetector turns_;
+  std::optional<TurnEvent> pending_turn_;
+  static constexpr int kTurnWaitEpochs = 3;
+  int pending_turn_epochs_ = 0;
+  Eigen::Vector2d corrections_ = Eigen::Vector2d::Zero();  ///< sum of map corrections
+  /// The last distinct edges of confident matches, newest first (the turn's way in is among
+  /// them: the match may briefly run on past a junction before the car turns).
+  static constexpr std::size_t kEdgeHistory = 4;
+  std::array<EdgeIndex, kEdgeHistory> recent_edges_{};
+  std::size_t recent_edge_count_ = 0;
 };
 
 }  // namespace nav::fusion

@@ -59,6 +59,9 @@ class PositionFilter {
   /// `road_bearing_rad` is zero, within `sd_m`. Corrects the position across the road only.
   MeasurementStatus updateAcrossRoad(const EastNorth& on_road, double road_bearing_rad,
                                      double sd_m);
+  /// The position is off by `correction` (measured minus estimated, e.g. a junction the car
+  /// turned at, seen a moment ago) within `sd_m` per axis. Gated like a GPS fix; never resets.
+  MeasurementStatus updateOffset(const Eigen::Vector2d& correction, double sd_m);
   /// GPS speed against the speedometer's reading at the same instant: calibrates the scale.
   MeasurementStatus updateGpsSpeed(double gps_speed_mps, double measured_speed_mps);
 
@@ -78,6 +81,9 @@ class PositionFilter {
   const PositionCounters& counters() const { return counters_; }
 
  private:
+  /// Gate, then fuse a direct measurement of [east, north] with innovation `y`, noise `sd_m`.
+  MeasurementStatus fusePosition(const Eigen::Vector2d& y, double sd_m);
+
   PositionFilterConfig cfg_;
   PositionVector x_ = PositionVector(0.0, 0.0, 1.0);
   PositionMatrix P_ = PositionMatrix::Zero();
