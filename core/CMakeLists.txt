@@ -11,9 +11,11 @@ add_library(nav_core
   src/track_score.cpp
   src/track_writer.cpp
   src/route_score.cpp
-  src/atomic_file.cpp)
+  src/atomic_file.cpp
+  src/line_input.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nav_core PUBLIC GeographicLib::GeographicLib)
+find_package(ZLIB REQUIRED)
+target_link_libraries(nav_core PUBLIC GeographicLib::GeographicLib PRIVATE ZLIB::ZLIB)
 nav_set_warnings(nav_core)
 target_compile_definitions(nav_core PRIVATE NAV_MAGNETIC_DIR="${PROJECT_SOURCE_DIR}/data/magnetic")

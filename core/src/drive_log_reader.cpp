@@ -39,10 +39,7 @@ std::optional<DriveColumn> driveLogColumnFromName(std::string_view name) {
 }
 
 DriveLogReader::DriveLogReader(const std::string& path) : path_(path), in_(path) {
-  if (!in_) fail("cannot open the file: " + std::string(std::strerror(errno)));
-  in_.seekg(0, std::ios::end);
-  file_size_ = static_cast<std::uint64_t>(in_.tellg());
-  in_.seekg(0, std::ios::beg);
+  file_size_ = in_.fileSize();
   if (!readLine(line_)) fail("the file is empty: no header row with time_s");
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
   header_cells_ = cells_.size();
@@ -79,17 +76,19 @@ bool DriveLogReader::hasColumn(DriveColumn c) const {
   return false;
 }
 
-std::uint64_t DriveLogReader::bytesRead() {
-  const auto pos = in_.tellg();
-  return pos < 0 ? file_size_ : static_cast<std::uint64_t>(pos);
-}
+std::uint64_t DriveLogReader::bytesRead() { return in_.bytesRead(); }
 
 void DriveLogReader::fail(const std::string& problem) const {
   throw InputError(path_, line_number_, problem);
 }
 
 bool DriveLogReader::readLine(std::string& line) {
-  while (std::getline(in_, line)) {
+  while (true) {
+    try {
+      if (!in_.getline(line)) return false;
+    } catch (const InputError& e) {
+      fail(e.problem());
+    }
     ++line_number_;
     if (line_number_ == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
       line.erase(0, 3);  // UTF-8 byte order mark
@@ -98,8 +97,6 @@ bool DriveLogReader::readLine(std::string& line) {
     if (line.empty() || line[0] == '#') continue;
     return true;
   }
-  if (in_.bad()) fail("read error");
-  return false;
 }
 
 bool DriveLogReader::next(DriveLogRow& row) {

@@ -32,7 +32,7 @@ SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
     cols.push_back(c);
   }
   out << "# simulated drive (navigator sim, seed " << cfg.seed << ")\n";
-  DriveLogWriter w(out, cols);
+  DriveLogWriter w(out, cols, DriveLogWriter::Precision::kCompact);
   SimulatedDriveSummary sum;
   const double dt = 1.0 / cfg.rate_hz;
   const auto n = static_cast<std::size_t>(std::llround(cfg.duration_s * cfg.rate_hz));

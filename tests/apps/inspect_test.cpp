@@ -70,4 +70,23 @@ TEST(Inspect, GivenUnknownColumnsWhenInspectedThenReportedAndIgnored) {
   EXPECT_NE(r.output.find("ignoring unknown columns: wiper"), std::string::npos) << r.output;
 }
 
+TEST(Inspect, GivenAGzipCompressedLogWhenInspectedThenTheSameAsPlainAndATruncatedOneFailsNamed) {
+  TempDir dir;
+  const std::string gz = dir.file("rav4.csv.gz");
+  ASSERT_EQ(runCommand("gzip -9 -c " + dataPath("rav4_i280.csv") + " > " + gz).exit_code, 0);
+  const auto plain = runCommand(navigator() + " inspect " + dataPath("rav4_i280.csv"));
+  const auto packed = runCommand(navigator() + " inspect " + gz);
+  ASSERT_EQ(packed.exit_code, 0) << packed.output;
+  // Everything after the first line (which names the file) is the same.
+  EXPECT_EQ(packed.output.substr(packed.output.find('\n')),
+            plain.output.substr(plain.output.find('\n')));
+  const std::string cut = dir.file("cut.csv.gz");
+  ASSERT_EQ(runCommand("head -c $(( $(stat -c %s " + gz + ") / 2 )) " + gz + " > " + cut).exit_code,
+            0);
+  const auto r = runCommand(navigator() + " inspect " + cut);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(cut + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+}
+
 }  // namespace nav

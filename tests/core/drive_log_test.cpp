@@ -34,6 +34,36 @@ std::size_t errorLine(const std::string& text, std::string* message = nullptr) {
 
 }  // namespace
 
+TEST(DriveLogRoundTrip, GivenCompactPrecisionWhenWrittenAndReadThenValuesKeepTheirStatedDigits) {
+  TempDir dir;
+  const std::string path = dir.file("compact.csv");
+  DriveLogRow r;
+  r.set(DriveColumn::kTime, 600.1000000000906);
+  r.set(DriveColumn::kYawRate, 1.088337713394299);
+  r.set(DriveColumn::kOdometer, 12345.678912345);
+  r.set(DriveColumn::kGpsLat, 43.73018556426631);
+  r.set(DriveColumn::kGpsLon, 7.412323866786222);
+  {
+    std::ofstream out(path);
+    DriveLogWriter w(out,
+                     {DriveColumn::kTime, DriveColumn::kYawRate, DriveColumn::kOdometer,
+                      DriveColumn::kGpsLat, DriveColumn::kGpsLon},
+                     DriveLogWriter::Precision::kCompact);
+    w.write(r);
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_EQ(line, "600.1,1.088338,12345.67891,43.730185564,7.4123238668");
+  DriveLogReader reader(path);
+  DriveLogRow got;
+  ASSERT_TRUE(reader.next(got));
+  EXPECT_NEAR(got.value(DriveColumn::kGpsLat), 43.73018556426631, 1e-8);  // 1 mm
+  EXPECT_NEAR(got.value(DriveColumn::kTime), 600.1, 1e-9);
+}
+
 TEST(DriveLogRoundTrip, GivenRowsWithGapsWhenWrittenAndReadThenEveryValueIsExact) {
   TempDir dir;
   const std::vector<DriveColumn> cols = {

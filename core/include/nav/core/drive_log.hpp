@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <vector>
+#include "nav/core/line_input.hpp"
 
 namespace nav {
 
@@ -100,7 +101,7 @@ class DriveLogReader {
   [[noreturn]] void fail(const std::string& problem) const;
 
   std::string path_;
-  std::ifstream in_;
+  LineInput in_;
   std::size_t line_number_ = 0;
   std::string line_;
   std::vector<std::string> cells_;
@@ -115,18 +116,22 @@ class DriveLogReader {
 /// Writes a drive log: `# drive-log v1`, the header row, then one row per call.
 class DriveLogWriter {
  public:
+  /// How many digits a number gets.
+  enum class Precision : std::uint8_t {
+    kExact,    ///< the shortest text that reads back to exactly the value
+    kCompact,  ///< latitudes and longitudes to 1 mm, time to 1 ms, readings to 7 digits
+  };
   /// `columns` must start with DriveColumn::kTime.
-  DriveLogWriter(std::ostream& out, std::vector<DriveColumn> columns);
+  DriveLogWriter(std::ostream& out, std::vector<DriveColumn> columns,
+                 Precision precision = Precision::kExact);
   /// Writes the present cells of `row` among this writer's columns; absent ones stay empty.
   void write(const DriveLogRow& row);
 
  private:
   std::ostream& out_;
   std::vector<DriveColumn> columns_;
+  Precision precision_;
   std::string buffer_;
 };
-
-/// Shortest text that reads back to exactly `v` (std::to_chars), appended to `out`.
-void appendNumber(std::string& out, double v);
 
 }  // namespace nav
