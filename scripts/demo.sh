@@ -16,13 +16,30 @@ echo
 echo
 echo "track: out/rav4_track.csv, GeoJSON: out/rav4_track.json"
 
-# The road map: a real OSM extract of Monaco (tests/data/osm), a simulated 30-minute drive on it
-# (seed 5, GPS withheld 600-1200 s), replayed through the engine with the map, and the matched
-# route scored against the simulator's truth. Figures from this drive are simulated.
+# The road map: the real OSM extract of Monaco (tests/data/osm) and the bundled simulated
+# 30-minute drive on it (data/sample, made by scripts/make_sample.sh), with GPS withheld for ten
+# minutes (600-1200 s). Replayed with the map, with all map feedback off, and without the map;
+# the matched route is scored against the simulator's truth. Figures from it are simulated.
 echo
 "$nav" import --quiet --osm tests/data/osm/monaco.osm.pbf --out out/monaco.gpkg
-"$nav" simulate --quiet --map out/monaco.gpkg --out out/monaco_drive.csv --duration 1800 --seed 5 \
-  --truth-route out/monaco_truth_route.csv
-"$nav" run --quiet --map out/monaco.gpkg --drive out/monaco_drive.csv --out out/monaco_track.csv \
-  --gps-outage 600:1200 --route-out out/monaco_route.csv
-"$nav" eval --route out/monaco_route.csv --gt-route out/monaco_truth_route.csv --map out/monaco.gpkg
+drive=data/sample/monaco_drive.csv.gz
+common=(--drive "$drive" --date 2026-12-13 --gps-outage 600:1200 --quiet)
+"$nav" run "${common[@]}" --map out/monaco.gpkg --out out/monaco_track.csv \
+  --route-out out/monaco_route.csv --geojson out/monaco_track.json | tee out/with_map.txt
+"$nav" eval --route out/monaco_route.csv --gt-route data/sample/monaco_truth_route.csv \
+  --map out/monaco.gpkg | tee out/route_score.txt
+"$nav" run "${common[@]}" --map out/monaco.gpkg --out out/monaco_track_nofb.csv \
+  --no-road-feedback > out/no_feedback.txt
+"$nav" run "${common[@]}" --out out/monaco_track_nomap.csv > out/no_map.txt
+
+figure() { grep -oE "$2" "$1" | head -1; }
+echo
+echo "== simulated Monaco drive, 30 min, GPS withheld 600-1200 s (data/sample) =="
+for f in with_map no_feedback no_map; do
+  printf '%-12s heading %-22s outage: %s, %s\n' "$f" \
+    "$(figure out/$f.txt 'RMS [0-9.]+, median' | sed 's/, median//') deg" \
+    "$(figure out/$f.txt 'worst [0-9.]+ m')" \
+    "$(figure out/$f.txt 'end error [0-9.]+ m \([0-9.]+ % of distance\)')"
+done
+echo "matched $(figure out/route_score.txt 'route accuracy: [0-9.]+') (with the map)"
+echo "GeoJSON with track, GPS fixes and matched route: out/monaco_track.json"

@@ -8,6 +8,7 @@ function(nav_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     NAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
   nav_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)

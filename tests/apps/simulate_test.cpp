@@ -102,4 +102,21 @@ TEST_F(SimulateMonaco,
   EXPECT_EQ(runCommand("tail -n +100 " + track + " | awk -F, '$15 == \"\"' | wc -l").output, "0\n");
 }
 
+TEST_F(SimulateMonaco, GivenTheBundledSampleDriveWhenReplayedWithTheMapThenTheIssueFiguresHold) {
+  const std::string route = dir_->file("sample_route.csv");
+  const auto r = runCommand(navigator() + " run --quiet --date 2026-12-13 --drive " +
+                            std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_drive.csv.gz" +
+                            " --map " + map_ + " --out " + dir_->file("sample_track.csv") +
+                            " --gps-outage 600:1200 --route-out " + route);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto e = runCommand(navigator() + " eval --route " + route + " --gt-route " +
+                            std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_truth_route.csv" +
+                            " --map " + map_);
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_EQ(capturedNumber(r.output, "track rows: ([0-9]+)"), 18000.0);
+  EXPECT_LT(capturedNumber(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
+  EXPECT_LT(capturedNumber(r.output, "worst ([0-9.]+) m"), 15.0);
+  EXPECT_GE(capturedNumber(e.output, "route accuracy: ([0-9.]+)"), 0.99);
+}
+
 }  // namespace nav
