@@ -39,13 +39,19 @@ struct GridRun {
   double rms_error_m = 0.0;
   double distance_m = 0.0;
   double odo_scale = 0.0;
+  double last_wrong_road_s = -1.0;  ///< last time the engine's road was not the car's
   MapAidCounters map;
 };
 
-/// Drives `duration_s` on the grid from a known start with no GPS: gyro with a small bias,
-/// no compass, an odometer reading `odo_error` long.
-GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, double odo_error,
-              double duration_s) {
+struct GridDrive {
+  double odo_error = 0.04;  ///< the odometer reads this much long
+  double duration_s = 900.0;
+  EastNorth start_offset{};   ///< error of the start position given to the engine
+  double gps_from_s = 1e300;  ///< GPS fixes (1 Hz, 3 m noise) from this time on
+};
+
+/// Drives on the grid from a given start: gyro with a small bias, no compass, an odometer.
+GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const GridDrive& d) {
   sim::RoadDriveConfig rc;
   rc.map_error_m = 0.0;  // a hand-drawn map is exact
   sim::RoadDrive car(net, rc, 11);
@@ -53,20 +59,32 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, doubl
   gm.bias_dps = 0.1;
   sim::GyroSimulator gyro(gm, 12);
   sim::OdometerErrorModel om;
-  om.scale_error = odo_error;
+  om.scale_error = d.odo_error;
   om.pulse_m = 0.4;
   sim::OdometerSimulator odo(om, 13);
+  sim::GpsSimulator gps({}, 14);
   Engine e(cfg, &net);
   const double dt = 0.1;
   GridRun r;
   std::size_t n = 0;
   const sim::TruthState first = car.step(dt);
-  e.setStart(net.frame().reverse({first.east_m, first.north_m}), 1.0, first.heading_deg, 1.0);
-  for (double t = 2 * dt; t <= duration_s; t += dt) {
+  e.setStart(net.frame().reverse(
+                 {first.east_m + d.start_offset.east_m, first.north_m + d.start_offset.north_m}),
+             1.0, first.heading_deg, 1.0);
+  for (double t = 2 * dt; t <= d.duration_s; t += dt) {
     const sim::TruthState& s = car.step(dt);
     e.pushOdometer({s.time_s, odo.advance(s.speed_mps * dt), false});
     e.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
     e.pushGyro({s.time_s, gyro.measure(s.time_s, dt, s.yaw_rate_dps)});
+    if (auto ge = gps.step(s.time_s); ge && s.time_s >= d.gps_from_s) {
+      GpsFix f;
+      f.time_s = s.time_s;
+      const LatLon p = net.frame().reverse({s.east_m + ge->east_m, s.north_m + ge->north_m});
+      f.lat_deg = p.lat_deg;
+      f.lon_deg = p.lon_deg;
+      f.hdop = 1.0;
+      e.pushGps(f);
+    }
     const Estimate est = e.estimate();
     const EastNorth p = net.frame().forward({est.lat_deg, est.lon_deg});
     r.end_error_m = std::hypot(p.east_m - s.east_m, p.north_m - s.north_m);
@@ -74,6 +92,13 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, doubl
     r.rms_error_m += r.end_error_m * r.end_error_m;
     ++n;
     r.distance_m = s.distance_m;
+    // Away from junctions (where a metre decides between two roads), is it the car's road?
+    const EdgeIndex truth_edge = car.drivenEdges().back();
+    const bool mid_block =
+        car.offsetM() > 15.0 && car.offsetM() < net.edge(truth_edge).length_m - 15.0;
+    if (mid_block && est.way_id != net.edge(truth_edge).way_id.value()) {
+      r.last_wrong_road_s = s.time_s;
+    }
   }
   r.rms_error_m = std::sqrt(r.rms_error_m / static_cast<double>(std::max<std::size_t>(n, 1)));
   r.odo_scale = e.estimate().odo_scale;
@@ -94,10 +119,10 @@ TEST(
   across_only.map.turn_feedback = false;
   EngineConfig heading_only;
   heading_only.map.position_feedback = false;
-  const GridRun a = drive(net, all, 0.04, 900.0);
-  const GridRun t = drive(net, turns_only, 0.04, 900.0);
-  const GridRun c = drive(net, across_only, 0.04, 900.0);
-  const GridRun h = drive(net, heading_only, 0.04, 900.0);
+  const GridRun a = drive(net, all, {});
+  const GridRun t = drive(net, turns_only, {});
+  const GridRun c = drive(net, across_only, {});
+  const GridRun h = drive(net, heading_only, {});
   const auto line = [](const char* what, const GridRun& r) {
     std::printf(
         "[simulated grid, no GPS, odometer +4 %%, %.0f m] %s: RMS error %.2f m, worst %.1f m, "
@@ -125,6 +150,27 @@ TEST(
   EXPECT_LT(a.rms_error_m, 4.0);
   EXPECT_LT(a.rms_error_m, c.rms_error_m);
   EXPECT_LT(std::abs(a.odo_scale - 1.0 / 1.04), 0.004);
+}
+
+TEST(EngineWithMap, GivenAStartOnTheWrongStreetWhenGpsReturnsThenTheEngineLeavesIt) {
+  const auto net = cityGrid();
+  // Started one block (400 m) off, across the street the car drives: the map holds it there,
+  // parallel to the truth, until GPS comes at 120 s.
+  GridDrive d;
+  d.duration_s = 400.0;
+  d.gps_from_s = 120.0;
+  sim::RoadDrive probe(net, {}, 11);
+  const double heading = probe.step(0.1).heading_deg;
+  const bool north_south = std::abs(std::cos(degToRad(heading))) > 0.7;
+  d.start_offset = north_south ? EastNorth{400.0, 0.0} : EastNorth{0.0, 400.0};
+  const GridRun r = drive(net, EngineConfig{}, d);
+  std::printf(
+      "[simulated grid] started 400 m off: last on the wrong road at %.1f s (GPS from 120 s); "
+      "end error %.1f m\n",
+      r.last_wrong_road_s, r.end_error_m);
+  EXPECT_GT(r.last_wrong_road_s, 100.0);  // locked in while there was nothing to say otherwise
+  EXPECT_LT(r.last_wrong_road_s, 140.0);  // and out within 20 s of GPS (10 fixes disagree)
+  EXPECT_LT(r.end_error_m, 10.0);
 }
 
 }  // namespace nav::fusion
