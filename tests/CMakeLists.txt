@@ -26,7 +26,7 @@ nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_t
 add_dependencies(test_cli navigator)
 
 nav_add_test(test_fusion
-  SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp fusion/engine_map_test.cpp
+  SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp fusion/engine_map_test.cpp fusion/turn_detector_test.cpp
   LIBS nav::fusion nav::sim)
 
 nav_add_test(test_maps

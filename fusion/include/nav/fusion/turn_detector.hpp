@@ -22,7 +22,9 @@ struct TurnDetectorConfig {
   double min_turn_deg = 60.0;          ///< smaller heading changes are bends, not turns
   double max_turn_length_m = 40.0;     ///< the turn happens within this distance
   double straight_length_m = 8.0;      ///< straight before and after
-  double straight_max_turn_deg = 6.0;  ///< "straight": less than this over straight_length_m
+  double straight_max_turn_deg = 6.0;  ///< straight before: less than this over straight_length_m
+  double straight_after_max_turn_deg = 2.0;  ///< and after (the turn must be over)
+  double arc_min_turn_deg_per_m = 0.3;       ///< the arc ends where the heading changes less
   double sample_spacing_m = 1.0;
 };
 
@@ -33,6 +35,7 @@ struct TurnEvent {
   Eigen::Vector2d position_at_half;  ///< estimated position when half the turn was done
   Eigen::Vector2d correction_since;  ///< map corrections applied since that instant
   double distance_since_half_m = 0.0;
+  double end_distance_m = 0.0;  ///< odometer total where the turn ended (inside)
 };
 
 class TurnDetector {
@@ -68,7 +71,7 @@ class TurnDetector {
   double turn_rad_ = 0.0;
   double last_heading_rad_ = 0.0;
   bool have_heading_ = false;
-  double last_event_distance_m_ = -1e300;
+  double last_event_end_m_ = -1e300;  ///< where the last reported turn ended
 };
 
 }  // namespace nav::fusion
