@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# One command for the main job on data bundled in the repo: installs the packages, builds, and
-# replays the real RAV4 drive (tests/data/rav4_i280.csv) through the engine.
+# One command for the main job on data bundled in the repo: installs the packages, builds,
+# replays the real RAV4 drive (tests/data/rav4_i280.csv) and the bundled simulated drive on the
+# Monaco map (data/sample) through the engine, and prints the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -43,3 +44,20 @@ for f in with_map no_feedback no_map; do
 done
 echo "matched $(figure out/route_score.txt 'route accuracy: [0-9.]+') (with the map)"
 echo "GeoJSON with track, GPS fixes and matched route: out/monaco_track.json"
+
+# The same map with a car that has no compass and a MEMS gyro whose bias wanders: here the road's
+# heading is what holds the heading, and the position with it, through the outage (simulated).
+"$nav" simulate --quiet --map out/monaco.gpkg --out out/gyro_only.csv --duration 1800 --seed 5 \
+  --scenario gyro-only --date 2026-12-13 > /dev/null
+gyro=(--drive out/gyro_only.csv --date 2026-12-13 --gps-outage 600:1200 --quiet)
+"$nav" run "${gyro[@]}" --map out/monaco.gpkg --out out/gyro_only_track.csv > out/g_with_map.txt
+"$nav" run "${gyro[@]}" --map out/monaco.gpkg --out out/gyro_only_track_nofb.csv \
+  --no-road-feedback > out/g_no_feedback.txt
+echo
+echo "== simulated gyro-only car (no compass), same map, 30 min, GPS withheld 600-1200 s =="
+for f in g_with_map g_no_feedback; do
+  printf '%-14s heading %-22s outage: %s, %s\n' "${f#g_}" \
+    "$(figure out/$f.txt 'RMS [0-9.]+, median' | sed 's/, median//') deg" \
+    "$(figure out/$f.txt 'worst [0-9.]+ m')" \
+    "$(figure out/$f.txt 'end error [0-9.]+ m \([0-9.]+ % of distance\)')"
+done
