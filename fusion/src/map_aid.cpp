@@ -168,6 +168,13 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
     moved = true;
   }
   if (!cfg_.across_feedback) return moved;
+  // A road that disagrees with a heading the filter is sure of is a suspect match.
+  const double heading_gap_deg = std::abs(
+      wrap180Deg(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0) - heading.headingDeg()));
+  if (heading_gap_deg > std::max(cfg_.across_max_heading_gap_deg, 3.0 * heading.headingSdDeg())) {
+    ++counters_.position_rejected;
+    return moved;
+  }
   const Eigen::Vector2d lane = lanePoint(last_.edge, last_.offset_m);
   const auto st = corrected(position, [&] {
     return position.updateAcrossRoad({lane.x(), lane.y()}, last_.bearing_rad,

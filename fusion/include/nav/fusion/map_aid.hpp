@@ -38,8 +38,11 @@ struct MapAidConfig {
   /// Where the car drives on a two-way road: this far right of the centreline (negative:
   /// left-hand traffic). One-way roads: on the centreline.
   double lane_offset_m = 1.75;
-  double gps_quiet_s = 2.0;          ///< position feedback only after this long without GPS
-  bool across_feedback = true;       ///< position across the matched road
+  double gps_quiet_s = 2.0;     ///< position feedback only after this long without GPS
+  bool across_feedback = true;  ///< position across the matched road
+  /// Across-road feedback only where the road's bearing is within this of the car's heading
+  /// (or 3 heading sd): a road at odds with a confident heading is a suspect match.
+  double across_max_heading_gap_deg = 15.0;
   bool turn_feedback = true;         ///< along-road position at junctions the car turned at
   double turn_point_sd_m = 4.0;      ///< where in a junction the car's turn is half done
   double turn_match_max_deg = 30.0;  ///< gyro turn against the road's turn at the node
