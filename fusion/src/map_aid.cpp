@@ -110,15 +110,8 @@ void MapAid::resetClock() {
   recent_edge_count_ = 0;
 }
 
-bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
-                  PositionFilter& position) {
-  if (time_s < next_epoch_s_ || !heading.initialized() || !position.initialized()) return false;
-  next_epoch_s_ = time_s + cfg_.epoch_interval_s;
-  ++counters_.epochs;
-  if (heading.counters().compass_fused != compass_fused_seen_) {
-    compass_fused_seen_ = heading.counters().compass_fused;
-    compass_fused_at_s_ = time_s;
-  }
+mapmatch::Observation MapAid::observe(double time_s, bool reverse, const HeadingFilter& heading,
+                                      const PositionFilter& position) {
   mapmatch::Observation o;
   o.time_s = time_s;
   o.position = position.position();
@@ -128,18 +121,67 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
   o.heading_sd_rad = degToRad(heading.headingSdDeg() + cfg_.heading_match_sd_deg);
   o.distance_since_prev_m = first_ ? mapmatch::kUnknown : distance_since_m_;
   o.turn_since_prev_rad = first_ ? mapmatch::kUnknown : turn_since_rad_;
+  o.gps = gps_since_;
   recent_turn_rad_[turn_slot_] = first_ ? kPi : turn_since_rad_;  // unknown: not straight
   turn_slot_ = (turn_slot_ + 1) % kTurnEpochs;
-  double car_turn_rad = 0.0;
-  for (double t : recent_turn_rad_) car_turn_rad += std::abs(t);
-  const bool car_straight =
-      !cfg_.require_car_straight || std::abs(car_turn_rad) < degToRad(cfg_.straight_max_turn_deg);
-  o.gps = gps_since_;
   first_ = false;
   distance_since_m_ = 0.0;
   turn_since_rad_ = 0.0;
   gps_since_ = false;
-  last_ = matcher_.push(o);
+  return o;
+}
+
+bool MapAid::carStraight() const {
+  if (!cfg_.require_car_straight) return true;
+  double turn_rad = 0.0;
+  for (double t : recent_turn_rad_) turn_rad += std::abs(t);
+  return turn_rad < degToRad(cfg_.straight_max_turn_deg);
+}
+
+void MapAid::noteMatchedEdge(EdgeIndex e) {
+  if (recent_edge_count_ > 0 && recent_edges_[0] == e) return;
+  for (std::size_t k = kEdgeHistory - 1; k > 0; --k) recent_edges_[k] = recent_edges_[k - 1];
+  recent_edges_[0] = e;
+  recent_edge_count_ = std::min(recent_edge_count_ + 1, kEdgeHistory);
+}
+
+bool MapAid::feedPosition(bool reverse, const HeadingFilter& heading, PositionFilter& position) {
+  bool moved = false;
+  if (cfg_.turn_feedback && pending_turn_ && !reverse && feedTurn(position)) {
+    pending_turn_.reset();
+    moved = true;
+  }
+  if (!cfg_.across_feedback) return moved;
+  // A road at odds with a heading the filter is sure of: mid-turn, or a suspect match.
+  const double gap_deg = std::abs(
+      wrap180Deg(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0) - heading.headingDeg()));
+  if (gap_deg > std::max(cfg_.across_max_heading_gap_deg, 3.0 * heading.headingSdDeg())) {
+    ++counters_.position_held_heading_gap;
+    return moved;
+  }
+  const Eigen::Vector2d lane = lanePoint(last_.edge, last_.offset_m);
+  const auto st = corrected(position, [&] {
+    return position.updateAcrossRoad({lane.x(), lane.y()}, last_.bearing_rad,
+                                     cfg_.road_lateral_sd_m);
+  });
+  if (st != MeasurementStatus::kFused) {
+    ++counters_.position_rejected;
+    return moved;
+  }
+  ++counters_.position_fused;
+  return true;
+}
+
+bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& heading,
+                  PositionFilter& position) {
+  if (time_s < next_epoch_s_ || !heading.initialized() || !position.initialized()) return false;
+  next_epoch_s_ = time_s + cfg_.epoch_interval_s;
+  ++counters_.epochs;
+  if (heading.counters().compass_fused != compass_fused_seen_) {
+    compass_fused_seen_ = heading.counters().compass_fused;
+    compass_fused_at_s_ = time_s;
+  }
+  last_ = matcher_.push(observe(time_s, reverse, heading, position));
   // A turn waits at most a few epochs for a confident match after it.
   if (pending_turn_ && ++pending_turn_epochs_ > kTurnWaitEpochs) {
     pending_turn_.reset();
@@ -150,44 +192,15 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
   if (last_.ambiguous || last_.confidence < cfg_.min_confidence || speed_mps < cfg_.min_speed_mps) {
     return false;
   }
-  if (cfg_.heading_feedback && car_straight && roadStraight(last_.edge, last_.offset_m)) {
+  if (cfg_.heading_feedback && carStraight() && roadStraight(last_.edge, last_.offset_m)) {
     const bool compass_vouches =
         heading.compassCalibrated() && time_s - compass_fused_at_s_ <= cfg_.compass_recent_s;
     feedRoadHeading(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0), compass_vouches,
                     heading);
   }
-  if (recent_edge_count_ == 0 || recent_edges_[0] != last_.edge) {
-    for (std::size_t k = kEdgeHistory - 1; k > 0; --k) recent_edges_[k] = recent_edges_[k - 1];
-    recent_edges_[0] = last_.edge;
-    recent_edge_count_ = std::min(recent_edge_count_ + 1, kEdgeHistory);
-  }
+  noteMatchedEdge(last_.edge);
   if (!cfg_.position_feedback || time_s - last_gps_s_ <= cfg_.gps_quiet_s) return false;
-  bool moved = false;
-  if (cfg_.turn_feedback && pending_turn_ && !reverse && feedTurn(position)) {
-    pending_turn_.reset();
-    moved = true;
-  }
-  if (!cfg_.across_feedback) return moved;
-  // A road that disagrees with a heading the filter is sure of is a suspect match.
-  const double heading_gap_deg = std::abs(
-      wrap180Deg(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0) - heading.headingDeg()));
-  if (heading_gap_deg > std::max(cfg_.across_max_heading_gap_deg, 3.0 * heading.headingSdDeg())) {
-    ++counters_.position_rejected;
-    return moved;
-  }
-  const Eigen::Vector2d lane = lanePoint(last_.edge, last_.offset_m);
-  const auto st = corrected(position, [&] {
-    return position.updateAcrossRoad({lane.x(), lane.y()}, last_.bearing_rad,
-                                     cfg_.road_lateral_sd_m);
-  });
-  if (st == MeasurementStatus::kFused) {
-    ++counters_.position_fused;
-    moved = true;
-  } else {
-    ++counters_.position_rejected;
-  }
-  return moved;
-  return false;
+  return feedPosition(reverse, heading, position);
 }
 
 }  // namespace nav::fusion

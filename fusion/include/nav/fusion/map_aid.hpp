@@ -67,9 +67,10 @@ struct MapAidCounters {
   std::size_t heading_resets = 0;  ///< overconfident heading widened to accept the road
   std::size_t position_fused = 0;
   std::size_t position_rejected = 0;
-  std::size_t turns_detected = 0;  ///< turns the gyro saw
-  std::size_t turn_fused = 0;      ///< matched to a junction and fused along the road
-  std::size_t turn_rejected = 0;   ///< matched, but the correction failed the gate
+  std::size_t position_held_heading_gap = 0;  ///< road at odds with the heading: not fed
+  std::size_t turns_detected = 0;             ///< turns the gyro saw
+  std::size_t turn_fused = 0;                 ///< matched to a junction and fused along the road
+  std::size_t turn_rejected = 0;              ///< matched, but the correction failed the gate
 };
 
 class MapAid {
@@ -109,7 +110,15 @@ class MapAid {
   const maps::RoadNetwork& network() const { return net_; }
 
  private:
+  /// The matcher's observation of this epoch; restarts the motion accumulators.
+  mapmatch::Observation observe(double time_s, bool reverse, const HeadingFilter& heading,
+                                const PositionFilter& position);
+  /// The car's own gyro turned less than straight_max_turn_deg over the last epochs.
+  bool carStraight() const;
   bool roadStraight(EdgeIndex e, double offset_m) const;
+  void noteMatchedEdge(EdgeIndex e);
+  /// Across-road and junction-turn feedback; true if the position moved.
+  bool feedPosition(bool reverse, const HeadingFilter& heading, PositionFilter& position);
   void feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading);
   /// Fuses the pending turn if the match turned at a junction by as much. True if fused.
   bool feedTurn(PositionFilter& position);
