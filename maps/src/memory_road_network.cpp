@@ -168,6 +168,7 @@ void MemoryRoadNetwork::nearestEdges(const EastNorth& p, double radius_m,
                     BgPoint(p.east_m + radius_m, p.north_m + radius_m));
   // Roads whose segments touch the box (a road may appear for several segments).
   thread_local std::vector<std::uint32_t> roads;
+  if (roads.capacity() < 1024) roads.reserve(1024);  // once per thread: no growth per query
   roads.clear();
   index_->tree.query(bgi::intersects(query),
                      boost::make_function_output_iterator(

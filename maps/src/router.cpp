@@ -13,7 +13,11 @@ Router::Router(const RoadNetwork& net)
     : net_(net),
       dist_(net.edgeCount(), 0.0),
       seen_(net.edgeCount(), 0),
-      parent_(net.edgeCount(), kNoParent) {}
+      parent_(net.edgeCount(), kNoParent) {
+  // The heap holds at most a few entries per edge reached; a bounded search reaches few. Room
+  // for that up front keeps routing free of allocation (the engine's real-time rule).
+  heap_.reserve(std::min<std::size_t>(2 * net.edgeCount() + 16, std::size_t{1} << 16));
+}
 
 bool Router::uTurn(EdgeIndex from, EdgeIndex to) const {
   const EdgeInfo& f = net_.edge(from);

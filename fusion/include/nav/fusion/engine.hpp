@@ -4,7 +4,8 @@
 /// interleaving, with timestamps; the current estimate comes out. The file replay of
 /// `navigator run` and any live use go through this one class.
 ///
-/// Real-time rules: after construction no member function allocates or throws; each push is
+/// Real-time rules: no member function throws; none allocates once the first matcher epoch has
+/// run (tests/fusion/no_allocation_test.cpp counts: none in an hour on Monaco); each push is
 /// O(1). A sample that is NaN, out of range, out of order or stale is counted and skipped.
 /// Time: the gyro's timestamps are the engine's clock. Samples of the other sensors may
 /// arrive a little out of order against it (EngineConfig::max_disorder_s, max_gps_age_s); a
