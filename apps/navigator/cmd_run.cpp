@@ -9,6 +9,8 @@
 #include "nav/core/atomic_file.hpp"
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_samples.hpp"
+#include "nav/core/input_error.hpp"
+#include "nav/core/local_frame.hpp"
 #include "nav/core/magnetic_declination.hpp"
 #include "nav/core/track_score.hpp"
 #include "nav/core/track_writer.hpp"
@@ -84,20 +86,34 @@ int runRun(const Argv& argv) {
     if (!state) std::cerr << "navigator run: warning: " << why << "; cold start\n";
   }
 
-  // Declination: flag, else the World Magnetic Model at the start, the first GPS fix or the
-  // position of the state file.
+  // Where the drive starts: --start, else the first GPS fix, else the state file's position.
+  std::optional<LatLon> where;
+  if (opt.start_lat)
+    where = LatLon{*opt.start_lat, *opt.start_lon};
+  else if (auto f = firstFix(opt))
+    where = LatLon{f->lat_deg, f->lon_deg};
+  else if (state && state->has_position)
+    where = LatLon{state->lat_deg, state->lon_deg};
+  if (map && where) {
+    // The engine works in the map's plane: a drive far outside it is the wrong map.
+    const double radius_m = maps::networkRadiusM(*map);
+    const double away_m = geodesicDistanceM(*where, map->frame().origin());
+    if (away_m > radius_m + 20000.0) {
+      char buf[256];
+      std::snprintf(buf, sizeof(buf),
+                    "the drive starts at %.5f,%.5f, %.0f km from the map's centre; its roads lie "
+                    "within %.0f km of it: this map does not cover the drive",
+                    where->lat_deg, where->lon_deg, away_m / 1000.0, radius_m / 1000.0);
+      throw InputError(*opt.map_path, 0, buf);
+    }
+  }
+
+  // Declination: flag, else the World Magnetic Model where the drive starts.
   double declination = 0.0;
   std::string declination_note = "from --declination-deg";
   if (opt.declination_deg) {
     declination = *opt.declination_deg;
   } else {
-    std::optional<LatLon> where;
-    if (opt.start_lat)
-      where = LatLon{*opt.start_lat, *opt.start_lon};
-    else if (auto f = firstFix(opt))
-      where = LatLon{f->lat_deg, f->lon_deg};
-    else if (state && state->has_position)
-      where = LatLon{state->lat_deg, state->lon_deg};
     if (where) {
       double year = decimalYearToday();
       if (opt.date) {

@@ -33,4 +33,10 @@ LatLon LocalFrame::reverse(const EastNorth& p) const {
   return {lat, lon};
 }
 
+double geodesicDistanceM(const LatLon& a, const LatLon& b) {
+  double s12 = 0.0;
+  GeographicLib::Geodesic::WGS84().Inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, s12);
+  return s12;
+}
+
 }  // namespace nav

@@ -208,6 +208,15 @@ EdgeProjection projectOntoEdge(const RoadNetwork& net, EdgeIndex edge, const Eas
   return r;
 }
 
+double networkRadiusM(const RoadNetwork& net) {
+  double r = 0.0;
+  for (std::uint32_t e = 0; e < net.edgeCount(); ++e) {
+    for (const EastNorth& p : net.geometry(EdgeIndex(e)))
+      r = std::max(r, std::hypot(p.east_m, p.north_m));
+  }
+  return r;
+}
+
 EdgeProjection pointAlongEdge(const RoadNetwork& net, EdgeIndex edge, double offset_m) {
   const PolylineProjection pp = pointAtOffset(net.geometry(edge), offset_m);
   EdgeProjection r;

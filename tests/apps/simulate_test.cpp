@@ -119,4 +119,14 @@ TEST_F(SimulateMonaco, GivenTheBundledSampleDriveWhenReplayedWithTheMapThenTheIs
   EXPECT_GE(capturedNumber(e.output, "route accuracy: ([0-9.]+)"), 0.99);
 }
 
+TEST_F(SimulateMonaco, GivenADriveFarFromTheMapWhenRunWithItThenExit2NamingTheMapAndNoTrack) {
+  const std::string track = dir_->file("far.csv");
+  const auto r = runCommand(navigator() + " run --quiet --date 2018-08-02 --drive " +
+                            dataPath("rav4_i280.csv") + " --map " + map_ + " --out " + track);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(map_ + ": the drive starts at 37.72"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("this map does not cover the drive"), std::string::npos) << r.output;
+  EXPECT_EQ(runCommand("test -e " + track + " || echo absent").output, "absent\n");
+}
+
 }  // namespace nav

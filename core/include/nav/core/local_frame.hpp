@@ -20,6 +20,9 @@ struct LatLon {
 
 /// Local east-north frame tangent to the WGS84 ellipsoid at an origin. Immutable after
 /// construction; forward() and reverse() are const and safe to call from several threads.
+/// Geodesic distance on the WGS84 ellipsoid (GeographicLib), metres.
+double geodesicDistanceM(const LatLon& a, const LatLon& b);
+
 class LocalFrame {
  public:
   /// Builds the frame at `origin` (height 0 m).

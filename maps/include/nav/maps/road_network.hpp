@@ -63,6 +63,9 @@ class RoadNetwork {
                             std::vector<EdgeProjection>& out) const = 0;
 };
 
+/// How far the network's roads reach from its frame's origin, metres (one pass over them).
+double networkRadiusM(const RoadNetwork& net);
+
 /// Projects `p` onto `edge`'s polyline.
 EdgeProjection projectOntoEdge(const RoadNetwork& net, EdgeIndex edge, const EastNorth& p);
 /// The point and bearing at `offset_m` along the edge (clamped to its length).
