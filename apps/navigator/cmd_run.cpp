@@ -28,8 +28,11 @@ namespace {
 constexpr const char* kHelp =
     "Usage: navigator run --drive DRIVE.csv --out TRACK.csv [OPTIONS]\n"
     "\n"
-    "Replays a recorded drive through the engine: the heading Kalman filter (gyro + compass,\n"
-    "GPS course), dead reckoning along that heading, and GPS fixes when present and trusted.\n"
+    "Replays a recorded drive (CSV v1, plain or gzip) through the engine: the heading Kalman\n"
+    "filter (gyro + compass, GPS course), dead reckoning along that heading, and GPS fixes when\n"
+    "present and trusted. With --map, the position is matched to the road network online with\n"
+    "the car's odometer and gyro, and confident matches feed back: the road's heading into the\n"
+    "filter, the road's position across it and, at junction turns, along it (docs/ENGINE.md).\n"
     "Writes one TRACK.csv row per gyro sample (columns in docs/INTERFACES.md) and prints a\n"
     "summary; with truth columns in the log, it also prints heading and position errors and the\n"
     "dead-reckoning drift over each --gps-outage.\n"
