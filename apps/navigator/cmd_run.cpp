@@ -295,13 +295,14 @@ int runRun(const Argv& argv) {
   if (const fusion::MapAid* aid = engine.mapAid()) {
     const auto& mc = aid->counters();
     std::printf(
-        "map: %zu matcher epochs, %zu matched; road heading fused %zu (rejected %zu, "
-        "overconfident heading widened %zu), across-road position fused %zu (rejected %zu, "
+        "map: %zu matcher epochs, %zu matched; road heading fused %zu on straights and %zu on "
+        "bends (rejected %zu, overconfident heading widened %zu), across-road position fused "
+        "%zu (rejected %zu, "
         "held where the road disagrees with the heading %zu), turns at junctions fused %zu "
         "(rejected %zu, %zu turns seen)\n",
-        mc.epochs, mc.matched, mc.heading_fused, mc.heading_rejected, mc.heading_resets,
-        mc.position_fused, mc.position_rejected, mc.position_held_heading_gap, mc.turn_fused,
-        mc.turn_rejected, mc.turns_detected);
+        mc.epochs, mc.matched, mc.heading_fused, mc.curve_heading_fused, mc.heading_rejected,
+        mc.heading_resets, mc.position_fused, mc.position_rejected, mc.position_held_heading_gap,
+        mc.turn_fused, mc.turn_rejected, mc.turns_detected);
   }
   if (ec.skipped() > 0) {
     std::cerr << "navigator run: warning: " << ec.skipped() << " implausible samples skipped\n";

@@ -69,6 +69,29 @@ bool MapAid::roadStraight(EdgeIndex e, double offset_m) const {
   return std::abs(wrapPi(b1 - b0)) < lim && std::abs(wrapPi(b2 - b1)) < lim;
 }
 
+void MapAid::feedCurveHeading(HeadingFilter& heading, const PositionFilter& position) {
+  // The car follows a bend when its gyro turned over the last epoch as the road bends over the
+  // distance it drove; then the bearing at the matched point is a heading measurement whose
+  // error grows with the bend's curvature times the position's along-road uncertainty.
+  const double d = epoch_distance_m_;
+  if (!std::isfinite(epoch_turn_rad_) || d < cfg_.curve_min_distance_m || last_.offset_m < d) {
+    return;
+  }
+  const double back = maps::pointAlongEdge(net_, last_.edge, last_.offset_m - d).bearing_rad;
+  const double road_turn = wrapPi(last_.bearing_rad - back);
+  if (std::abs(road_turn - epoch_turn_rad_) > degToRad(cfg_.curve_follow_max_deg)) return;
+  const double curvature_deg_per_m = radToDeg(std::abs(road_turn)) / d;
+  const double along_sd_m = std::max(position.positionSdM(), 3.0);
+  const double extra = curvature_deg_per_m * along_sd_m;
+  const double sd = std::hypot(cfg_.road_heading_sd_deg, extra);
+  if (sd > cfg_.curve_max_sd_deg) return;
+  if (heading.updateHeading(radToDeg(last_.bearing_rad), sd) == MeasurementStatus::kFused) {
+    ++counters_.curve_heading_fused;
+  } else {
+    ++counters_.heading_rejected;
+  }
+}
+
 void MapAid::feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading) {
   auto st = heading.updateHeading(road_deg, cfg_.road_heading_sd_deg);
   if (st == MeasurementStatus::kRejectedGate) {
@@ -123,6 +146,8 @@ mapmatch::Observation MapAid::observe(double time_s, bool reverse, const Heading
   o.turn_since_prev_rad = first_ ? mapmatch::kUnknown : turn_since_rad_;
   o.gps = gps_since_;
   recent_turn_rad_[turn_slot_] = first_ ? kPi : turn_since_rad_;  // unknown: not straight
+  epoch_turn_rad_ = first_ ? kUnknownTurn : turn_since_rad_;
+  epoch_distance_m_ = first_ ? 0.0 : distance_since_m_;
   turn_slot_ = (turn_slot_ + 1) % kTurnEpochs;
   first_ = false;
   distance_since_m_ = 0.0;
@@ -197,6 +222,8 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
         heading.compassCalibrated() && time_s - compass_fused_at_s_ <= cfg_.compass_recent_s;
     feedRoadHeading(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0), compass_vouches,
                     heading);
+  } else if (cfg_.heading_feedback && cfg_.curve_heading_feedback && !reverse) {
+    feedCurveHeading(heading, position);
   }
   noteMatchedEdge(last_.edge);
   if (!cfg_.position_feedback || time_s - last_gps_s_ <= cfg_.gps_quiet_s) return false;

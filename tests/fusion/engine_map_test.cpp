@@ -37,6 +37,7 @@ struct GridRun {
   double end_error_m = 0.0;
   double worst_error_m = 0.0;
   double rms_error_m = 0.0;
+  double heading_rms_deg = 0.0;
   double distance_m = 0.0;
   double odo_scale = 0.0;
   double last_wrong_road_s = -1.0;  ///< last time the engine's road was not the car's
@@ -90,6 +91,8 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
     r.end_error_m = std::hypot(p.east_m - s.east_m, p.north_m - s.north_m);
     r.worst_error_m = std::max(r.worst_error_m, r.end_error_m);
     r.rms_error_m += r.end_error_m * r.end_error_m;
+    const double he = wrap180Deg(est.heading_deg - s.heading_deg);
+    r.heading_rms_deg += he * he;
     ++n;
     r.distance_m = s.distance_m;
     // Away from junctions (where a metre decides between two roads), is it the car's road?
@@ -101,6 +104,8 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
     }
   }
   r.rms_error_m = std::sqrt(r.rms_error_m / static_cast<double>(std::max<std::size_t>(n, 1)));
+  r.heading_rms_deg =
+      std::sqrt(r.heading_rms_deg / static_cast<double>(std::max<std::size_t>(n, 1)));
   r.odo_scale = e.estimate().odo_scale;
   r.map = e.mapAid()->counters();
   return r;
@@ -171,6 +176,44 @@ TEST(EngineWithMap, GivenAStartOnTheWrongStreetWhenGpsReturnsThenTheEngineLeaves
   EXPECT_GT(r.last_wrong_road_s, 100.0);  // locked in while there was nothing to say otherwise
   EXPECT_LT(r.last_wrong_road_s, 140.0);  // and out within 20 s of GPS (10 fixes disagree)
   EXPECT_LT(r.end_error_m, 10.0);
+}
+
+/// A ring road of radius 200 m (a closed way, two-way) with a tangent spur to enter it.
+maps::MemoryRoadNetwork ringRoad() {
+  test::GridDrawer g;
+  constexpr int kNodes = 72;  // a vertex every 5 degrees: 17 m chords
+  for (int k = 0; k < kNodes; ++k) {
+    const double a = degToRad(5.0 * k);
+    g.node(1000 + k, 200.0 * std::sin(a), 200.0 * std::cos(a));
+  }
+  g.node(2000, -300.0, 200.0);
+  g.road(1, {2000, 1000});
+  std::vector<std::int64_t> ids;
+  for (int k = 0; k <= kNodes; ++k) ids.push_back(1000 + (k % kNodes));
+  g.roadFromList(2, ids);
+  return g.build();
+}
+
+TEST(EngineWithMap, GivenAGyroOnlyCarOnARingRoadWhenRoadHeadingOnBendsIsFedThenTheHeadingHolds) {
+  const auto net = ringRoad();
+  GridDrive d;
+  d.odo_error = 0.0;
+  d.duration_s = 600.0;
+  EngineConfig bends;
+  EngineConfig straights_only;
+  straights_only.map.curve_heading_feedback = false;
+  const GridRun on = drive(net, bends, d);
+  const GridRun off = drive(net, straights_only, d);
+  std::printf(
+      "[simulated ring road, gyro only, no GPS] heading fed on bends %zu times: heading RMS "
+      "%.2f deg, position RMS %.1f m, worst %.1f m | straights only: heading RMS %.2f deg, "
+      "position RMS %.1f m, worst %.1f m\n",
+      on.map.curve_heading_fused, on.heading_rms_deg, on.rms_error_m, on.worst_error_m,
+      off.heading_rms_deg, off.rms_error_m, off.worst_error_m);
+  EXPECT_GT(on.map.curve_heading_fused, 100u);
+  EXPECT_EQ(off.map.curve_heading_fused, 0u);
+  EXPECT_LT(on.heading_rms_deg, 0.5 * off.heading_rms_deg);
+  EXPECT_LT(on.worst_error_m, 0.5 * off.worst_error_m);
 }
 
 }  // namespace nav::fusion

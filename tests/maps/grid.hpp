@@ -31,6 +31,20 @@ class GridDrawer {
     r.road_class = cls;
     data_.roads.push_back(r);
   }
+  /// The same for a list of node ids built at run time (a closed way repeats its first id).
+  void roadFromList(std::int64_t way, const std::vector<std::int64_t>& ids,
+                    maps::Oneway oneway = maps::Oneway::kBoth,
+                    maps::RoadClass cls = maps::RoadClass::kResidential) {
+    maps::RoadRecord r;
+    r.way_id = OsmWayId(way);
+    for (std::int64_t id : ids) {
+      r.node_ids.emplace_back(id);
+      r.points.push_back(find(id));
+    }
+    r.oneway = oneway;
+    r.road_class = cls;
+    data_.roads.push_back(r);
+  }
   void restriction(std::int64_t from_way, std::int64_t via, std::int64_t to_way, bool only) {
     data_.restrictions.push_back({OsmWayId(from_way), OsmNodeId(via), OsmWayId(to_way), only});
   }

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <optional>
 
 #include "nav/fusion/heading_filter.hpp"
@@ -54,8 +55,14 @@ struct MapAidConfig {
   /// heading is widened by the disagreement and the road heading fused (no lock-in). Not
   /// while the compass is calibrated and fusing: then the disagreeing road is the suspect.
   int heading_reset_after = 3;
-  double compass_recent_s = 30.0;       ///< a compass fused this recently vouches for the heading
-  double heading_reset_max_deg = 60.0;  ///< a bigger disagreement is a wrong match, not a drift
+  double compass_recent_s = 30.0;  ///< a compass fused this recently vouches for the heading
+  double heading_reset_max_deg = 60.0;
+  /// On bends: the road's bearing where the car's gyro turned as the road bends over the last
+  /// epoch, with the bend's curvature times the along-road sd added to road_heading_sd_deg.
+  bool curve_heading_feedback = true;
+  double curve_min_distance_m = 5.0;
+  double curve_follow_max_deg = 3.0;  ///< gyro turn against the road's bend over the epoch
+  double curve_max_sd_deg = 6.0;      ///< a bigger disagreement is a wrong match, not a drift
   mapmatch::MatchConfig match;
 };
 
@@ -64,7 +71,9 @@ struct MapAidCounters {
   std::size_t matched = 0;
   std::size_t heading_fused = 0;
   std::size_t heading_rejected = 0;
-  std::size_t heading_resets = 0;  ///< overconfident heading widened to accept the road
+  std::size_t heading_resets = 0;
+  std::size_t curve_heading_fused = 0;  ///< road heading on bends the car followed  ///<
+                                        ///< overconfident heading widened to accept the road
   std::size_t position_fused = 0;
   std::size_t position_rejected = 0;
   std::size_t position_held_heading_gap = 0;  ///< road at odds with the heading: not fed
@@ -120,6 +129,7 @@ class MapAid {
   /// Across-road and junction-turn feedback; true if the position moved.
   bool feedPosition(bool reverse, const HeadingFilter& heading, PositionFilter& position);
   void feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading);
+  void feedCurveHeading(HeadingFilter& heading, const PositionFilter& position);
   /// Fuses the pending turn if the match turned at a junction by as much. True if fused.
   bool feedTurn(PositionFilter& position);
   /// Applies `correct` to `position`, adding what it moved to corrections_.
@@ -143,7 +153,10 @@ class MapAid {
   static constexpr std::size_t kTurnEpochs = 3;
   std::array<double, kTurnEpochs> recent_turn_rad_{};  ///< the gyro's turn in the last epochs
   std::size_t turn_slot_ = 0;
-  int rejections_in_row_ = 0;  ///< road headings rejected in a row, all on the same side
+  static constexpr double kUnknownTurn = std::numeric_limits<double>::quiet_NaN();
+  double epoch_turn_rad_ = kUnknownTurn;  ///< the gyro's turn over the last epoch
+  double epoch_distance_m_ = 0.0;         ///< the distance driven over it
+  int rejections_in_row_ = 0;             ///< road headings rejected in a row, all on the same side
   double last_rejection_sign_ = 0.0;
   TurnDetector turns_;
   std::optional<TurnEvent> pending_turn_;
