@@ -113,4 +113,18 @@ std::optional<GpsSimulator::FixError> GpsSimulator::step(double t_s) {
   return e;
 }
 
+GpsFix simulatedFix(const LocalFrame& frame, double time_s, const EastNorth& truth,
+                    double speed_mps, double heading_deg, const GpsSimulator::FixError& e,
+                    double hdop) {
+  GpsFix f;
+  f.time_s = time_s;
+  const LatLon p = frame.reverse({truth.east_m + e.east_m, truth.north_m + e.north_m});
+  f.lat_deg = p.lat_deg;
+  f.lon_deg = p.lon_deg;
+  f.hdop = hdop;
+  f.speed_mps = std::max(0.0, speed_mps + e.speed_err_mps);
+  if (speed_mps > 1.0) f.course_deg = heading_deg;
+  return f;
+}
+
 }  // namespace nav::sim

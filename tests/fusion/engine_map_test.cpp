@@ -78,13 +78,8 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
     e.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
     e.pushGyro({s.time_s, gyro.measure(s.time_s, dt, s.yaw_rate_dps)});
     if (auto ge = gps.step(s.time_s); ge && s.time_s >= d.gps_from_s) {
-      GpsFix f;
-      f.time_s = s.time_s;
-      const LatLon p = net.frame().reverse({s.east_m + ge->east_m, s.north_m + ge->north_m});
-      f.lat_deg = p.lat_deg;
-      f.lon_deg = p.lon_deg;
-      f.hdop = 1.0;
-      e.pushGps(f);
+      e.pushGps(sim::simulatedFix(net.frame(), s.time_s, {s.east_m, s.north_m}, s.speed_mps,
+                                  s.heading_deg, *ge));
     }
     const Estimate est = e.estimate();
     const EastNorth p = net.frame().forward({est.lat_deg, est.lon_deg});

@@ -67,15 +67,8 @@ std::unique_ptr<EngineRun> run(const Scenario& sc) {
     if (auto ge = gps.step(s.time_s)) {
       if (ge->outlier) ++r->outliers_written;
       if (s.time_s < sc.outage_start_s || s.time_s >= sc.outage_end_s) {
-        GpsFix f;
-        f.time_s = s.time_s;
-        const LatLon p = frame.reverse({s.east_m + ge->east_m, s.north_m + ge->north_m});
-        f.lat_deg = p.lat_deg;
-        f.lon_deg = p.lon_deg;
-        f.hdop = 1.0;
-        f.speed_mps = std::max(0.0, s.speed_mps + ge->speed_err_mps);
-        if (s.speed_mps > 1.0) f.course_deg = s.heading_deg;
-        e.pushGps(f);
+        e.pushGps(sim::simulatedFix(frame, s.time_s, {s.east_m, s.north_m}, s.speed_mps,
+                                    s.heading_deg, *ge));
       }
     }
     const Estimate est = e.estimate();
@@ -100,6 +93,15 @@ std::unique_ptr<EngineRun> run(const Scenario& sc) {
   r->p95_error_m = errors[errors.size() * 95 / 100];
   r->heading_rms_deg = std::sqrt(h2 / static_cast<double>(hn));
   return r;
+}
+
+/// A fix at 35 N 139 E.
+GpsFix fixAt(double time_s) {
+  GpsFix f;
+  f.time_s = time_s;
+  f.lat_deg = 35.0;
+  f.lon_deg = 139.0;
+  return f;
 }
 
 }  // namespace
@@ -139,10 +141,7 @@ TEST(Engine, GivenMultipathJumpsWhenGpsIsFusedThenJumpsAreRejectedAndTrackStaysT
 
 TEST(Engine, GivenBadSamplesWhenPushedThenCountedSkippedAndEstimateStaysFinite) {
   Engine e;
-  GpsFix f;
-  f.time_s = 0.0;
-  f.lat_deg = 35.0;
-  f.lon_deg = 139.0;
+  GpsFix f = fixAt(0.0);
   e.pushGps(f);
   e.pushCompass({0.0, 30.0, 0.0});
   for (int i = 1; i <= 100; ++i) e.pushGyro({0.1 * i, 0.5});
@@ -181,10 +180,7 @@ TEST(Engine, GivenATimeJumpWhenGyroResumesThenJumpCountedAndHeadingWidened) {
 
 TEST(Engine, GivenTheClockStepsBackWhenGyroResumesThenAJumpIsCountedAndTheDriveGoesOn) {
   Engine e;
-  GpsFix f;
-  f.time_s = 0.0;
-  f.lat_deg = 35.0;
-  f.lon_deg = 139.0;
+  GpsFix f = fixAt(0.0);
   e.pushGps(f);
   e.pushCompass({0.0, 30.0, 0.0});
   for (int i = 1; i <= 100; ++i) {
@@ -212,10 +208,7 @@ TEST(Engine, GivenTheClockStepsBackWhenGyroResumesThenAJumpIsCountedAndTheDriveG
 
 TEST(Engine, GivenSensorsSlightlyOutOfOrderWhenPushedThenTheyAreUsedAndOnlyStaleOnesSkipped) {
   Engine e;
-  GpsFix f;
-  f.time_s = 0.0;
-  f.lat_deg = 35.0;
-  f.lon_deg = 139.0;
+  GpsFix f = fixAt(0.0);
   e.pushGps(f);
   for (int i = 1; i <= 20; ++i) e.pushGyro({0.1 * i, 0.0});
   e.pushCompass({1.8, 30.0, 0.0});  // 0.2 s behind the gyro: used

@@ -87,15 +87,8 @@ TEST_P(EngineRealTime,
     e.pushCompass(c);
     const bool outage = s.time_s > 1200.0 && s.time_s < 1800.0;
     if (ge && !outage) {
-      GpsFix f;
-      f.time_s = s.time_s;
-      const LatLon p = net.frame().reverse({s.east_m + ge->east_m, s.north_m + ge->north_m});
-      f.lat_deg = p.lat_deg;
-      f.lon_deg = p.lon_deg;
-      f.hdop = 1.0;
-      f.speed_mps = s.speed_mps;
-      f.course_deg = s.heading_deg;
-      e.pushGps(f);
+      e.pushGps(sim::simulatedFix(net.frame(), s.time_s, {s.east_m, s.north_m}, s.speed_mps,
+                                  s.heading_deg, *ge));
     }
     const Estimate est = e.estimate();
     g_counting = false;

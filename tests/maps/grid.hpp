@@ -21,15 +21,7 @@ class GridDrawer {
   void road(std::int64_t way, std::initializer_list<std::int64_t> ids,
             maps::Oneway oneway = maps::Oneway::kBoth,
             maps::RoadClass cls = maps::RoadClass::kResidential) {
-    maps::RoadRecord r;
-    r.way_id = OsmWayId(way);
-    for (std::int64_t id : ids) {
-      r.node_ids.emplace_back(id);
-      r.points.push_back(find(id));
-    }
-    r.oneway = oneway;
-    r.road_class = cls;
-    data_.roads.push_back(r);
+    roadFromList(way, std::vector<std::int64_t>(ids), oneway, cls);
   }
   /// The same for a list of node ids built at run time (a closed way repeats its first id).
   void roadFromList(std::int64_t way, const std::vector<std::int64_t>& ids,

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "nav/core/local_frame.hpp"
 #include "nav/core/samples.hpp"
 
 namespace nav::sim {
@@ -140,5 +141,12 @@ class GpsSimulator {
   std::mt19937_64 rng_;
   double next_fix_s_ = 0.0;
 };
+
+/// The fix a receiver reports at `time_s` for the true position (`east_m`, `north_m` in
+/// `frame`), speed and heading, with the error `e`: position, speed, and the course (from the
+/// velocity, so only above 1 m/s).
+GpsFix simulatedFix(const LocalFrame& frame, double time_s, const EastNorth& truth,
+                    double speed_mps, double heading_deg, const GpsSimulator::FixError& e,
+                    double hdop = 1.0);
 
 }  // namespace nav::sim
