@@ -5,6 +5,7 @@ add_library(nav_fusion
   src/engine.cpp
   src/map_aid.cpp
   src/turn_detector.cpp
+  src/motion_history.cpp
   src/engine_state.cpp)
 add_library(nav::fusion ALIAS nav_fusion)
 target_include_directories(nav_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

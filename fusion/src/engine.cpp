@@ -41,6 +41,7 @@ void Engine::onTimeJump(double gap_s) {
     position_.inflate(1.0);
   }
   heading_.resetClock();
+  history_.clear();
   if (map_aid_) map_aid_->resetClock();
   pending_odometer_m_ = 0.0;
   speed_time_s_ = -1e300;  // the last speed belongs to the old time
@@ -106,6 +107,10 @@ void Engine::pushGyro(const GyroSample& s) {
     }
   }
   distance_m_ += std::abs(distance) * position_.odoScale();
+  if (position_.initialized()) {
+    const EastNorth p = position_.position();
+    history_.push(s.time_s, {p.east_m, p.north_m}, heading_.state()(kTheta));
+  }
 }
 
 void Engine::pushCompass(const CompassSample& s) {
@@ -155,14 +160,26 @@ void Engine::pushGps(const GpsFix& f) {
   ++counters_.gps;
   ensureFrame({f.lat_deg, f.lon_deg});
   const double sigma = gps::horizontalSigmaM(f, cfg_.gps_quality);
-  const MeasurementStatus st = position_.updateGps(frame_->forward({f.lat_deg, f.lon_deg}), sigma);
+  // A late fix: move it by what the car has done since its time.
+  Eigen::Vector2d moved_since = Eigen::Vector2d::Zero();
+  double turned_since_deg = 0.0;
+  if (have_gyro_ && f.time_s < last_gyro_time_s_ && position_.initialized()) {
+    if (const auto then = history_.at(f.time_s)) {
+      const EastNorth now = position_.position();
+      moved_since = Eigen::Vector2d(now.east_m, now.north_m) - then->position;
+      turned_since_deg = radToDeg(wrapPi(heading_.state()(kTheta) - then->heading_rad));
+    }
+  }
+  const EastNorth at_fix = frame_->forward({f.lat_deg, f.lon_deg});
+  const MeasurementStatus st = position_.updateGps(
+      {at_fix.east_m + moved_since.x(), at_fix.north_m + moved_since.y()}, sigma);
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
     if (map_aid_) map_aid_->noteGps(f.time_s);
   }
   if (st == MeasurementStatus::kRejectedGate) return;  // a multipath jump: its course is suspect
   if (cfg_.use_gps_course && std::isfinite(f.course_deg) && std::isfinite(f.speed_mps)) {
-    heading_.updateGpsCourse(f.course_deg, f.speed_mps, reverse_);
+    heading_.updateGpsCourse(f.course_deg + turned_since_deg, f.speed_mps, reverse_);
   }
   if (cfg_.use_gps_speed && std::isfinite(f.speed_mps) &&
       f.time_s - speed_time_s_ <= cfg_.speed_timeout_s && !have_odometer_) {

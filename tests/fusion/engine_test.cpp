@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 
 #include "nav/core/angles.hpp"
 #include "nav/sim/sensor_models.hpp"
@@ -224,6 +225,47 @@ TEST(Engine, GivenSensorsSlightlyOutOfOrderWhenPushedThenTheyAreUsedAndOnlyStale
   e.pushGps(f);
   EXPECT_EQ(e.counters().stale, 2u);
   EXPECT_EQ(e.counters().skipped(), 2u);
+}
+
+TEST(Engine, GivenGpsFixesDeliveredLateWhenPushedThenEachIsComparedWithWhereTheCarWasThen) {
+  // An urban drive, fixes without error but delivered 0.8 s after their time: applied as if
+  // current they would pull the car back by speed x 0.8 s (up to 13 m at 16 m/s).
+  const LocalFrame frame({35.6812, 139.7671});
+  sim::UrbanDrive drive({}, 21);
+  sim::GyroSimulator gyro({}, 22);
+  Engine e;
+  std::deque<sim::TruthState> past;
+  double worst_m = 0.0, sum2 = 0.0;
+  std::size_t n = 0, late_fixes = 0;
+  for (int i = 1; i <= 6000; ++i) {  // 10 minutes at 10 Hz
+    const sim::TruthState& s = drive.step(0.1);
+    past.push_back(s);
+    e.pushSpeed({s.time_s, s.speed_mps, false});
+    e.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
+    if (past.size() > 8) {  // the fix of 0.8 s ago arrives now
+      const sim::TruthState& then = past.front();
+      if (i % 10 == 0) {
+        e.pushGps(sim::simulatedFix(frame, then.time_s, {then.east_m, then.north_m}, then.speed_mps,
+                                    then.heading_deg, {0.0, 0.0, 0.0, false}));
+        ++late_fixes;
+      }
+      past.pop_front();
+    }
+    if (s.time_s < 120.0) continue;
+    const Estimate est = e.estimate();
+    const EastNorth p = frame.forward({est.lat_deg, est.lon_deg});
+    const double err = std::hypot(p.east_m - s.east_m, p.north_m - s.north_m);
+    worst_m = std::max(worst_m, err);
+    sum2 += err * err;
+    ++n;
+  }
+  const double rms_m = std::sqrt(sum2 / static_cast<double>(n));
+  std::printf("[simulated] %zu GPS fixes 0.8 s late: position RMS %.2f m, worst %.2f m\n",
+              late_fixes, rms_m, worst_m);
+  EXPECT_EQ(e.counters().gps, late_fixes);
+  EXPECT_EQ(e.counters().stale, 0u);
+  EXPECT_LT(rms_m, 1.0);
+  EXPECT_LT(worst_m, 3.0);
 }
 
 TEST(Engine, GivenStandstillWithBiasedGyroWhenZeroRateUpdatesRunThenBiasFoundAndHeadingHeld) {

@@ -26,6 +26,7 @@
 #include "nav/fusion/engine_state.hpp"
 #include "nav/fusion/heading_filter.hpp"
 #include "nav/fusion/map_aid.hpp"
+#include "nav/fusion/motion_history.hpp"
 #include "nav/fusion/position_filter.hpp"
 #include "nav/gps/fix_quality.hpp"
 
@@ -46,8 +47,9 @@ struct EngineConfig {
   /// newest is skipped (counted out of order); further back the clock jumped (see above). A
   /// compass or speed sample older than the newest gyro by more than this is stale: skipped.
   double max_disorder_s = 0.5;
-  /// A GPS fix older than the newest gyro sample by more than this is stale (receivers deliver
-  /// fixes late; within this the fix is applied now).
+  /// A GPS fix older than the newest gyro sample by more than this is stale. Within it (receivers
+  /// deliver fixes late) the fix is compared with where the car was at the fix's time and the
+  /// course with its heading then.
   double max_gps_age_s = 1.5;
   double jump_turn_rate_dps = 10.0;  ///< heading widening per second of a jump while moving
   double jump_max_heading_sd_deg = 90.0;
@@ -131,6 +133,7 @@ class Engine {
   PositionFilter position_;
   std::optional<LocalFrame> frame_;
   std::optional<MapAid> map_aid_;
+  MotionHistory history_;  ///< for GPS fixes that arrive late
   EngineCounters counters_;
   double last_gyro_time_s_ = 0.0;
   bool have_gyro_ = false;

@@ -1,0 +1,39 @@
+#pragma once
+/// @file motion_history.hpp
+/// The engine's recent positions and headings, for measurements that arrive late: a GPS fix
+/// stamped 0.5 s ago is compared with where the car was 0.5 s ago, not where it is now (at
+/// 30 m/s the difference is 15 m). A fixed ring, one entry per 10 ms at most: no allocation.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+
+#include <Eigen/Core>
+
+namespace nav::fusion {
+
+class MotionHistory {
+ public:
+  struct Entry {
+    double time_s = 0.0;
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< east, north, metres
+    double heading_rad = 0.0;
+  };
+
+  /// Records the state at `time_s` (ignored if within 10 ms of the last entry or older).
+  void push(double time_s, const Eigen::Vector2d& position, double heading_rad);
+  /// The state at `time_s`, interpolated; nullopt if it is older than the ring reaches or
+  /// newer than its last entry.
+  std::optional<Entry> at(double time_s) const;
+  void clear() { size_ = 0; }
+
+ private:
+  static constexpr std::size_t kRing = 512;
+  static constexpr double kMinSpacingS = 0.01;
+  const Entry& back(std::size_t k) const { return ring_[(head_ + kRing - k) % kRing]; }
+  std::array<Entry, kRing> ring_{};
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace nav::fusion

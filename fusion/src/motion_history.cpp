@@ -1,0 +1,33 @@
+#include "nav/fusion/motion_history.hpp"
+
+#include "nav/core/angles.hpp"
+
+namespace nav::fusion {
+
+void MotionHistory::push(double time_s, const Eigen::Vector2d& position, double heading_rad) {
+  if (size_ > 0 && time_s < back(0).time_s + kMinSpacingS) return;
+  head_ = (head_ + 1) % kRing;
+  ring_[head_] = {time_s, position, heading_rad};
+  if (size_ < kRing) ++size_;
+}
+
+std::optional<MotionHistory::Entry> MotionHistory::at(double time_s) const {
+  if (size_ == 0 || time_s > back(0).time_s || time_s < back(size_ - 1).time_s) {
+    return std::nullopt;
+  }
+  for (std::size_t k = 0; k + 1 < size_; ++k) {
+    const Entry& later = back(k);
+    const Entry& earlier = back(k + 1);
+    if (earlier.time_s > time_s) continue;
+    const double span = later.time_s - earlier.time_s;
+    const double w = span > 0.0 ? (time_s - earlier.time_s) / span : 1.0;
+    Entry e;
+    e.time_s = time_s;
+    e.position = earlier.position + w * (later.position - earlier.position);
+    e.heading_rad = earlier.heading_rad + w * wrapPi(later.heading_rad - earlier.heading_rad);
+    return e;
+  }
+  return back(0);  // exactly the oldest entry
+}
+
+}  // namespace nav::fusion
