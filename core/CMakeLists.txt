@@ -12,7 +12,8 @@ add_library(nav_core
   src/track_writer.cpp
   src/route_score.cpp
   src/atomic_file.cpp
-  src/line_input.cpp)
+  src/line_input.cpp
+  src/track_reader.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(ZLIB REQUIRED)

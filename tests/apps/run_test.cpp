@@ -171,4 +171,40 @@ TEST(
   EXPECT_NE(r.output.find("not a navigator state file"), std::string::npos) << r.output;
 }
 
+TEST(EvalTrack, GivenATrackAndItsDriveWhenEvaluatedThenTheScoresAreThoseRunPrinted) {
+  TempDir dir;
+  const std::string track = dir.file("t.csv");
+  const auto r =
+      runCommand(navigator() + " run --quiet --date 2018-08-02 --gps-outage 20:50 " +
+                 "--score-after 2 --drive " + dataPath("rav4_i280.csv") + " --out " + track);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto e = runCommand(navigator() + " eval --track " + track + " --drive " +
+                            dataPath("rav4_i280.csv") + " --outage 20:50 --score-after 2");
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  for (const char* pattern : {"heading error: RMS ([0-9.]+)", "position error: RMS ([0-9.]+)",
+                              "end error ([0-9.]+) m", "worst ([0-9.]+) m"}) {
+    EXPECT_NEAR(capturedNumber(e.output, pattern), capturedNumber(r.output, pattern), 0.01)
+        << pattern << '\n'
+        << e.output;
+  }
+  const auto j = runCommand(navigator() + " eval --json --track " + track + " --drive " +
+                            dataPath("rav4_i280.csv") + " --outage 20:50");
+  ASSERT_EQ(j.exit_code, 0) << j.output;
+  EXPECT_NE(j.output.find("\"drift_fraction\": 0.006"), std::string::npos) << j.output;
+}
+
+TEST(EvalTrack, GivenNoPairOrABrokenTrackWhenEvaluatedThenExit2WithTheProblem) {
+  TempDir dir;
+  const auto none = runCommand(navigator() + " eval --json");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("give --route"), std::string::npos) << none.output;
+  const std::string bad =
+      dir.write("bad.csv", "time_s,lat_deg,lon_deg,heading_deg\n0,1,2,3\n1,1,2,north\n");
+  const auto e =
+      runCommand(navigator() + " eval --track " + bad + " --drive " + dataPath("rav4_i280.csv"));
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.output.find(bad + ":3: 'north' is not a finite number"), std::string::npos)
+      << e.output;
+}
+
 }  // namespace nav

@@ -1,0 +1,63 @@
+#include "nav/core/track_reader.hpp"
+
+#include <cmath>
+
+#include "nav/core/csv_line.hpp"
+#include "nav/core/input_error.hpp"
+
+namespace nav {
+
+TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path) {
+  if (!in_.getline(line_)) fail("the file is empty: no header row");
+  ++line_number_;
+  if (auto err = splitCsvLine(line_, cells_)) fail(*err);
+  columns_ = cells_.size();
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const std::string& c = cells_[i];
+    const int k = static_cast<int>(i);
+    if (c == "time_s") time_col_ = k;
+    if (c == "lat_deg") lat_col_ = k;
+    if (c == "lon_deg") lon_col_ = k;
+    if (c == "heading_deg") heading_col_ = k;
+  }
+  if (time_col_ < 0 || lat_col_ < 0 || lon_col_ < 0 || heading_col_ < 0) {
+    fail("the header lacks one of time_s, lat_deg, lon_deg, heading_deg: not a TRACK.csv");
+  }
+}
+
+void TrackCsvReader::fail(const std::string& problem) const {
+  throw InputError(path_, line_number_, problem);
+}
+
+bool TrackCsvReader::next(TrackRow& row) {
+  do {
+    if (!in_.getline(line_)) return false;
+    ++line_number_;
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+  } while (line_.empty());
+  if (auto err = splitCsvLine(line_, cells_)) fail(*err);
+  if (cells_.size() != columns_) {
+    fail("expected " + std::to_string(columns_) + " cells as in the header, found " +
+         std::to_string(cells_.size()));
+  }
+  const auto number = [&](int col, bool required) {
+    const std::string& cell = cells_[static_cast<std::size_t>(col)];
+    if (cell.empty()) {
+      if (required) fail("time_s is empty");
+      return std::nan("");
+    }
+    const auto v = parseFiniteDouble(cell);
+    if (!v) fail("'" + cell + "' is not a finite number");
+    return *v;
+  };
+  row.time_s = number(time_col_, true);
+  if (row.time_s < last_time_s_) fail("time_s goes back in time");
+  last_time_s_ = row.time_s;
+  row.lat_deg = number(lat_col_, false);
+  row.lon_deg = number(lon_col_, false);
+  row.heading_deg = number(heading_col_, false);
+  row.line = line_number_;
+  return true;
+}
+
+}  // namespace nav
