@@ -1,5 +1,8 @@
-// navigator inspect FILE: summary of a drive log (maps and GPS traces come with their issues).
+// navigator inspect FILE: summary of a drive log, a road map (GeoPackage) or a GPS trace.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 
 #include "args.hpp"
@@ -7,9 +10,12 @@
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_summary.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/local_frame.hpp"
+#include "nav/gps/trace.hpp"
 #include "nav/maps/geopackage.hpp"
 
 #include <fstream>
+#include <vector>
 
 namespace nav::cli {
 namespace {
@@ -22,6 +28,8 @@ constexpr const char* kHelp =
     "\n"
     "Summarises a drive log (CSV v1): duration, each sensor with its sample count and mean\n"
     "rate, gaps longer than --gap-s per sensor, and counts of implausible samples.\n"
+    "A GPS trace (GPX 1.0/1.1 or NMEA 0183): fixes kept and skipped, time span and rate,\n"
+    "gaps longer than --gap-s, extent, distance along the fixes, which fields the fixes carry.\n"
     "A structurally bad file is refused with exit status 2 and its line number.\n"
     "\n";
 
@@ -88,6 +96,86 @@ void printMap(const std::string& path) {
   std::printf("attribution: %s\n", m.attribution.c_str());
 }
 
+/// '<' starts GPX and '$' NMEA (after any spaces or a byte order mark); else not a trace.
+char traceKind(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  while (in.get(c)) {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || static_cast<unsigned char>(c) >= 0xEF)
+      continue;
+    return c == '<' || c == '$' ? c : 0;
+  }
+  return 0;
+}
+
+std::string timeText(double t) {
+  if (!std::isfinite(t)) return "-";
+  if (t < 86400.0 * 2) {  // NMEA without dates: seconds of the day
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.2f s of the day", t);
+    return buf;
+  }
+  const std::time_t secs = static_cast<std::time_t>(std::floor(t));
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void printTrace(const std::string& path, const gps::GpsTrace& tr, double gap_s) {
+  const auto& f = tr.fixes;
+  std::printf("gps trace: %s (%s)\n", path.c_str(), tr.format.c_str());
+  std::printf("fixes: %zu (skipped: %zu implausible, %zu bad checksum, %zu without a fix)\n",
+              f.size(), tr.counts.skipped_invalid, tr.counts.skipped_checksum,
+              tr.counts.skipped_no_fix);
+  if (f.empty()) return;
+  std::size_t timed = 0, gaps = 0, with_speed = 0, with_course = 0;
+  double longest = 0.0, distance_m = 0.0;
+  double min_lat = 90, max_lat = -90, min_lon = 180, max_lon = -180;
+  std::vector<double> hdops;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (std::isfinite(f[i].time_s)) ++timed;
+    if (i > 0 && std::isfinite(f[i].time_s) && std::isfinite(f[i - 1].time_s)) {
+      const double dt = f[i].time_s - f[i - 1].time_s;
+      if (dt > gap_s) ++gaps;
+      longest = std::max(longest, dt);
+    }
+    if (i > 0) {
+      distance_m +=
+          geodesicDistanceM({f[i - 1].lat_deg, f[i - 1].lon_deg}, {f[i].lat_deg, f[i].lon_deg});
+    }
+    min_lat = std::min(min_lat, f[i].lat_deg);
+    max_lat = std::max(max_lat, f[i].lat_deg);
+    min_lon = std::min(min_lon, f[i].lon_deg);
+    max_lon = std::max(max_lon, f[i].lon_deg);
+    if (std::isfinite(f[i].speed_mps)) ++with_speed;
+    if (std::isfinite(f[i].course_deg)) ++with_course;
+    if (std::isfinite(f[i].hdop)) hdops.push_back(f[i].hdop);
+  }
+  const double span = f.back().time_s - f.front().time_s;
+  if (timed >= 2 && span == 0.0) {
+    std::printf("time: all %zu fixes share one timestamp, %s: no rate, no gaps\n", f.size(),
+                timeText(f.front().time_s).c_str());
+  } else if (timed >= 2 && std::isfinite(span)) {
+    std::printf("time: %s to %s, %.1f s, mean interval %.2f s\n",
+                timeText(f.front().time_s).c_str(), timeText(f.back().time_s).c_str(), span,
+                span / static_cast<double>(f.size() - 1));
+    std::printf("gaps > %.1f s: %zu (longest %.1f s)\n", gap_s, gaps, longest);
+  } else {
+    std::printf("time: %zu of %zu fixes have a timestamp\n", timed, f.size());
+  }
+  std::printf("extent: lat %.6f..%.6f, lon %.6f..%.6f\n", min_lat, max_lat, min_lon, max_lon);
+  std::printf("distance along the fixes: %.3f km\n", distance_m / 1000.0);
+  std::printf("with speed: %zu, with course: %zu, with HDOP: %zu", with_speed, with_course,
+              hdops.size());
+  if (!hdops.empty()) {
+    std::nth_element(hdops.begin(), hdops.begin() + hdops.size() / 2, hdops.end());
+    std::printf(" (median %.1f)", hdops[hdops.size() / 2]);
+  }
+  std::printf("\n");
+}
+
 }  // namespace
 
 int runInspect(const Argv& argv) {
@@ -105,6 +193,10 @@ int runInspect(const Argv& argv) {
 
   if (isSqlite(path)) {
     printMap(path);
+    return 0;
+  }
+  if (const char kind = traceKind(path)) {
+    printTrace(path, kind == '<' ? gps::readGpx(path) : gps::readNmea(path), gap_s);
     return 0;
   }
   DriveLogReader reader(path);

@@ -7,6 +7,7 @@
 
 namespace nav {
 namespace {
+using test::capturedNumber;
 using test::dataPath;
 using test::navigator;
 using test::runCommand;
@@ -87,6 +88,28 @@ TEST(Inspect, GivenAGzipCompressedLogWhenInspectedThenTheSameAsPlainAndATruncate
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(cut + ":"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+}
+
+TEST(InspectTrace, GivenARealGpxTraceWhenInspectedThenFixesTimeSpanAndDistanceAreGiven) {
+  const auto r = runCommand(navigator() + " inspect " + dataPath("kubicka/00000000.gpx"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("gps trace: "), std::string::npos) << r.output;
+  EXPECT_EQ(capturedNumber(r.output, "fixes: ([0-9]+)"), 1500.0);
+  EXPECT_NEAR(capturedNumber(r.output, "Z, ([0-9.]+) s, mean interval"), 1499.0, 0.01);
+  EXPECT_NEAR(capturedNumber(r.output, "distance along the fixes: ([0-9.]+) km"), 37.0, 0.1);
+  // GraphHopper's Istanbul trace: every point carries the same time.
+  const auto same = runCommand(navigator() + " inspect " + dataPath("graphhopper/issue-13.gpx"));
+  EXPECT_NE(same.output.find("all 29 fixes share one timestamp"), std::string::npos) << same.output;
+}
+
+TEST(InspectTrace, GivenABrokenGpxWhenInspectedThenExit2WithItsLine) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.gpx",
+                                    "<?xml version=\"1.0\"?>\n<gpx><trk><trkseg>\n"
+                                    "<trkpt lat=\"1\" lon=\"2\"></trkseg>\n");
+  const auto r = runCommand(navigator() + " inspect " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(bad + ":3:"), std::string::npos) << r.output;
 }
 
 }  // namespace nav
