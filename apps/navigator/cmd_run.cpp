@@ -93,8 +93,8 @@ int runRun(const Argv& argv) {
   std::optional<LatLon> where;
   if (opt.start_lat)
     where = LatLon{*opt.start_lat, *opt.start_lon};
-  else if (auto f = firstFix(opt))
-    where = LatLon{f->lat_deg, f->lon_deg};
+  else if (auto f = (opt.declination_deg && !map) ? std::nullopt : firstFix(opt))
+    where = LatLon{f->lat_deg, f->lon_deg};  // read ahead only when something needs it
   else if (state && state->has_position)
     where = LatLon{state->lat_deg, state->lon_deg};
   if (map && where) {
