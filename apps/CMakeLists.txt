@@ -13,3 +13,8 @@ add_executable(navigator
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim)
 nav_set_warnings(navigator)
+
+# The push API in a dozen lines, built so that it stays right (docs/ENGINE.md).
+add_executable(embed_example embed_example/main.cpp)
+target_link_libraries(embed_example PRIVATE nav::maps nav::fusion)
+nav_set_warnings(embed_example)

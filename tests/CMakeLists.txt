@@ -23,7 +23,8 @@ nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
 
 nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp apps/simulate_test.cpp apps/engine_acceptance_test.cpp
   LIBS nav::core nav::sim)
-add_dependencies(test_cli navigator)
+add_dependencies(test_cli navigator embed_example)
+target_compile_definitions(test_cli PRIVATE NAV_EMBED_EXAMPLE_EXE="$<TARGET_FILE:embed_example>")
 
 nav_add_test(test_fusion
   SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp fusion/engine_map_test.cpp fusion/turn_detector_test.cpp

@@ -92,14 +92,14 @@ void MapAid::feedCurveHeading(HeadingFilter& heading, const PositionFilter& posi
   }
 }
 
-void MapAid::feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading) {
+void MapAid::feedRoadHeading(double road_deg, bool vouched, HeadingFilter& heading) {
   auto st = heading.updateHeading(road_deg, cfg_.road_heading_sd_deg);
   if (st == MeasurementStatus::kRejectedGate) {
     const double disagreement_deg = wrap180Deg(road_deg - heading.headingDeg());
     const double sign = disagreement_deg > 0.0 ? 1.0 : -1.0;
     rejections_in_row_ = sign == last_rejection_sign_ ? rejections_in_row_ + 1 : 1;
     last_rejection_sign_ = sign;
-    if (!compass_vouches && rejections_in_row_ >= cfg_.heading_reset_after &&
+    if (!vouched && rejections_in_row_ >= cfg_.heading_reset_after &&
         std::abs(disagreement_deg) < cfg_.heading_reset_max_deg) {
       heading.widenHeading(std::abs(disagreement_deg));
       st = heading.updateHeading(road_deg, cfg_.road_heading_sd_deg);
@@ -218,10 +218,11 @@ bool MapAid::step(double time_s, double speed_mps, bool reverse, HeadingFilter& 
     return false;
   }
   if (cfg_.heading_feedback && carStraight() && roadStraight(last_.edge, last_.offset_m)) {
-    const bool compass_vouches =
-        heading.compassCalibrated() && time_s - compass_fused_at_s_ <= cfg_.compass_recent_s;
-    feedRoadHeading(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0), compass_vouches,
-                    heading);
+    // Another reference vouches for the heading: a calibrated compass fused lately, or GPS.
+    const bool vouched =
+        (heading.compassCalibrated() && time_s - compass_fused_at_s_ <= cfg_.compass_recent_s) ||
+        time_s - last_gps_s_ <= cfg_.gps_quiet_s;
+    feedRoadHeading(radToDeg(last_.bearing_rad) + (reverse ? 180.0 : 0.0), vouched, heading);
   } else if (cfg_.heading_feedback && cfg_.curve_heading_feedback && !reverse) {
     feedCurveHeading(heading, position);
   }

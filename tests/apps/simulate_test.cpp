@@ -129,4 +129,16 @@ TEST_F(SimulateMonaco, GivenADriveFarFromTheMapWhenRunWithItThenExit2NamingTheMa
   EXPECT_EQ(runCommand("test -e " + track + " || echo absent").output, "absent\n");
 }
 
+TEST_F(SimulateMonaco,
+       GivenTheEmbeddingExampleWhenRunOnTheMapThenItPushesAMinuteAndReadsEstimates) {
+  const auto r = runCommand(std::string(NAV_EMBED_EXAMPLE_EXE) + " " + map_ + " 43.7384 7.4246");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("samples: gyro 600, speed 600, gps 60; skipped 0"), std::string::npos)
+      << r.output;
+  EXPECT_NEAR(capturedNumber(r.output, "t  60.0 s  [0-9.]+ [0-9.]+  heading +([0-9.]+) deg"), 0.0,
+              1.0)
+      << r.output;
+  EXPECT_EQ(runCommand(std::string(NAV_EMBED_EXAMPLE_EXE)).exit_code, 2);
+}
+
 }  // namespace nav

@@ -53,7 +53,7 @@ struct MapAidConfig {
   /// After this many road headings in a row rejected on the same side, the heading filter is
   /// taken to be overconfident (an unmodelled gyro scale error over many turns, say): its
   /// heading is widened by the disagreement and the road heading fused (no lock-in). Not
-  /// while the compass is calibrated and fusing: then the disagreeing road is the suspect.
+  /// while the compass is calibrated and fusing or GPS fixes come: then the road is the suspect.
   int heading_reset_after = 3;
   double compass_recent_s = 30.0;  ///< a compass fused this recently vouches for the heading
   double heading_reset_max_deg = 60.0;
@@ -128,7 +128,9 @@ class MapAid {
   void noteMatchedEdge(EdgeIndex e);
   /// Across-road and junction-turn feedback; true if the position moved.
   bool feedPosition(bool reverse, const HeadingFilter& heading, PositionFilter& position);
-  void feedRoadHeading(double road_deg, bool compass_vouches, HeadingFilter& heading);
+  /// `vouched`: another reference (compass, GPS) stands for the heading: no overconfidence
+  /// widening then, the road is the suspect.
+  void feedRoadHeading(double road_deg, bool vouched, HeadingFilter& heading);
   void feedCurveHeading(HeadingFilter& heading, const PositionFilter& position);
   /// Fuses the pending turn if the match turned at a junction by as much. True if fused.
   bool feedTurn(PositionFilter& position);
