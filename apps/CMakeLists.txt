@@ -9,6 +9,7 @@ add_executable(navigator
   navigator/cmd_eval.cpp
   navigator/cmd_simulate.cpp
   navigator/run_options.cpp
+  navigator/score_print.cpp
   navigator/track_export.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim)

@@ -15,6 +15,7 @@
 #include "nav/core/track_reader.hpp"
 #include "nav/core/track_score.hpp"
 #include "nav/maps/geopackage.hpp"
+#include "score_print.hpp"
 
 namespace nav::cli {
 namespace {
@@ -32,11 +33,6 @@ constexpr const char* kHelp =
     "error after --score-after seconds, position error, and the drift over each --outage.\n"
     "Both pairs may be given at once.\n"
     "\n";
-
-void printStats(const char* what, const ErrorStats& s, const char* unit) {
-  std::printf("%s: RMS %.3f, median %.3f, 95th pct %.3f, max %.3f %s (%zu samples)\n", what, s.rms,
-              s.median, s.p95, s.max, unit, s.count);
-}
 
 std::string statsJson(const ErrorStats& s) {
   char buf[192];
@@ -83,15 +79,9 @@ std::string evalTrack(const Args& args, bool json) {
                      "track's times: nothing to score");
   }
   if (!json) {
-    printStats("heading error", h, "deg");
-    printStats("position error", p, "m");
-    for (const OutageDrift& d : scorer.outages()) {
-      std::printf(
-          "gps outage %.1f-%.1f s: %.1f m driven, end error %.2f m (%.2f %% of distance), worst "
-          "%.2f m\n",
-          d.start_s, d.end_s, d.distance_m, d.end_error_m, 100.0 * d.driftFraction(),
-          d.worst_error_m);
-    }
+    printErrorStats("", "heading error", h, "deg");
+    printErrorStats("", "position error", p, "m");
+    for (const OutageDrift& d : scorer.outages()) printOutageDrift("", d);
     return {};
   }
   std::string out = "\"heading_error_deg\": " + statsJson(h) +

@@ -20,6 +20,7 @@
 #include "nav/maps/memory_road_network.hpp"
 #include "progress.hpp"
 #include "run_options.hpp"
+#include "score_print.hpp"
 #include "track_export.hpp"
 
 namespace nav::cli {
@@ -62,11 +63,6 @@ std::optional<GpsFix> firstFix(const RunOptions& o) {
 CompassSample mapAxes(const CompassSample& c, const CompassAxes& a) {
   const double src[2] = {c.mag_x, c.mag_y};
   return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
-}
-
-void printStats(const char* what, const ErrorStats& s, const char* unit) {
-  std::printf("  %s: RMS %.3f, median %.3f, 95th pct %.3f, max %.3f %s (%zu samples)\n", what,
-              s.rms, s.median, s.p95, s.max, unit, s.count);
 }
 
 }  // namespace
@@ -313,16 +309,10 @@ int runRun(const Argv& argv) {
     std::printf("against truth:\n");
     if (hs.count > 0) {
       std::printf("  (heading from %.0f s on)\n", opt.score_after_s);
-      printStats("heading error", hs, "deg");
+      printErrorStats("  ", "heading error", hs, "deg");
     }
-    if (ps.count > 0) printStats("position error", ps, "m");
-    for (const OutageDrift& d : scorer.outages()) {
-      std::printf(
-          "  gps outage %.1f-%.1f s: %.1f m driven, end error %.2f m (%.2f %% of "
-          "distance), worst %.2f m\n",
-          d.start_s, d.end_s, d.distance_m, d.end_error_m, 100.0 * d.driftFraction(),
-          d.worst_error_m);
-    }
+    if (ps.count > 0) printErrorStats("  ", "position error", ps, "m");
+    for (const OutageDrift& d : scorer.outages()) printOutageDrift("  ", d);
   }
   return 0;
 }
