@@ -27,8 +27,8 @@ bool Engine::stale(double time_s, double max_age_s) {
 
 void Engine::onTimeJump(double gap_s) {
   ++counters_.time_jumps;
-  const bool was_moving =
-      !stationary(last_gyro_time_s_) && last_gyro_time_s_ - speed_time_s_ <= cfg_.speed_timeout_s;
+  const bool was_moving = last_gyro_time_s_ - speed_time_s_ <= cfg_.speed_timeout_s &&
+                          speed_mps_ >= cfg_.stationary_speed_mps;
   // Backwards the length is unknown: take the shortest gap that counts as a jump.
   const double gap = gap_s > 0.0 ? gap_s : cfg_.max_time_jump_s;
   if (was_moving) {

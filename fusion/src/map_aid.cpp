@@ -31,14 +31,15 @@ bool MapAid::feedTurn(PositionFilter& position) {
   const TurnEvent ev = *pending_turn_;
   if (recent_edge_count_ < 2) return false;
   const EdgeIndex out = recent_edges_[0];
-  EdgeIndex in;
-  bool found = false;
-  for (std::size_t k = 1; k < recent_edge_count_ && !found; ++k) {
+  std::optional<EdgeIndex> way_in;
+  for (std::size_t k = 1; k < recent_edge_count_ && !way_in; ++k) {
     const maps::EdgeInfo& e = net_.edge(recent_edges_[k]);
-    found = e.to == net_.edge(out).from && !(e.has_reverse && e.reverse == out);
-    in = recent_edges_[k];
+    if (e.to == net_.edge(out).from && !(e.has_reverse && e.reverse == out)) {
+      way_in = recent_edges_[k];
+    }
   }
-  if (!found) return false;  // the way in is not one junction before the way out
+  if (!way_in) return false;  // the way in is not one junction before the way out
+  const EdgeIndex in = *way_in;
   const double in_bearing = maps::pointAlongEdge(net_, in, net_.edge(in).length_m).bearing_rad;
   const double out_bearing = maps::pointAlongEdge(net_, out, 0.0).bearing_rad;
   const double road_turn = wrapPi(out_bearing - in_bearing);

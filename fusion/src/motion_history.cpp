@@ -27,7 +27,7 @@ std::optional<MotionHistory::Entry> MotionHistory::at(double time_s) const {
     e.heading_rad = earlier.heading_rad + w * wrapPi(later.heading_rad - earlier.heading_rad);
     return e;
   }
-  return back(0);  // exactly the oldest entry
+  return back(size_ - 1);  // a single entry, and time_s is its time
 }
 
 }  // namespace nav::fusion

@@ -25,6 +25,11 @@ struct Figures {
   double route_accuracy = -1.0;  ///< with --map only
 };
 
+/// "osm/north-bayreuth.osm.gz" -> "north-bayreuth".
+std::string extractName(const std::string& path) {
+  return path.substr(path.find('/') + 1, path.find('.') - path.find('/') - 1);
+}
+
 class EngineOnRealMap : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
@@ -67,10 +72,7 @@ class EngineOnRealMap : public ::testing::TestWithParam<const char*> {
 
   std::string drive() const { return dir_.file("drive.csv"); }
   std::string truth() const { return dir_.file("truth_route.csv"); }
-  std::string mapName() const {
-    const std::string p = GetParam();
-    return p.substr(p.find('/') + 1, p.find('.') - p.find('/') - 1);
-  }
+  std::string mapName() const { return extractName(GetParam()); }
 
   TempDir dir_;
   std::string map_;
@@ -131,9 +133,7 @@ TEST_P(EngineOnRealMap,
 INSTANTIATE_TEST_SUITE_P(RealMaps, EngineOnRealMap,
                          ::testing::Values("osm/monaco.osm.pbf", "osm/north-bayreuth.osm.gz"),
                          [](const auto& param_info) {
-                           const std::string p = param_info.param;
-                           return p.substr(p.find('/') + 1, p.find('.') - p.find('/') - 1) ==
-                                          "monaco"
+                           return extractName(param_info.param) == "monaco"
                                       ? std::string("Monaco")
                                       : std::string("NorthBayreuth");
                          });
