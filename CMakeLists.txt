@@ -11,6 +11,7 @@ find_package(GeographicLib REQUIRED MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 if(NOT TARGET GeographicLib::GeographicLib)
   add_library(GeographicLib::GeographicLib UNKNOWN IMPORTED)

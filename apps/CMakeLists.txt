@@ -9,10 +9,15 @@ add_executable(navigator
   navigator/cmd_eval.cpp
   navigator/cmd_simulate.cpp
   navigator/run_options.cpp
+  navigator/config_keys.cpp
+  navigator/run_setup.cpp
+  navigator/run_replay.cpp
+  navigator/run_summary.cpp
   navigator/score_print.cpp
   navigator/track_export.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
-target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim)
+target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim
+  nlohmann_json::nlohmann_json)
 nav_set_warnings(navigator)
 
 # The push API in a dozen lines, built so that it stays right (docs/ENGINE.md).

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     const nav::maps::MemoryRoadNetwork map(nav::maps::readGeoPackage(argv[1]));
     nav::fusion::Engine engine(nav::fusion::EngineConfig{}, &map);
     const double lat = std::atof(argv[2]), lon = std::atof(argv[3]);
-    engine.setStart({lat, lon}, 10.0, 0.0, 5.0);  // or restoreState() from the last drive
+    engine.setStart({lat, lon}, 0.0);  // heading 0 deg; or restoreState() from the last drive
 
     // The sample loop: gyro at 10 Hz, speed with it, a GPS fix each second (any order works;
     // the gyro's timestamps are the clock).
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
                     static_cast<long long>(e.way_id));
       }
     }
-    const auto& c = engine.counters();
+    const nav::fusion::EngineCounters c = engine.diagnostics().samples;
     std::printf("samples: gyro %zu, speed %zu, gps %zu; skipped %zu\n", c.gyro, c.speed, c.gps,
                 c.skipped());
   } catch (const std::exception& e) {  // only start-up throws (the map); pushes never do

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -30,23 +31,35 @@ constexpr const char* kHelp =
     "matched not in truth) / truth; route accuracy = common / max(truth, matched).\n"
     "Track: scores a TRACK.csv against the truth columns of the drive log it came from, at\n"
     "every truth instant with the track row in force then (the latest at or before it): heading\n"
-    "error after --score-after seconds, position error, and the drift over each --outage.\n"
+    "error after --score-after seconds (where the speed is at least --min-speed-mps), position\n"
+    "error, the drift over each --outage, and the consistency of the track's reported\n"
+    "uncertainty: the share of instants whose error is within 1, 2 and 3 heading_sd_deg or\n"
+    "pos_sd_m (from --consistency-after seconds).\n"
     "Both pairs may be given at once.\n"
     "\n";
 
-std::string statsJson(const ErrorStats& s) {
-  char buf[192];
-  std::snprintf(buf, sizeof(buf),
-                "{\"rms\": %.6f, \"median\": %.6f, \"p95\": %.6f, \"max\": %.6f, \"count\": %zu}",
-                s.rms, s.median, s.p95, s.max, s.count);
-  return buf;
+nlohmann::json statsJson(const ErrorStats& s) {
+  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max},
+          {"count", s.count}};
 }
 
-/// Track scores: the drive's truth instants against the track row in force at each.
-std::string evalTrack(const Args& args, bool json) {
-  std::vector<std::pair<double, double>> outages;
-  for (const auto& r : args.values("outage")) outages.push_back(parseRange("outage", r));
-  TrackScorer scorer(args.number("score-after").value_or(120.0), outages);
+nlohmann::json consistencyJson(const Consistency& c) {
+  return {{"within_1sd", c.fraction(1)}, {"within_2sd", c.fraction(2)},
+          {"within_3sd", c.fraction(3)}, {"count", c.count}};
+}
+
+ScoringOptions scoringOptions(const Args& args) {
+  ScoringOptions o;
+  for (const auto& r : args.values("outage")) o.outages.push_back(parseRange("outage", r));
+  o.heading_after_s = args.number("score-after").value_or(120.0);
+  o.min_speed_mps = args.number("min-speed-mps").value_or(0.0);
+  o.consistency_after_s = args.number("consistency-after").value_or(30.0);
+  return o;
+}
+
+/// Feeds every truth instant of the drive, with the track row in force then, to `scorer`.
+/// Returns the number of truth instants scored.
+std::size_t scoreTrack(const Args& args, TrackScorer& scorer) {
   TrackCsvReader track(args.required("track"));
   DriveLogReader drive(args.required("drive"));
   TrackRow current, ahead;
@@ -54,10 +67,11 @@ std::string evalTrack(const Args& args, bool json) {
   DriveLogRow row;
   std::size_t truth_rows = 0;
   while (drive.next(row)) {
+    const double t = row.time_s();
+    if (row.has(DriveColumn::kSpeed)) scorer.addSpeed(t, row.value(DriveColumn::kSpeed));
     const bool has_heading = row.has(DriveColumn::kTrueHeading);
     const bool has_position = row.has(DriveColumn::kTrueLat);
     if (!has_heading && !has_position) continue;
-    const double t = row.time_s();
     while (have_ahead && ahead.time_s <= t + 1e-9) {
       current = ahead;
       have_current = true;
@@ -65,42 +79,56 @@ std::string evalTrack(const Args& args, bool json) {
     }
     if (!have_current) continue;  // truth before the track starts
     ++truth_rows;
-    if (has_heading)
-      scorer.addHeading(t, current.heading_deg, row.value(DriveColumn::kTrueHeading));
+    if (has_heading) {
+      scorer.addHeading(t, current.heading_deg, current.heading_sd_deg,
+                        row.value(DriveColumn::kTrueHeading));
+    }
     if (has_position) {
-      scorer.addPosition(t, {current.lat_deg, current.lon_deg},
+      scorer.addPosition(t, {current.lat_deg, current.lon_deg}, current.pos_sd_m,
                          {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)});
     }
   }
-  const ErrorStats h = scorer.heading(), p = scorer.position();
-  if (truth_rows == 0) {
+  return truth_rows;
+}
+
+void printConsistency(const char* what, const Consistency& c) {
+  if (c.count == 0) return;
+  std::printf("%s within 1/2/3 sd: %.1f / %.1f / %.1f %% (%zu samples)\n", what,
+              100.0 * c.fraction(1), 100.0 * c.fraction(2), 100.0 * c.fraction(3), c.count);
+}
+
+/// Track scores: the drive's truth instants against the track row in force at each.
+nlohmann::json evalTrack(const Args& args, bool json) {
+  TrackScorer scorer(scoringOptions(args));
+  if (scoreTrack(args, scorer) == 0) {
     throw InputError(args.required("drive"), 0,
                      "no truth columns (true_heading_deg, true_lat_deg/true_lon_deg) at the "
                      "track's times: nothing to score");
   }
+  const ErrorStats h = scorer.heading(), p = scorer.position();
   if (!json) {
     printErrorStats("", "heading error", h, "deg");
     printErrorStats("", "position error", p, "m");
     for (const OutageDrift& d : scorer.outages()) printOutageDrift("", d);
-    return {};
+    printConsistency("heading error", scorer.headingConsistency());
+    printConsistency("position error", scorer.positionConsistency());
+    return nlohmann::json::object();
   }
-  std::string out = "\"heading_error_deg\": " + statsJson(h) +
-                    ", \"position_error_m\": " + statsJson(p) + ", \"outages\": [";
-  for (std::size_t i = 0; i < scorer.outages().size(); ++i) {
-    const OutageDrift& d = scorer.outages()[i];
-    char buf[256];
-    std::snprintf(buf, sizeof(buf),
-                  "%s{\"start_s\": %.3f, \"end_s\": %.3f, \"distance_m\": %.2f, "
-                  "\"end_error_m\": %.3f, \"drift_fraction\": %.6f, \"worst_error_m\": %.3f}",
-                  i ? ", " : "", d.start_s, d.end_s, d.distance_m, d.end_error_m, d.driftFraction(),
-                  d.worst_error_m);
-    out += buf;
+  nlohmann::json outages = nlohmann::json::array();
+  for (const OutageDrift& d : scorer.outages()) {
+    outages.push_back({{"start_s", d.start_s}, {"end_s", d.end_s}, {"distance_m", d.distance_m},
+                       {"end_error_m", d.end_error_m}, {"drift_fraction", d.driftFraction()},
+                       {"worst_error_m", d.worst_error_m}});
   }
-  return out + "]";
+  return {{"heading_error_deg", statsJson(h)},
+          {"position_error_m", statsJson(p)},
+          {"heading_consistency", consistencyJson(scorer.headingConsistency())},
+          {"position_consistency", consistencyJson(scorer.positionConsistency())},
+          {"outages", outages}};
 }
 
 /// Route scores as text, or as JSON members.
-std::string evalRoute(const Args& args, bool json) {
+nlohmann::json evalRoute(const Args& args, bool json) {
   const auto matched = readRouteCsv(args.required("route"));
   const auto truth = readTruthRouteCsv(args.required("gt-route"));
   const maps::RoadNetworkData map = maps::readGeoPackage(args.required("map"));
@@ -120,15 +148,11 @@ std::string evalRoute(const Args& args, bool json) {
     return it == lengths.end() ? std::nan("") : it->second;
   });
   if (json) {
-    char buf[512];
-    std::snprintf(buf, sizeof(buf),
-                  "\"route_accuracy\": %.6f, \"route_mismatch\": %.6f, \"truth_m\": %.2f, "
-                  "\"matched_m\": %.2f, \"common_m\": %.2f, \"missing_m\": %.2f, \"extra_m\": "
-                  "%.2f, \"truth_segments\": %zu, \"matched_segments\": %zu, "
-                  "\"unknown_segments\": %zu",
-                  s.accuracy(), s.mismatch(), s.truth_m, s.matched_m, s.common_m, s.missing_m,
-                  s.extra_m, s.truth_segments, s.matched_segments, s.unknown_segments);
-    return buf;
+    return {{"route_accuracy", s.accuracy()}, {"route_mismatch", s.mismatch()},
+            {"truth_m", s.truth_m}, {"matched_m", s.matched_m}, {"common_m", s.common_m},
+            {"missing_m", s.missing_m}, {"extra_m", s.extra_m},
+            {"truth_segments", s.truth_segments}, {"matched_segments", s.matched_segments},
+            {"unknown_segments", s.unknown_segments}};
   }
   std::printf("route accuracy: %.4f\nroute mismatch: %.4f\n", s.accuracy(), s.mismatch());
   std::printf(
@@ -139,7 +163,7 @@ std::string evalRoute(const Args& args, bool json) {
   if (s.unknown_segments > 0) {
     std::printf("segments not on the map (not weighed): %zu\n", s.unknown_segments);
   }
-  return {};
+  return nlohmann::json::object();
 }
 
 }  // namespace
@@ -153,6 +177,9 @@ int runEval(const Argv& argv) {
              {"drive", "DRIVE.csv", "the drive log with truth columns the track came from"},
              {"outage", "A:B", "GPS outage to report the drift over (may repeat)", true},
              {"score-after", "S", "heading error counts from S seconds (default 120)"},
+             {"min-speed-mps", "V", "heading error counts only where the speed is at least V"},
+             {"consistency-after", "S",
+              "error within 1/2/3 reported sd counts from S seconds (default 30)"},
              {"json", "", "print the scores as one JSON object"}},
             argv);
   if (args.helpRequested()) {
@@ -165,13 +192,10 @@ int runEval(const Argv& argv) {
     throw UsageError("give --route, --gt-route and --map, or --track and --drive (or both)");
   }
   const bool json = args.has("json");
-  std::string members;
-  if (route) members += evalRoute(args, json);
-  if (track) {
-    const std::string t = evalTrack(args, json);
-    if (json) members += (members.empty() ? "" : ", ") + t;
-  }
-  if (json) std::printf("{%s}\n", members.c_str());
+  nlohmann::json out = nlohmann::json::object();
+  if (route) out.update(evalRoute(args, json));
+  if (track) out.update(evalTrack(args, json));
+  if (json) std::cout << out.dump(2) << '\n';
   return 0;
 }
 

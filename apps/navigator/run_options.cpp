@@ -1,8 +1,10 @@
 #include "run_options.hpp"
 
+#include <filesystem>
 #include <fstream>
-#include <functional>
-#include <map>
+#include <iostream>
+
+#include "config_keys.hpp"
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -40,40 +42,38 @@ double gyroSign(const std::string& text, const std::string& where) {
   throw UsageError(where + ": gyro sign must be 1 or -1, not '" + text + "'");
 }
 
-/// Numeric settings of the config file: key -> field.
-using Setter = std::function<void(fusion::EngineConfig&, double)>;
-const std::map<std::string, Setter>& numericKeys() {
-  static const std::map<std::string, Setter> keys = {
-      {"gyro_noise_dps", [](auto& c, double v) { c.heading.gyro_noise_dps = v; }},
-      {"gyro_bias_walk_dps_sqrt_s",
-       [](auto& c, double v) { c.heading.gyro_bias_walk_dps_sqrt_s = v; }},
-      {"initial_gyro_bias_sd_dps",
-       [](auto& c, double v) { c.heading.initial_gyro_bias_sd_dps = v; }},
-      {"estimate_gyro_scale", [](auto& c, double v) { c.heading.estimate_gyro_scale = v != 0.0; }},
-      {"compass_noise_frac", [](auto& c, double v) { c.heading.compass_noise_frac = v; }},
-      {"compass_gate_chi2", [](auto& c, double v) { c.heading.compass_gate_chi2 = v; }},
-      {"magnitude_gate_frac", [](auto& c, double v) { c.heading.magnitude_gate_frac = v; }},
-      {"gps_course_min_speed_mps",
-       [](auto& c, double v) { c.heading.gps_course_min_speed_mps = v; }},
-      {"distance_noise_frac", [](auto& c, double v) { c.position.distance_noise_frac = v; }},
-      {"initial_odo_scale_sd", [](auto& c, double v) { c.position.initial_odo_scale_sd = v; }},
-      {"gps_gate_chi2", [](auto& c, double v) { c.position.gps_gate_chi2 = v; }},
-      {"gps_uere_m", [](auto& c, double v) { c.gps_quality.uere_m = v; }},
-      {"gps_default_sigma_m", [](auto& c, double v) { c.gps_quality.default_sigma_m = v; }},
-      {"stationary_speed_mps", [](auto& c, double v) { c.stationary_speed_mps = v; }},
-      {"max_time_jump_s", [](auto& c, double v) { c.max_time_jump_s = v; }},
-      {"map_min_confidence", [](auto& c, double v) { c.map.min_confidence = v; }},
-      {"road_heading_sd_deg", [](auto& c, double v) { c.map.road_heading_sd_deg = v; }},
-      {"road_lateral_sd_m", [](auto& c, double v) { c.map.road_lateral_sd_m = v; }},
-      {"lane_offset_m", [](auto& c, double v) { c.map.lane_offset_m = v; }},
-      {"road_straight_window_m", [](auto& c, double v) { c.map.straight_window_m = v; }},
-      {"road_straight_max_turn_deg", [](auto& c, double v) { c.map.straight_max_turn_deg = v; }},
-      {"map_min_speed_mps", [](auto& c, double v) { c.map.min_speed_mps = v; }},
-  };
-  return keys;
+/// One `key = value` line of a config file; `where` is "path:line" for messages.
+void applyConfigLine(const std::string& key, const std::string& val, const std::string& path,
+                     std::size_t n, RunOptions& o) {
+  if (key == "compass_axes") {
+    auto ax = parseCompassAxes(val);
+    if (!ax) throw InputError(path, n, "compass_axes: '" + val + "' is not like x,-y");
+    o.compass_axes = *ax;
+  } else if (key == "date") {
+    o.date = val;
+  } else if (key == "declination_deg") {
+    auto d = parseFiniteDouble(val);
+    if (!d) throw InputError(path, n, "declination_deg: '" + val + "' is not a number");
+    o.declination_deg = d;
+  } else if (key == "gyro_sign") {
+    o.engine.gyro_sign = gyroSign(val, path + ":" + std::to_string(n));
+  } else {
+    bool deprecated = false;
+    const ConfigKey* k = findConfigKey(key, deprecated);
+    if (!k) throw InputError(path, n, "unknown setting '" + key + "'");
+    if (deprecated) {
+      std::cerr << "navigator run: warning: " << path << ":" << n << ": '" << key
+                << "' is deprecated; its name is now '" << k->key << "'\n";
+    }
+    const std::string err = setConfigValue(o.engine, *k, val);
+    if (!err.empty()) throw InputError(path, n, std::string(k->key) + ": " + err);
+  }
 }
 
 void readConfigFile(const std::string& path, RunOptions& o) {
+  if (std::filesystem::is_directory(path)) {
+    throw InputError(path, 0, "is a directory, not a config file");
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open the config file");
   std::string line;
@@ -84,29 +84,8 @@ void readConfigFile(const std::string& path, RunOptions& o) {
     if (line.empty()) continue;
     const auto eq = line.find('=');
     if (eq == std::string::npos) throw InputError(path, n, "expected 'key = value'");
-    const std::string key = trim(line.substr(0, eq));
-    const std::string val = trim(line.substr(eq + 1));
-    const std::string where = path + ":" + std::to_string(n);
     try {
-      if (key == "gyro_sign") {
-        o.engine.gyro_sign = gyroSign(val, where);
-      } else if (key == "compass_axes") {
-        auto ax = parseCompassAxes(val);
-        if (!ax) throw InputError(path, n, "compass_axes: '" + val + "' is not like x,-y");
-        o.compass_axes = *ax;
-      } else if (key == "date") {
-        o.date = val;
-      } else if (key == "declination_deg") {
-        auto d = parseFiniteDouble(val);
-        if (!d) throw InputError(path, n, "declination_deg: '" + val + "' is not a number");
-        o.declination_deg = d;
-      } else if (auto it = numericKeys().find(key); it != numericKeys().end()) {
-        auto d = parseFiniteDouble(val);
-        if (!d) throw InputError(path, n, key + ": '" + val + "' is not a number");
-        it->second(o.engine, *d);
-      } else {
-        throw InputError(path, n, "unknown setting '" + key + "'");
-      }
+      applyConfigLine(trim(line.substr(0, eq)), trim(line.substr(eq + 1)), path, n, o);
     } catch (const UsageError& e) {
       throw InputError(path, n, e.what());
     }
@@ -164,31 +143,43 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"no-road-heading", "", "with --map: feed the road position back, not its heading"},
       {"config", "FILE", "sensor conventions and filter settings, key = value lines"},
       {"state", "FILE", "warm start: read calibration and last position, update it at the end"},
+      {"smooth", "", "replay: add a backward (Rauch-Tung-Striebel) pass; --out gets the smoothed track"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
+      {"min-speed-mps", "V", "heading error counts only where the speed is at least V (default 0)"},
+      {"consistency-after", "S", "consistency (error within 1/2/3 sd) counts from S seconds (default 30)"},
+      {"json", "", "print the summary as one JSON object"},
+      {"print-config", "", "print every setting (key = value, after --config and flags) and exit"},
       {"quiet", "", "no progress line"},
   };
 }
 
-RunOptions buildRunOptions(const Args& args) {
-  RunOptions o;
-  if (auto c = args.value("config")) readConfigFile(*c, o);
-  o.drive_path = args.required("drive");
-  o.out_path = args.required("out");
+namespace {
+
+void readPaths(const Args& args, RunOptions& o) {
+  const bool print_only = args.has("print-config");
+  o.drive_path = print_only ? args.value("drive").value_or("") : args.required("drive");
+  o.out_path = print_only ? args.value("out").value_or("") : args.required("out");
   o.map_path = args.value("map");
   o.geojson_path = args.value("geojson");
   o.route_out = args.value("route-out");
   o.state_path = args.value("state");
   o.gpx_path = args.value("gpx");
-  if (args.has("route-out") && !o.map_path) {
-    throw UsageError("option --route-out needs --map");
-  }
+  if (args.has("route-out") && !o.map_path) throw UsageError("option --route-out needs --map");
+}
+
+void readGps(const Args& args, RunOptions& o) {
   if (auto g = args.value("gps")) {
-    if (*g != "on" && *g != "off")
+    if (*g != "on" && *g != "off") {
       throw UsageError("option --gps takes on or off, not '" + *g + "'");
+    }
     o.gps_off = *g == "off";
   }
-  for (const auto& r : args.values("gps-outage"))
+  for (const auto& r : args.values("gps-outage")) {
     o.gps_outages.push_back(parseRange("gps-outage", r));
+  }
+}
+
+void readSensors(const Args& args, RunOptions& o) {
   if (auto s = args.value("start")) parseStart(*s, o);
   if (auto d = args.number("declination-deg")) o.declination_deg = d;
   if (auto d = args.value("date")) o.date = d;
@@ -198,15 +189,43 @@ RunOptions buildRunOptions(const Args& args) {
     if (!ax) throw UsageError("option --compass-axes: '" + *a + "' is not like x,-y");
     o.compass_axes = *ax;
   }
-  if (args.has("no-gyro-scale")) o.engine.heading.estimate_gyro_scale = false;
-  if (args.has("no-road-feedback")) {
-    o.engine.map.heading_feedback = false;
-    o.engine.map.position_feedback = false;
+  if (args.has("no-gyro-scale")) o.engine.gyro.estimate_scale = false;
+}
+
+void readFeedback(const Args& args, RunOptions& o) {
+  fusion::MapAidConfig& m = o.engine.map;
+  if (args.has("no-road-feedback") || args.has("no-road-heading")) {
+    m.road_heading.enabled = m.curve_heading.enabled = false;
   }
-  if (args.has("no-road-heading")) o.engine.map.heading_feedback = false;
+  if (args.has("no-road-feedback")) m.across_road.enabled = m.junction_turn.enabled = false;
+}
+
+void readScoring(const Args& args, RunOptions& o) {
   if (auto s = args.number("score-after")) o.score_after_s = *s;
+  if (auto s = args.number("min-speed-mps")) o.min_speed_mps = *s;
+  if (auto s = args.number("consistency-after")) o.consistency_after_s = *s;
+  o.smooth = args.has("smooth");
+  o.json = args.has("json");
   o.quiet = args.has("quiet");
+}
+
+}  // namespace
+
+RunOptions buildRunOptions(const Args& args) {
+  RunOptions o;
+  if (auto c = args.value("config")) readConfigFile(*c, o);
+  readPaths(args, o);
+  readGps(args, o);
+  readSensors(args, o);
+  readFeedback(args, o);
+  readScoring(args, o);
   return o;
+}
+
+std::string printConfig(fusion::EngineConfig cfg) {
+  std::string out;
+  for (const ConfigKey& k : configKeys()) out += std::string(k.key) + " = " + configValue(cfg, k) + "\n";
+  return out;
 }
 
 }  // namespace nav::cli

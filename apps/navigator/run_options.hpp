@@ -39,6 +39,10 @@ struct RunOptions {
   std::optional<std::string> date;
   CompassAxes compass_axes;
   double score_after_s = 120.0;
+  double min_speed_mps = 0.0;
+  double consistency_after_s = 30.0;
+  bool smooth = false;  ///< backward pass: the smoothed track
+  bool json = false;    ///< the summary as JSON
   bool quiet = false;
   fusion::EngineConfig engine;
 };
@@ -46,7 +50,10 @@ struct RunOptions {
 /// The flag specs of `navigator run`.
 std::vector<FlagSpec> runFlagSpecs();
 /// Builds the options: the config file first (if any), then the flags. Throws UsageError for a
-/// bad flag value and InputError (file, line) for a bad config file.
+/// bad flag value and InputError (file, line) for a bad config file. With --print-config only
+/// the config file and the engine's flags are read (no --drive or --out needed).
 RunOptions buildRunOptions(const Args& args);
+/// Every engine setting as `key = value` lines.
+std::string printConfig(fusion::EngineConfig cfg);
 
 }  // namespace nav::cli

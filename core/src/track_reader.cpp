@@ -19,6 +19,8 @@ TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path)
     if (c == "lat_deg") lat_col_ = k;
     if (c == "lon_deg") lon_col_ = k;
     if (c == "heading_deg") heading_col_ = k;
+    if (c == "heading_sd_deg") heading_sd_col_ = k;
+    if (c == "pos_sd_m") pos_sd_col_ = k;
   }
   if (time_col_ < 0 || lat_col_ < 0 || lon_col_ < 0 || heading_col_ < 0) {
     fail("the header lacks one of time_s, lat_deg, lon_deg, heading_deg: not a TRACK.csv");
@@ -56,6 +58,8 @@ bool TrackCsvReader::next(TrackRow& row) {
   row.lat_deg = number(lat_col_, false);
   row.lon_deg = number(lon_col_, false);
   row.heading_deg = number(heading_col_, false);
+  row.heading_sd_deg = heading_sd_col_ >= 0 ? number(heading_sd_col_, false) : std::nan("");
+  row.pos_sd_m = pos_sd_col_ >= 0 ? number(pos_sd_col_, false) : std::nan("");
   row.line = line_number_;
   return true;
 }

@@ -26,9 +26,16 @@ ErrorStats summarizeErrors(std::vector<double> e) {
   return s;
 }
 
-TrackScorer::TrackScorer(double heading_after_s, std::vector<std::pair<double, double>> outages)
-    : heading_after_s_(heading_after_s) {
-  for (const auto& [a, b] : outages) {
+void Consistency::add(double abs_error, double sd) {
+  if (!std::isfinite(abs_error) || !std::isfinite(sd)) return;
+  ++count;
+  for (std::size_t k = 0; k < within.size(); ++k) {
+    if (abs_error <= static_cast<double>(k + 1) * sd) ++within[k];
+  }
+}
+
+TrackScorer::TrackScorer(const ScoringOptions& options) : options_(options) {
+  for (const auto& [a, b] : options_.outages) {
     OutageDrift d;
     d.start_s = a;
     d.end_s = b;
@@ -36,14 +43,31 @@ TrackScorer::TrackScorer(double heading_after_s, std::vector<std::pair<double, d
   }
 }
 
-void TrackScorer::addHeading(double time_s, double estimate_deg, double truth_deg) {
+double TrackScorer::since(double time_s) {
   if (!first_time_s_) first_time_s_ = time_s;
-  if (!std::isfinite(estimate_deg) || time_s < *first_time_s_ + heading_after_s_) return;
-  heading_errors_.push_back(std::abs(wrap180Deg(estimate_deg - truth_deg)));
+  return time_s - *first_time_s_;
 }
 
-void TrackScorer::addPosition(double time_s, const LatLon& est, const LatLon& truth) {
-  if (!first_time_s_) first_time_s_ = time_s;
+void TrackScorer::addSpeed(double time_s, double speed_mps) {
+  since(time_s);
+  speed_mps_ = speed_mps;
+}
+
+void TrackScorer::addHeading(double time_s, double est_deg, double sd_deg, double truth_deg) {
+  const double t = since(time_s);
+  if (!std::isfinite(est_deg)) return;
+  if (options_.min_speed_mps > 0.0 && !(speed_mps_ && *speed_mps_ >= options_.min_speed_mps)) {
+    return;
+  }
+  const double err = std::abs(wrap180Deg(est_deg - truth_deg));
+  if (t >= options_.heading_after_s) heading_errors_.push_back(err);
+  if (t >= options_.consistency_after_s) heading_consistency_.add(err, sd_deg);
+}
+
+void TrackScorer::addPosition(double time_s, const LatLon& est, double sd_m,
+                              const LatLon& truth) {
+  const double t = since(time_s);
+  ++position_truths_;
   const auto& geod = GeographicLib::Geodesic::WGS84();
   double step_m = 0.0;
   if (last_truth_)
@@ -53,6 +77,7 @@ void TrackScorer::addPosition(double time_s, const LatLon& est, const LatLon& tr
   double err = 0.0;
   geod.Inverse(est.lat_deg, est.lon_deg, truth.lat_deg, truth.lon_deg, err);
   position_errors_.push_back(err);
+  if (t >= options_.consistency_after_s) position_consistency_.add(err, sd_m);
   for (OutageDrift& d : drifts_) {
     if (time_s < d.start_s || time_s >= d.end_s) continue;
     if (d.samples > 0) d.distance_m += step_m;

@@ -1,8 +1,9 @@
 #include "nav/fusion/compass_disturbance.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#include "nav/core/angles.hpp"
+#include "nav/fusion/models/compass_model.hpp"
 
 namespace nav::fusion {
 
@@ -13,9 +14,9 @@ void CompassDisturbanceDetector::reset() {
 }
 
 void CompassDisturbanceDetector::endDisturbance(double time_s, const Eigen::Vector2d& reading,
-                                                double gyro_angle_rad) {
+                                                double rotation_rad) {
   disturbed_ = false;
-  push({time_s, reading, gyro_angle_rad});
+  push({time_s, reading, rotation_rad});
 }
 
 void CompassDisturbanceDetector::push(const Entry& e) {
@@ -36,48 +37,57 @@ const CompassDisturbanceDetector::Entry* CompassDisturbanceDetector::entryBefore
   return found;
 }
 
+Eigen::Vector2d CompassDisturbanceDetector::residual(const Entry& e, const Eigen::Vector2d& reading,
+                                                     double rotation_rad,
+                                                     const CompassDisturbanceContext& c,
+                                                     double& sigma) const {
+  const double turn = rotation_rad - e.rotation_rad;
+  const Eigen::Vector2d predicted =
+      models::compassChangeOverTurn(*c.state, c.declination_rad, turn);
+  const double amp = models::compassAmplitude(*c.state);
+  const double model_err = std::abs(turn) * (c.amp_sd + amp * c.heading_sd_rad);
+  sigma = std::sqrt(2.0 * c.noise_sd * c.noise_sd + model_err * model_err);
+  return reading - e.reading - predicted;
+}
+
 CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
-    double time_s, const Eigen::Vector2d& reading, double gyro_angle_rad, const Model& m) {
-  // Residual of the change since entry e against what the rotation explains.
-  auto residual = [&](const Entry& e, double& sigma) {
-    const double turn = gyro_angle_rad - e.gyro_angle_rad;
-    const double psi_e = m.psi_rad - turn;
-    const Eigen::Vector2d predicted(m.amp_x * (m.cos_psi - std::cos(psi_e)),
-                                    m.amp_y * (m.sin_psi - std::sin(psi_e)));
-    const double amp = 0.5 * (m.amp_x + m.amp_y);
-    const double model_err = std::abs(turn) * (m.amp_sd + amp * m.heading_sd_rad);
-    sigma = std::sqrt(2.0 * m.noise_sd * m.noise_sd + model_err * model_err);
-    return Eigen::Vector2d(reading - e.reading - predicted);
-  };
-  double sigma = 0.0;
-  if (!disturbed_) {
-    const Entry* e = entryBefore(time_s);
-    if (e) {
-      const Eigen::Vector2d r = residual(*e, sigma);
-      if (r.norm() > cfg_.onset_sigmas * sigma) {
-        disturbed_ = true;
-        ref_ = *e;
-        recent_mean_ = r;
-        recent_var_ = 0.0;
-        return Verdict::kDisturbed;
-      }
+    double time_s, const Eigen::Vector2d& reading, double rotation_rad,
+    const CompassDisturbanceContext& c) {
+  const double dt = size_ > 0 || disturbed_ ? std::max(0.0, time_s - last_time_s_) : 0.0;
+  last_time_s_ = time_s;
+  if (disturbed_) return whileDisturbed(time_s, dt, reading, rotation_rad, c);
+  if (const Entry* e = entryBefore(time_s)) {
+    double sigma = 0.0;
+    const Eigen::Vector2d r = residual(*e, reading, rotation_rad, c, sigma);
+    if (r.norm() > cfg_.onset_sigmas * sigma) {
+      disturbed_ = true;
+      ref_ = *e;
+      recent_mean_ = r;
+      recent_var_ = 0.0;
+      return Verdict::kDisturbed;
     }
-    push({time_s, reading, gyro_angle_rad});
-    return Verdict::kClean;
   }
-  const Eigen::Vector2d r = residual(ref_, sigma);
+  push({time_s, reading, rotation_rad});
+  return Verdict::kClean;
+}
+
+CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::whileDisturbed(
+    double time_s, double dt_s, const Eigen::Vector2d& reading, double rotation_rad,
+    const CompassDisturbanceContext& c) {
+  double sigma = 0.0;
+  const Eigen::Vector2d r = residual(ref_, reading, rotation_rad, c, sigma);
   if (r.norm() < cfg_.end_sigmas * sigma) {
     disturbed_ = false;
-    push({time_s, reading, gyro_angle_rad});
+    push({time_s, reading, rotation_rad});
     return Verdict::kClean;
   }
-  // Mean and spread of the last few seconds (exponential, ~2 s at 10 Hz). A new body
-  // magnetization is a steady shift; overlapping disturbances wander.
+  // Exponential mean and spread of the displacement over the last seconds.
+  const double gain = 1.0 - std::exp(-dt_s / cfg_.shift_time_constant_s);
   const Eigen::Vector2d dev = r - recent_mean_;
-  recent_mean_ += 0.05 * dev;
-  recent_var_ += 0.05 * (dev.squaredNorm() - recent_var_);
+  recent_mean_ += gain * dev;
+  recent_var_ += gain * (dev.squaredNorm() - recent_var_);
   if (time_s - ref_.time_s >= cfg_.persist_s) {
-    const double steady = 3.0 * std::sqrt(2.0) * m.noise_sd;
+    const double steady = cfg_.steady_sigmas * std::sqrt(2.0) * c.noise_sd;
     if (recent_var_ <= steady * steady) {
       reset();
       return Verdict::kMagnetizationChange;

@@ -1,3 +1,4 @@
+// The engine's push API for the gyro, compass and speed sensors, and its clock.
 #include "nav/fusion/engine.hpp"
 
 #include <algorithm>
@@ -8,55 +9,105 @@
 namespace nav::fusion {
 
 Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
-    : cfg_(cfg), heading_(cfg.heading), position_(cfg.position) {
+    : cfg_(cfg),
+      filter_(cfg.process()),
+      compass_(cfg.compass, cfg.declination_deg),
+      gps_(cfg.gps),
+      alignment_(cfg.alignment),
+      sign_check_(cfg.sign_check),
+      standstill_(cfg.standstill, cfg.gyro.noise_dps) {
   if (map) {
     frame_.emplace(map->frame());
+    map_frame_ = true;
     map_aid_.emplace(*map, cfg.map);
   }
 }
 
-bool Engine::stationary(double t) const {
-  return t - speed_time_s_ <= cfg_.speed_timeout_s && speed_mps_ < cfg_.stationary_speed_mps;
-}
-
 bool Engine::stale(double time_s, double max_age_s) {
-  if (!have_gyro_ || time_s >= last_gyro_time_s_ - max_age_s) return false;
+  if (!last_gyro_time_s_ || time_s >= *last_gyro_time_s_ - max_age_s) return false;
   ++counters_.stale;
   return true;
 }
 
 void Engine::onTimeJump(double gap_s) {
   ++counters_.time_jumps;
-  const bool was_moving = last_gyro_time_s_ - speed_time_s_ <= cfg_.speed_timeout_s &&
-                          speed_mps_ >= cfg_.stationary_speed_mps;
+  const TimeConfig& tc = cfg_.time;
+  const bool was_moving = standstill_.moving(*last_gyro_time_s_);
   // Backwards the length is unknown: take the shortest gap that counts as a jump.
-  const double gap = gap_s > 0.0 ? gap_s : cfg_.max_time_jump_s;
+  const double gap = gap_s > 0.0 ? gap_s : tc.max_time_jump_s;
+  double heading_sd_deg = 0.0;
   if (was_moving) {
-    heading_.widenHeading(std::min(cfg_.jump_turn_rate_dps * gap, cfg_.jump_max_heading_sd_deg));
-    position_.inflate(speed_mps_ * position_.odoScale() * gap);
+    heading_sd_deg = std::min(tc.jump_turn_rate_dps * gap, tc.jump_max_heading_sd_deg);
+    filter_.widenPosition(std::pow(speed_mps_ * filter_.state()(kOdoScale) * gap, 2));
   } else {
     // Standing: only the error of the bias estimate turns the heading over the gap.
-    const double bias_sd_dps = radToDeg(std::sqrt(heading_.covariance()(kGyroBias, kGyroBias)));
-    heading_.widenHeading(std::min(bias_sd_dps * gap, cfg_.jump_max_heading_sd_deg));
-    position_.inflate(1.0);
+    const double bias_sd_dps = radToDeg(std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
+    heading_sd_deg = std::min(bias_sd_dps * gap, tc.jump_max_heading_sd_deg);
+    filter_.widenPosition(std::pow(tc.standing_jump_position_sd_m, 2));
   }
-  heading_.resetClock();
+  if (filter_.headingKnown()) filter_.widen(kTheta, std::pow(degToRad(heading_sd_deg), 2));
+  compass_.forgetTimers();
+  gps_.forgetTimers();
+  standstill_.reset();
+  alignment_.reset();
+  sign_check_.reset();
   history_.clear();
   if (map_aid_) map_aid_->resetClock();
+  if (recorder_) recorder_->chainBreak();
   pending_odometer_m_ = 0.0;
-  speed_time_s_ = -1e300;  // the last speed belongs to the old time
+  speed_time_s_.reset();  // the last speed belongs to the old time
+  last_odometer_time_s_.reset();
 }
 
 void Engine::ensureFrame(const LatLon& p) {
-  if (!frame_) frame_.emplace(p);  // once per drive, not per sample
+  if (!frame_) frame_.emplace(p);  // once per drive (and at re-centring), not per sample
 }
 
-void Engine::setStart(const LatLon& p, double sd_m, std::optional<double> heading_deg,
-                      double heading_sd_deg) {
+void Engine::maybeRecentre() {
+  if (map_frame_ || !frame_ || !filter_.positionKnown()) return;
+  const NavVector& x = filter_.state();
+  if (std::hypot(x(kEast), x(kNorth)) < cfg_.frame.recentre_distance_m) return;
+  // The new origin is the car: every position moves by minus the car's (the planes' rotation
+  // between origins 5 km apart is under 0.05 deg and is neglected).
+  const LatLon here = frame_->reverse({x(kEast), x(kNorth)});
+  const double de = -x(kEast), dn = -x(kNorth);
+  filter_.shiftPosition(de, dn);
+  history_.shift(de, dn);
+  frame_.emplace(here);
+  alignment_.reset();
+  sign_check_.reset();
+  if (recorder_) recorder_->chainBreak();
+  ++counters_.frame_recentres;
+}
+
+void Engine::setStart(const LatLon& p, std::optional<double> heading_deg) {
   ensureFrame(p);
-  position_.initialize(frame_->forward(p), sd_m);
+  const EastNorth e = frame_->forward(p);
+  filter_.startPosition(e.east_m, e.north_m, cfg_.start.position_sd_m);
   source_ = PositionSource::kDeadReckoning;
-  if (heading_deg) heading_.initializeHeading(*heading_deg, heading_sd_deg);
+  if (heading_deg) {
+    filter_.startHeading(degToRad(*heading_deg), std::pow(degToRad(cfg_.start.heading_sd_deg), 2));
+    heading_source_ = HeadingSource::kExternal;
+    noteHeadingStart(last_gyro_time_s_.value_or(0.0), HeadingOrigin::kStart);
+  }
+}
+
+void Engine::noteHeadingStart(double time_s, HeadingOrigin origin) {
+  if (heading_started_s_) return;
+  heading_started_s_ = time_s;
+  heading_origin_ = origin;
+}
+
+double Engine::takeDistance(double time_s, double dt_s) {
+  if (have_odometer_) {
+    const double d = pending_odometer_m_;
+    pending_odometer_m_ = 0.0;
+    return d;
+  }
+  if (speed_time_s_ && time_s - *speed_time_s_ <= cfg_.time.speed_timeout_s) {
+    return speed_mps_ * dt_s * (reverse_ ? -1.0 : 1.0);
+  }
+  return 0.0;
 }
 
 void Engine::pushGyro(const GyroSample& s) {
@@ -64,52 +115,64 @@ void Engine::pushGyro(const GyroSample& s) {
     ++counters_.gyro_invalid;
     return;
   }
-  if (have_gyro_ && s.time_s < last_gyro_time_s_ &&
-      s.time_s >= last_gyro_time_s_ - cfg_.max_disorder_s) {
+  if (last_gyro_time_s_ && s.time_s < *last_gyro_time_s_ &&
+      s.time_s >= *last_gyro_time_s_ - cfg_.time.max_disorder_s) {
     ++counters_.gyro_out_of_order;
     return;
   }
   ++counters_.gyro;
-  const double dt = have_gyro_ ? s.time_s - last_gyro_time_s_ : 0.0;
-  if (dt > cfg_.max_time_jump_s || dt < 0.0) {
-    // A jump of the clock: nothing is integrated over it.
-    onTimeJump(dt);
+  const double dt = last_gyro_time_s_ ? s.time_s - *last_gyro_time_s_ : 0.0;
+  if (dt > cfg_.time.max_time_jump_s || dt < 0.0) {
+    onTimeJump(dt);  // nothing is integrated over it
     last_gyro_time_s_ = s.time_s;
     return;
   }
   last_gyro_time_s_ = s.time_s;
-  have_gyro_ = true;
-  const double rate = cfg_.gyro_sign * s.yaw_rate_dps;
-  const bool still = stationary(s.time_s);
-  const double heading_before = heading_.state()(kTheta);
-  heading_.predict(dt, rate, still);
+  integrateGyro(s.time_s, dt, degToRad(cfg_.gyro_sign * s.yaw_rate_dps));
+}
 
-  // Distance over the step: the odometer's increments when there is one, else speed * dt.
-  double distance = 0.0;
-  if (have_odometer_) {
-    distance = pending_odometer_m_;
-    pending_odometer_m_ = 0.0;
-  } else if (s.time_s - speed_time_s_ <= cfg_.speed_timeout_s) {
-    distance = speed_mps_ * dt * (reverse_ ? -1.0 : 1.0);
+void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
+  MotionStep step;
+  step.dt_s = dt_s;
+  step.yaw_rate_rad_s = rate_rad_s;
+  step.still = standstill_.still(time_s);
+  step.distance_m = takeDistance(time_s, dt_s);
+  if (dt_s > cfg_.gyro.max_step_s) {
+    // A gap: the turn during it is unknown. Widen the heading by what the last rate implies.
+    ++counters_.gyro_gaps;
+    const double unknown = 0.5 * std::abs(rate_rad_s) * dt_s + degToRad(1.0);
+    if (filter_.headingKnown()) filter_.widen(kTheta, unknown * unknown);
+    step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // integrate no turn over it
   }
-  if (heading_.initialized() && position_.initialized()) {
-    const double turn = wrapPi(heading_.state()(kTheta) - heading_before);
-    const double mid = heading_before + 0.5 * turn;
-    position_.predict(distance, mid, heading_.headingVarianceRad2(), dt);
-    if (source_ == PositionSource::kNone) source_ = PositionSource::kDeadReckoning;
-    if (map_aid_) {
-      map_aid_->addMotion(std::abs(distance) * position_.odoScale(), turn, heading_.state()(kTheta),
-                          position_.position());
-      if (map_aid_->step(s.time_s, speed_mps_ * position_.odoScale(), reverse_, heading_,
-                         position_)) {
-        source_ = PositionSource::kMap;
-      }
-    }
+  if (dt_s > 0.0) {
+    if (recorder_) recorder_->beforePredict(filter_);
+    filter_.predict(step);
+    if (recorder_) recorder_->afterPredict(time_s, step, filter_);
   }
-  distance_m_ += std::abs(distance) * position_.odoScale();
-  if (position_.initialized()) {
-    const EastNorth p = position_.position();
-    history_.push(s.time_s, {p.east_m, p.north_m}, heading_.state()(kTheta));
+  afterMotion(time_s, step);
+  if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {
+    standstill_.record(filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable));
+  }
+  feedMap(time_s);
+  if (filter_.positionKnown()) {
+    history_.push(time_s, {filter_.state()(kEast), filter_.state()(kNorth)},
+                  filter_.state()(kTheta));
+  }
+  maybeRecentre();
+}
+
+void Engine::afterMotion(double time_s, const MotionStep& step) {
+  const double turn = filter_.lastPropagation().turn_rad;
+  const double true_distance = step.distance_m * filter_.state()(kOdoScale);
+  last_step_distance_m_ = true_distance;
+  distance_m_ += std::abs(true_distance);
+  if (heading_source_ != HeadingSource::kExternal) {
+    if (alignment_.expired(time_s)) alignment_.reset();
+    alignment_.addMotion(time_s, turn, true_distance);
+  }
+  sign_check_.addMotion(time_s, turn, true_distance);
+  if (filter_.positionKnown() && source_ == PositionSource::kNone) {
+    source_ = PositionSource::kDeadReckoning;
   }
 }
 
@@ -118,9 +181,21 @@ void Engine::pushCompass(const CompassSample& s) {
     ++counters_.compass_invalid;
     return;
   }
-  if (stale(s.time_s, cfg_.max_disorder_s)) return;
+  if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
   ++counters_.compass;
-  heading_.updateCompass(s.time_s, s.mag_x, s.mag_y);
+  const Eigen::Vector2d z(s.mag_x, s.mag_y);
+  sign_check_.addCompass(z);
+  const bool had_heading = filter_.headingKnown();
+  const CompassAid::Step step =
+      compass_.propose(s.time_s, z, filter_, heading_source_ == HeadingSource::kExternal);
+  if (!had_heading && filter_.headingKnown()) {
+    heading_source_ = HeadingSource::kCompass;
+    noteHeadingStart(s.time_s, HeadingOrigin::kCompass);
+  }
+  if (!step.proposal) return;
+  const Proposal<2>& p = *step.proposal;
+  const UpdateResult r = filter_.apply(p.measurement, p.gate_chi2, p.movable);
+  compass_.record(s.time_s, z, r, filter_);
 }
 
 void Engine::pushSpeed(const SpeedSample& s) {
@@ -128,11 +203,12 @@ void Engine::pushSpeed(const SpeedSample& s) {
     ++counters_.speed_invalid;
     return;
   }
-  if (stale(s.time_s, cfg_.max_disorder_s)) return;
+  if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
   ++counters_.speed;
   speed_mps_ = s.speed_mps;
   speed_time_s_ = s.time_s;
   reverse_ = s.reverse;
+  if (!have_odometer_) standstill_.addSpeed(s.time_s, s.speed_mps);
 }
 
 void Engine::pushOdometer(const OdometerSample& s) {
@@ -141,115 +217,19 @@ void Engine::pushOdometer(const OdometerSample& s) {
     ++counters_.odometer_invalid;
     return;
   }
-  if (stale(s.time_s, cfg_.max_disorder_s)) return;
+  if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
   ++counters_.odometer;
   if (have_odometer_) {
-    pending_odometer_m_ += (s.odometer_m - last_odometer_m_) * (s.reverse ? -1.0 : 1.0);
-  }
-  last_odometer_m_ = s.odometer_m;
-  have_odometer_ = true;
-  reverse_ = s.reverse;
-}
-
-void Engine::pushGps(const GpsFix& f) {
-  if (checkGpsFix(f) != SampleCheck::kOk) {
-    ++counters_.gps_invalid;
-    return;
-  }
-  if (stale(f.time_s, cfg_.max_gps_age_s)) return;
-  ++counters_.gps;
-  ensureFrame({f.lat_deg, f.lon_deg});
-  const double sigma = gps::horizontalSigmaM(f, cfg_.gps_quality);
-  // A late fix: move it by what the car has done since its time.
-  Eigen::Vector2d moved_since = Eigen::Vector2d::Zero();
-  double turned_since_deg = 0.0;
-  if (have_gyro_ && f.time_s < last_gyro_time_s_ && position_.initialized()) {
-    if (const auto then = history_.at(f.time_s)) {
-      const EastNorth now = position_.position();
-      moved_since = Eigen::Vector2d(now.east_m, now.north_m) - then->position;
-      turned_since_deg = radToDeg(wrapPi(heading_.state()(kTheta) - then->heading_rad));
+    const double step = s.odometer_m - last_odometer_m_;
+    pending_odometer_m_ += step * (s.reverse ? -1.0 : 1.0);
+    if (last_odometer_time_s_ && s.time_s > *last_odometer_time_s_) {
+      standstill_.addSpeed(s.time_s, step / (s.time_s - *last_odometer_time_s_));
     }
   }
-  const EastNorth at_fix = frame_->forward({f.lat_deg, f.lon_deg});
-  const MeasurementStatus st = position_.updateGps(
-      {at_fix.east_m + moved_since.x(), at_fix.north_m + moved_since.y()}, sigma);
-  if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
-    source_ = PositionSource::kGps;
-    if (map_aid_) map_aid_->noteGps(f.time_s);
-  }
-  if (st == MeasurementStatus::kRejectedGate) return;  // a multipath jump: its course is suspect
-  if (cfg_.use_gps_course && std::isfinite(f.course_deg) && std::isfinite(f.speed_mps)) {
-    heading_.updateGpsCourse(f.course_deg + turned_since_deg, f.speed_mps, reverse_);
-  }
-  if (cfg_.use_gps_speed && std::isfinite(f.speed_mps) &&
-      f.time_s - speed_time_s_ <= cfg_.speed_timeout_s && !have_odometer_) {
-    position_.updateGpsSpeed(f.speed_mps, speed_mps_);
-  }
-}
-
-EngineState Engine::saveState() const {
-  EngineState s;
-  s.gyro_bias_dps = heading_.gyroBiasDps();
-  s.compass_calibrated = heading_.compassCalibrated();
-  s.mag_off_x = heading_.magOffX();
-  s.mag_off_y = heading_.magOffY();
-  s.mag_amp_x = heading_.magAmpX();
-  s.mag_amp_y = heading_.magAmpY();
-  s.odo_scale = position_.odoScale();
-  s.gyro_scale_error = heading_.gyroScale();
-  const Estimate e = estimate();
-  s.has_position = std::isfinite(e.lat_deg);
-  s.lat_deg = e.lat_deg;
-  s.lon_deg = e.lon_deg;
-  s.has_heading = heading_.initialized();
-  s.heading_deg = e.heading_deg;
-  return s;
-}
-
-void Engine::restoreState(const EngineState& s) {
-  heading_.setGyroBias(s.gyro_bias_dps, 0.05);
-  if (cfg_.heading.estimate_gyro_scale) heading_.setGyroScale(s.gyro_scale_error, 0.005);
-  if (s.compass_calibrated) {
-    const double amp = 0.5 * (s.mag_amp_x + s.mag_amp_y);
-    heading_.setCompassCalibration(s.mag_off_x, s.mag_off_y, s.mag_amp_x, s.mag_amp_y, 0.03 * amp,
-                                   0.02 * amp);
-  }
-  position_.setOdoScale(s.odo_scale, 0.005);
-  if (s.has_position) {
-    setStart({s.lat_deg, s.lon_deg}, 5.0,
-             s.has_heading ? std::optional<double>(s.heading_deg) : std::nullopt, 3.0);
-  } else if (s.has_heading) {
-    heading_.initializeHeading(s.heading_deg, 3.0);
-  }
-}
-
-Estimate Engine::estimate() const {
-  Estimate e;
-  e.time_s = last_gyro_time_s_;
-  if (heading_.initialized()) {
-    e.heading_deg = heading_.headingDeg();
-    e.heading_sd_deg = heading_.headingSdDeg();
-  }
-  e.gyro_bias_dps = heading_.gyroBiasDps();
-  e.gyro_scale = heading_.gyroScale();
-  e.mag_off_x = heading_.magOffX();
-  e.mag_off_y = heading_.magOffY();
-  e.mag_amp_x = heading_.magAmpX();
-  e.mag_amp_y = heading_.magAmpY();
-  e.odo_scale = position_.odoScale();
-  e.speed_mps = speed_mps_ * position_.odoScale();
-  if (position_.initialized() && frame_) {
-    const LatLon p = frame_->reverse(position_.position());
-    e.lat_deg = p.lat_deg;
-    e.lon_deg = p.lon_deg;
-    e.pos_sd_m = position_.positionSdM();
-  }
-  e.source = source_;
-  if (map_aid_ && map_aid_->lastMatch().matched) {
-    e.way_id = map_aid_->lastMatch().way_id.value();
-    e.match_conf = map_aid_->lastMatch().confidence;
-  }
-  return e;
+  last_odometer_m_ = s.odometer_m;
+  last_odometer_time_s_ = s.time_s;
+  have_odometer_ = true;
+  reverse_ = s.reverse;
 }
 
 }  // namespace nav::fusion

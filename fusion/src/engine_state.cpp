@@ -10,7 +10,10 @@
 
 namespace nav::fusion {
 namespace {
-constexpr const char* kMagic = "# navigator state v1";
+constexpr const char* kMagic = "# navigator state v2";
+/// Version 1 files saved k, true rate = (measured - b)(1 + k), under the name of eq. 4's e;
+/// version 2 saves e itself: Omega_o = (1 + e) Omega_i + b, so e = -k / (1 + k).
+constexpr const char* kMagicV1 = "# navigator state v1";
 }
 
 std::optional<EngineState> readEngineState(const std::string& path, std::string& why) {
@@ -20,10 +23,11 @@ std::optional<EngineState> readEngineState(const std::string& path, std::string&
     return std::nullopt;
   }
   std::string line;
-  if (!std::getline(in, line) || line != kMagic) {
+  if (!std::getline(in, line) || (line != kMagic && line != kMagicV1)) {
     why = path + ": not a navigator state file";
     return std::nullopt;
   }
+  const bool v1 = line == kMagicV1;
   std::map<std::string, double> v;
   std::size_t n = 1;
   while (std::getline(in, line)) {
@@ -60,6 +64,8 @@ std::optional<EngineState> readEngineState(const std::string& path, std::string&
   }
   if (!get("gyro_scale_error", s.gyro_scale_error) || std::abs(s.gyro_scale_error) > 0.2) {
     s.gyro_scale_error = 0.0;
+  } else if (v1) {
+    s.gyro_scale_error = -s.gyro_scale_error / (1.0 + s.gyro_scale_error);
   }
   s.has_position = get("lat_deg", s.lat_deg) && get("lon_deg", s.lon_deg) &&
                    std::abs(s.lat_deg) <= 90.0 && std::abs(s.lon_deg) <= 180.0;

@@ -11,6 +11,10 @@ void MotionHistory::push(double time_s, const Eigen::Vector2d& position, double 
   if (size_ < kRing) ++size_;
 }
 
+void MotionHistory::shift(double de_m, double dn_m) {
+  for (Entry& e : ring_) e.position += Eigen::Vector2d(de_m, dn_m);
+}
+
 std::optional<MotionHistory::Entry> MotionHistory::at(double time_s) const {
   if (size_ == 0 || time_s > back(0).time_s || time_s < back(size_ - 1).time_s) {
     return std::nullopt;

@@ -65,7 +65,7 @@ struct Estimate {
   double pos_sd_m = kNaN;        ///< 1-sigma along the longer axis of the error ellipse
   double speed_mps = kNaN;
   double gyro_bias_dps = kNaN;
-  double gyro_scale = kNaN;  ///< estimated true rate / (measured rate - bias) - 1
+  double gyro_scale = kNaN;  ///< e of eq. 4: measured = (1 + e) true rate + bias
   double mag_off_x = kNaN;   ///< body magnetization, compass units
   double mag_off_y = kNaN;
   double mag_amp_x = kNaN;  ///< ellipse semi-axes (the paper's rx*Hi, ry*Hi)

@@ -14,6 +14,7 @@ namespace nav {
 struct TrackRow {
   double time_s = 0.0;
   double lat_deg, lon_deg, heading_deg;  ///< NaN when the cell is empty
+  double heading_sd_deg, pos_sd_m;       ///< NaN when empty or the column is absent
   std::size_t line = 0;
 };
 
@@ -33,6 +34,7 @@ class TrackCsvReader {
   std::vector<std::string> cells_;
   std::size_t columns_ = 0;
   int time_col_ = -1, lat_col_ = -1, lon_col_ = -1, heading_col_ = -1;
+  int heading_sd_col_ = -1, pos_sd_col_ = -1;  ///< optional
   double last_time_s_ = -1e300;
 };
 

@@ -1,9 +1,11 @@
 #pragma once
 /// @file track_score.hpp
 /// Scores of an estimated track against ground truth (docs/INTERFACES.md, "Scores"): heading
-/// error, position error, and dead-reckoning drift over GPS outages. For evaluation, not for
-/// the real-time path: it keeps every error to take percentiles.
+/// error, position error, dead-reckoning drift over GPS outages, and the consistency of the
+/// reported uncertainty (the share of samples whose error is within 1, 2 and 3 sd). For
+/// evaluation, not for the real-time path: it keeps every error to take percentiles.
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -19,6 +21,19 @@ struct ErrorStats {
 };
 ErrorStats summarizeErrors(std::vector<double> abs_errors);
 
+/// How often the error was within k reported sd, k = 1, 2, 3.
+struct Consistency {
+  std::size_t count = 0;                ///< samples with an sd
+  std::array<std::size_t, 3> within{};  ///< |error| <= k sd
+  /// Share within k sd (k = 1, 2, 3); 0 without samples.
+  double fraction(int k) const {
+    return count > 0 ? static_cast<double>(within[static_cast<std::size_t>(k - 1)]) /
+                           static_cast<double>(count)
+                     : 0.0;
+  }
+  void add(double abs_error, double sd);
+};
+
 /// Drift over one GPS outage [start_s, end_s).
 struct OutageDrift {
   double start_s = 0.0, end_s = 0.0;
@@ -30,26 +45,47 @@ struct OutageDrift {
   double driftFraction() const { return distance_m > 0.0 ? end_error_m / distance_m : 0.0; }
 };
 
+struct ScoringOptions {
+  double heading_after_s = 120.0;  ///< heading errors count from this long after the start
+  /// Heading errors count only where the car moves at least this fast (the speed sensor's last
+  /// reading): at a standstill the truth's heading may mean little.
+  double min_speed_mps = 0.0;
+  /// Consistency counts from this long after the start (heading: with min_speed_mps too).
+  double consistency_after_s = 30.0;
+  std::vector<std::pair<double, double>> outages;  ///< [start, end) seconds of the log's clock
+};
+
 class TrackScorer {
  public:
-  /// Heading errors count from `heading_after_s` after the first truth instant.
-  TrackScorer(double heading_after_s, std::vector<std::pair<double, double>> outages);
+  explicit TrackScorer(const ScoringOptions& options);
 
-  /// One truth instant with the estimate in force then; any argument may be absent.
-  void addHeading(double time_s, double estimate_deg, double truth_deg);
-  void addPosition(double time_s, const LatLon& estimate, const LatLon& truth);
+  /// The car's measured speed at `time_s` (for min_speed_mps).
+  void addSpeed(double time_s, double speed_mps);
+  /// One truth instant with the estimate (and its 1-sigma) in force then; NaN when absent.
+  void addHeading(double time_s, double estimate_deg, double estimate_sd_deg, double truth_deg);
+  void addPosition(double time_s, const LatLon& estimate, double estimate_sd_m,
+                   const LatLon& truth);
 
   ErrorStats heading() const { return summarizeErrors(heading_errors_); }
   ErrorStats position() const { return summarizeErrors(position_errors_); }
+  const Consistency& headingConsistency() const { return heading_consistency_; }
+  const Consistency& positionConsistency() const { return position_consistency_; }
   const std::vector<OutageDrift>& outages() const { return drifts_; }
+  /// Truth instants seen, and how many of them had a position estimate.
+  std::size_t positionTruths() const { return position_truths_; }
+  const ScoringOptions& options() const { return options_; }
 
  private:
-  double heading_after_s_;
+  double since(double time_s);
+  ScoringOptions options_;
   std::optional<double> first_time_s_;
+  std::optional<double> speed_mps_;
   std::vector<double> heading_errors_;
   std::vector<double> position_errors_;
+  Consistency heading_consistency_, position_consistency_;
   std::vector<OutageDrift> drifts_;
   std::optional<LatLon> last_truth_;
+  std::size_t position_truths_ = 0;
 };
 
 }  // namespace nav

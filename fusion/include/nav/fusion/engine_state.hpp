@@ -15,7 +15,9 @@ struct EngineState {
   bool compass_calibrated = false;
   double mag_off_x = 0.0, mag_off_y = 0.0, mag_amp_x = 0.0, mag_amp_y = 0.0;
   double odo_scale = 1.0;
-  double gyro_scale_error = 0.0;  ///< e of eq. 4 (optional key: older files lack it)
+  /// e of eq. 4, Omega_o = (1 + e) Omega_i + b (optional key: older files lack it; version 1
+  /// files held the scale correction k ~ -e and are converted on reading).
+  double gyro_scale_error = 0.0;
   bool has_position = false;
   double lat_deg = 0.0, lon_deg = 0.0;
   bool has_heading = false;

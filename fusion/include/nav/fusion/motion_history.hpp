@@ -26,6 +26,8 @@ class MotionHistory {
   /// newer than its last entry.
   std::optional<Entry> at(double time_s) const;
   void clear() { size_ = 0; }
+  /// Moves every kept position by (de, dn) metres (the frame was re-centred).
+  void shift(double de_m, double dn_m);
 
  private:
   static constexpr std::size_t kRing = 512;

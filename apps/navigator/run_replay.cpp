@@ -1,0 +1,209 @@
+#include "run_replay.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#include "commands.hpp"
+#include "nav/core/angles.hpp"
+#include "nav/core/drive_log.hpp"
+#include "nav/core/drive_log_samples.hpp"
+#include "nav/core/plausibility.hpp"
+#include "nav/fusion/rts_smoother.hpp"
+#include "progress.hpp"
+#include "run_summary.hpp"
+
+namespace nav::cli {
+namespace {
+
+CompassSample mapAxes(const CompassSample& c, const CompassAxes& a) {
+  const double src[2] = {c.mag_x, c.mag_y};
+  return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
+}
+
+/// The estimate of a smoothed state, with the forward estimate's other fields.
+Estimate smoothedEstimate(const Estimate& forward, const fusion::SmoothedState& s,
+                          const LatLon& frame_origin) {
+  using namespace fusion;
+  Estimate e = forward;
+  if (s.heading_known) {
+    e.heading_deg = wrap360Deg(radToDeg(s.x(kTheta)));
+    e.heading_sd_deg = radToDeg(s.heading_sd_rad);
+  }
+  if (s.position_known && std::isfinite(forward.lat_deg)) {
+    const LatLon p = LocalFrame(frame_origin).reverse({s.x(kEast), s.x(kNorth)});
+    e.lat_deg = p.lat_deg;
+    e.lon_deg = p.lon_deg;
+    e.pos_sd_m = s.position_sd_m;
+  }
+  e.gyro_bias_dps = radToDeg(s.x(kGyroBias));
+  e.gyro_scale = s.x(kGyroScale);
+  e.mag_off_x = s.x(kMagOffX);
+  e.mag_off_y = s.x(kMagOffY);
+  e.mag_amp_x = s.x(kMagAmpX);
+  e.mag_amp_y = s.x(kMagAmpY);
+  if (forward.odo_scale > 0.0) e.speed_mps = forward.speed_mps / forward.odo_scale * s.x(kOdoScale);
+  e.odo_scale = s.x(kOdoScale);
+  return e;
+}
+
+class Replay {
+ public:
+  Replay(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink)
+      : opt_(opt), engine_(engine), sink_(sink), smoother_(opt.engine.process()) {
+    if (opt.smooth) engine_.setRecorder(&smoother_);
+  }
+  ~Replay() { engine_.setRecorder(nullptr); }
+  ReplayResult run();
+
+ private:
+  void pushRow(const DriveLogRow& row);
+  ReplayRow rowOut(const DriveLogRow& row, bool gyro) const;
+  void noteRoute();
+  void flushSmoothed();
+
+  const RunOptions& opt_;
+  fusion::Engine& engine_;
+  TrackSink& sink_;
+  fusion::RtsSmoother smoother_;
+  SignWarnings warnings_;
+  ReplayResult result_;
+  std::vector<ReplayRow> buffered_;  ///< --smooth: the rows, until the backward pass
+  std::size_t last_epoch_ = 0;
+  bool reverse_ = false;
+};
+
+ReplayResult Replay::run() {
+  DriveLogReader reader(opt_.drive_path);
+  if (!reader.unknownColumns().empty()) {
+    std::cerr << "navigator run: " << opt_.drive_path << ": ignoring unknown columns:";
+    for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;
+    std::cerr << '\n';
+  }
+  Progress progress("navigator run", opt_.quiet);
+  DriveLogRow row;
+  while (reader.next(row)) {
+    if (result_.rows++ == 0) result_.first_s = row.time_s();
+    result_.last_s = row.time_s();
+    if ((result_.rows & 0xFFFF) == 0) {
+      if (interrupted()) {
+        result_.interrupted = true;
+        return result_;
+      }
+      progress.update(static_cast<double>(reader.bytesRead()) /
+                      static_cast<double>(std::max<std::uint64_t>(reader.fileSize(), 1)));
+    }
+    pushRow(row);
+    if ((result_.rows & 0x3F) == 0) warnings_.check(engine_.diagnostics(), opt_);
+  }
+  progress.done();
+  warnings_.check(engine_.diagnostics(), opt_);
+  // The fixed-lag decisions trail by the matcher's lag: the drive's last metres come from the
+  // newest (filtered) match.
+  const mapmatch::OnlineMatch& m = engine_.lastMatch();
+  if (m.matched) result_.route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
+  if (opt_.smooth) flushSmoothed();
+  return result_;
+}
+
+void Replay::pushRow(const DriveLogRow& row) {
+  // Predict to this instant with the gyro, then apply this instant's measurements.
+  const auto gyro = gyroFromRow(row);
+  if (gyro) engine_.pushGyro(*gyro);
+  if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
+  if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
+  if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
+  if (auto c = compassFromRow(row)) engine_.pushCompass(mapAxes(*c, opt_.compass_axes));
+  if (auto f = gpsFromRow(row)) {
+    if (gpsWithheld(opt_, row.time_s())) {
+      ++result_.gps_withheld;
+    } else {
+      engine_.pushGps(*f);
+      if (checkGpsFix(*f) == SampleCheck::kOk) sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
+    }
+  }
+  noteRoute();
+  ReplayRow out = rowOut(row, gyro.has_value());
+  if (opt_.smooth) {
+    buffered_.push_back(out);
+  } else {
+    sink_.add(out);
+  }
+}
+
+ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
+  ReplayRow r;
+  r.estimate = engine_.estimate();
+  r.time_s = row.time_s();
+  r.gyro = gyro;
+  r.step = smoother_.steps();
+  if (engine_.frame()) r.frame_origin = engine_.frame()->origin();
+  if (row.has(DriveColumn::kTrueHeading)) r.true_heading_deg = row.value(DriveColumn::kTrueHeading);
+  if (row.has(DriveColumn::kTrueLat)) {
+    r.true_position = {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)};
+  }
+  if (row.has(DriveColumn::kSpeed)) r.speed_mps = row.value(DriveColumn::kSpeed);
+  return r;
+}
+
+void Replay::noteRoute() {
+  if (!opt_.map_path || (!opt_.route_out && !opt_.geojson_path)) return;
+  if (engine_.matcherEpochs() == last_epoch_) return;
+  last_epoch_ = engine_.matcherEpochs();
+  const mapmatch::OnlineMatch& m = engine_.laggedMatch();
+  if (m.matched) result_.route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
+}
+
+void Replay::flushSmoothed() {
+  smoother_.finish(engine_.filter());
+  const std::vector<fusion::SmoothedState> smoothed = smoother_.smooth();
+  result_.smoothed_steps = smoothed.size();
+  for (ReplayRow& r : buffered_) {
+    if (r.step > 0 && r.step <= smoothed.size()) {
+      r.estimate = smoothedEstimate(r.estimate, smoothed[r.step - 1], r.frame_origin);
+    }
+    sink_.add(r);
+  }
+  buffered_.clear();
+}
+
+}  // namespace
+
+bool gpsWithheld(const RunOptions& o, double t) {
+  if (o.gps_off) return true;
+  for (const auto& [a, b] : o.gps_outages) {
+    if (t >= a && t < b) return true;
+  }
+  return false;
+}
+
+TrackSink::TrackSink(const RunOptions& opt, std::ostream& out)
+    : writer_(out),
+      scorer_({opt.score_after_s, opt.min_speed_mps, opt.consistency_after_s, opt.gps_outages}),
+      exporting_(opt.geojson_path || opt.gpx_path) {}
+
+void TrackSink::add(const ReplayRow& r) {
+  const Estimate& e = r.estimate;
+  const double t = r.time_s;
+  if (std::isfinite(r.speed_mps)) scorer_.addSpeed(t, r.speed_mps);
+  if (r.gyro) {
+    writer_.write(e);
+    ++track_rows_;
+    if (exporting_ && std::isfinite(e.lat_deg) && t - last_export_s_ >= 1.0) {
+      exported_.track.push_back({e.lat_deg, e.lon_deg});
+      last_export_s_ = t;
+    }
+  }
+  if (std::isfinite(r.true_heading_deg)) {
+    scorer_.addHeading(t, e.heading_deg, e.heading_sd_deg, r.true_heading_deg);
+  }
+  if (std::isfinite(r.true_position.lat_deg)) {
+    scorer_.addPosition(t, {e.lat_deg, e.lon_deg}, e.pos_sd_m, r.true_position);
+  }
+}
+
+ReplayResult replayDrive(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink) {
+  Replay replay(opt, engine, sink);
+  return replay.run();
+}
+
+}  // namespace nav::cli

@@ -1,0 +1,63 @@
+#pragma once
+// navigator run, the replay: every row of the drive log pushed through the engine, the track
+// rows written (or, with --smooth, smoothed first), scored against the log's truth and kept for
+// the exports.
+#include <ostream>
+#include <vector>
+
+#include "nav/core/samples.hpp"
+#include "nav/core/track_score.hpp"
+#include "nav/core/track_writer.hpp"
+#include "nav/fusion/engine.hpp"
+#include "nav/mapmatch/route_output.hpp"
+#include "run_options.hpp"
+#include "track_export.hpp"
+
+namespace nav::cli {
+
+/// GPS fixes at `time_s` are withheld by --gps off or a --gps-outage.
+bool gpsWithheld(const RunOptions& o, double time_s);
+
+/// One row of the replay as the sink sees it.
+struct ReplayRow {
+  Estimate estimate;
+  double time_s = 0.0;           ///< the log row's time
+  bool gyro = false;             ///< a gyro sample: a TRACK row
+  std::size_t step = 0;          ///< engine steps recorded so far (the smoother's)
+  LatLon frame_origin;           ///< the engine's frame then (positions are relative to it)
+  double true_heading_deg = kNaN;
+  LatLon true_position{kNaN, kNaN};
+  double speed_mps = kNaN;       ///< the speed sensor's reading in this row
+};
+
+/// Where the rows go: the track file, the scores and the exports.
+class TrackSink {
+ public:
+  TrackSink(const RunOptions& opt, std::ostream& out);
+  void add(const ReplayRow& r);
+  const TrackScorer& scorer() const { return scorer_; }
+  TrackExport& exported() { return exported_; }
+  std::size_t trackRows() const { return track_rows_; }
+
+ private:
+  TrackCsvWriter writer_;
+  TrackScorer scorer_;
+  TrackExport exported_;
+  bool exporting_ = false;
+  double last_export_s_ = -1e300;
+  std::size_t track_rows_ = 0;
+};
+
+struct ReplayResult {
+  std::size_t rows = 0;
+  std::size_t gps_withheld = 0;
+  double first_s = 0.0, last_s = 0.0;
+  std::vector<mapmatch::RoutePoint> route_points;  ///< the matcher's decisions, for route output
+  bool interrupted = false;
+  std::size_t smoothed_steps = 0;  ///< steps the backward pass smoothed (0 without --smooth)
+};
+
+/// Replays the drive log of `opt` through `engine` into `sink`.
+ReplayResult replayDrive(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink);
+
+}  // namespace nav::cli

@@ -1,0 +1,27 @@
+#pragma once
+// navigator run, before the replay: the map, the warm-start state, where the drive starts and
+// the magnetic declination there.
+#include <optional>
+#include <string>
+
+#include "nav/core/local_frame.hpp"
+#include "nav/fusion/engine_state.hpp"
+#include "nav/maps/memory_road_network.hpp"
+#include "run_options.hpp"
+
+namespace nav::cli {
+
+struct RunSetup {
+  std::optional<maps::MemoryRoadNetwork> map;
+  std::optional<fusion::EngineState> state;  ///< the state file's, when it could be read
+  std::optional<LatLon> where;               ///< where the drive starts, when known
+  double declination_deg = 0.0;
+  std::string declination_note;              ///< where the declination came from
+};
+
+/// Loads the map and the state into `s`, finds the start and the declination (also into
+/// opt.engine). Throws InputError when the map does not cover the drive, UsageError for a bad
+/// --date.
+void prepareRun(RunOptions& opt, RunSetup& s);
+
+}  // namespace nav::cli

@@ -1,0 +1,68 @@
+#pragma once
+/// @file diagnostics.hpp
+/// Everything the engine counted and decided, as one flat value: samples accepted and skipped,
+/// what each aid fused and rejected, the calibration's state, when the heading started and
+/// from what, and the sign checks. Front ends print it; they never reach into the filters.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "nav/fusion/compass_aid.hpp"
+#include "nav/fusion/gps_aid.hpp"
+#include "nav/fusion/sign_check.hpp"
+#include "nav/fusion/standstill.hpp"
+
+namespace nav::fusion {
+
+/// Samples by sensor and reason.
+struct EngineCounters {
+  std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0, gyro_gaps = 0;
+  std::size_t time_jumps = 0;  ///< forward gaps over max_time_jump_s and clock resets backwards
+  std::size_t compass = 0, compass_invalid = 0;
+  std::size_t speed = 0, speed_invalid = 0;
+  std::size_t odometer = 0, odometer_invalid = 0;
+  std::size_t gps = 0, gps_invalid = 0;
+  std::size_t stale = 0;  ///< compass, speed, odometer or GPS samples too old for the clock
+  std::size_t frame_recentres = 0;
+  std::size_t skipped() const {
+    return gyro_invalid + gyro_out_of_order + compass_invalid + speed_invalid + odometer_invalid +
+           gps_invalid + stale;
+  }
+};
+
+/// What first gave the heading.
+enum class HeadingOrigin : std::uint8_t { kNone, kCompass, kGpsCourse, kGpsMotion, kStart, kWarm };
+
+/// Text of a HeadingOrigin ("compass", "GPS course", ...).
+const char* headingOriginName(HeadingOrigin o);
+
+struct MapDiagnostics {
+  bool present = false;
+  std::size_t epochs = 0, matched = 0, confident = 0;
+  std::size_t road_heading_fused = 0, road_heading_rejected = 0, road_heading_widened = 0;
+  std::size_t curve_heading_fused = 0, curve_heading_rejected = 0;
+  std::size_t across_fused = 0, across_rejected = 0, across_held_heading_gap = 0;
+  std::size_t turns_detected = 0, turn_fused = 0, turn_rejected = 0;
+};
+
+struct Diagnostics {
+  EngineCounters samples;
+  CompassCounters compass;
+  CompassCalibrationState compass_state = CompassCalibrationState::kUnseen;
+  std::optional<double> compass_calibrated_at_s;
+  GpsCounters gps;
+  StandstillCounters standstill;
+  std::optional<double> heading_started_at_s;
+  HeadingOrigin heading_origin = HeadingOrigin::kNone;
+  std::size_t heading_restarts_from_gps_motion = 0;  ///< compass heading contradicted
+  SignVerdict gyro_sign = SignVerdict::kUnknown;
+  std::optional<double> gyro_sign_decided_at_s;
+  double gyro_sign_decided_after_m = 0.0;
+  SignVerdict compass_axes = SignVerdict::kUnknown;
+  std::optional<double> compass_axes_decided_at_s;
+  MapDiagnostics map;
+  double distance_m = 0.0;  ///< driven, by the scaled odometry
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,117 @@
+#pragma once
+/// @file gps_aid.hpp
+/// What a GPS fix gives the filter: its position (models/gps_position_model.hpp, gated, with
+/// the receiver's correlated error modelled), its course over ground as a heading
+/// (models/heading_model.hpp) and its speed against the speedometer (models/gps_speed_model.hpp).
+/// Through the one coupled filter a fix also corrects the heading, the gyro bias and scale and
+/// the odometer scale (their correlation with the position).
+///
+/// Real-time rules: no allocation, no exceptions, O(1) per fix.
+
+#include <cstddef>
+#include <optional>
+
+#include "nav/core/local_frame.hpp"
+#include "nav/fusion/measurement_status.hpp"
+#include "nav/fusion/nav_filter.hpp"
+#include "nav/gps/fix_quality.hpp"
+
+namespace nav::fusion {
+
+struct GpsCourseConfig {
+  bool use = true;
+  double min_speed_mps = 5.0;  ///< below this the course is not a heading measurement
+  double min_sd_deg = 1.0;     ///< course sd = atan(speed sd / speed), at least this
+  double gate_chi2 = 10.8;     ///< 1 dof, 99.9 %
+  /// This many courses in a row rejected: the heading (and the compass calibration that
+  /// steered it) went wrong. The heading restarts from the course.
+  int rejections_to_reset = 5;
+};
+
+struct GpsSpeedConfig {
+  bool use = true;             ///< GPS speed calibrates the odometer scale (no odometer only)
+  double min_speed_mps = 3.0;  ///< both speeds above this
+  double gate_chi2 = 10.8;     ///< 1 dof, 99.9 %
+};
+
+struct GpsConfig {
+  /// From acc / hdop to a sigma; its speed_sigma_mps is the one GPS speed noise (course sd
+  /// and speed measurement).
+  gps::FixQualityConfig quality;
+  GpsErrorConfig error;        ///< white and correlated parts of the receiver's error
+  double gate_chi2 = 13.8;     ///< position, 2 dof, 99.9 %: a fix outside is a multipath jump
+  int reset_after_rejections = 10;  ///< this many in a row: dead reckoning was wrong; reset
+  double max_age_s = 1.5;      ///< an older fix is stale; a younger late one is moved to now
+  GpsCourseConfig course;
+  GpsSpeedConfig speed;
+};
+
+struct GpsCounters {
+  std::size_t fused = 0;
+  std::size_t passed_through = 0;  ///< taken as the position while the heading was unknown
+  std::size_t rejected_outlier = 0;
+  std::size_t resets = 0;
+  std::size_t course_fused = 0;
+  std::size_t course_rejected = 0;
+  std::size_t heading_resets = 0;  ///< heading (re)started from the course
+  std::size_t speed_fused = 0;
+  std::size_t speed_rejected = 0;
+};
+
+/// Who steers the heading: nothing yet, the compass alone, or another reference.
+enum class HeadingSource : std::uint8_t { kNone, kCompass, kExternal };
+
+class GpsAid {
+ public:
+  explicit GpsAid(const GpsConfig& cfg) : cfg_(cfg) {}
+
+  struct PositionStep {
+    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
+    std::optional<Proposal<2>> proposal;
+  };
+  /// A fix at `fix` (local frame, already moved to now if it came late) with 1-sigma `sigma_m`.
+  /// Starts the position at the first fix.
+  PositionStep proposePosition(double time_s, const EastNorth& fix, double sigma_m,
+                               NavFilter& filter);
+  /// The filter's verdict; resets the position after too many rejections in a row.
+  MeasurementStatus recordPosition(const EastNorth& fix, const UpdateResult& r,
+                                   NavFilter& filter);
+
+  struct CourseStep {
+    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
+    std::optional<Proposal<1>> proposal;
+    bool heading_restarted = false;  ///< the heading was restarted from this course
+  };
+  /// The course over ground (deg) at `speed_mps`; + 180 deg in reverse.
+  CourseStep proposeCourse(double course_deg, double speed_mps, bool reverse, NavFilter& filter,
+                           HeadingSource source);
+  /// The filter's verdict; restarts the heading after too many rejections in a row.
+  CourseStep recordCourse(const UpdateResult& r, NavFilter& filter);
+
+  /// GPS speed against the speedometer's reading at the same instant.
+  std::optional<Proposal<1>> proposeSpeed(double gps_speed_mps, double measured_speed_mps,
+                                          const NavFilter& filter) const;
+  void recordSpeed(const UpdateResult& r);
+
+  /// The clock jumped: the fix spacing starts afresh.
+  void forgetTimers() { last_fix_s_.reset(); }
+  const GpsCounters& counters() const { return counters_; }
+  const GpsConfig& config() const { return cfg_; }
+  /// The white noise variance the last fix was given, m^2.
+  double lastWhiteVarianceM2() const { return last_white_var_m2_; }
+
+ private:
+  double courseSdRad(double speed_mps) const;
+
+  GpsConfig cfg_;
+  GpsCounters counters_;
+  std::optional<double> last_fix_s_;
+  double last_white_var_m2_ = 0.0;
+  int consecutive_rejections_ = 0;
+  int course_rejections_ = 0;
+  double pending_course_rad_ = 0.0;  ///< the course of the last proposal (for a restart)
+  double pending_course_sd_rad_ = 0.0;
+  bool have_bias_level_ = false;
+};
+
+}  // namespace nav::fusion

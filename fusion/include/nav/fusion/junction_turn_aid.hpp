@@ -1,0 +1,63 @@
+#pragma once
+/// @file junction_turn_aid.hpp
+/// Map feedback at junction turns while GPS is quiet: where the gyro says the car turned
+/// (TurnDetector: the instant half the turn was done) is the corner of the two lanes at the
+/// junction node the match turned at, when the match turned there by as much. The difference,
+/// less the map corrections applied since, is a position measurement
+/// (models/position_offset_model.hpp). It bounds the along-track error that no across-road
+/// correction can, and calibrates the odometer scale through the position-scale correlation.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+
+#include "nav/fusion/map_epoch.hpp"
+#include "nav/fusion/measurement_status.hpp"
+#include "nav/fusion/nav_filter.hpp"
+#include "nav/fusion/turn_detector.hpp"
+
+namespace nav::fusion {
+
+struct JunctionTurnConfig {
+  bool enabled = true;
+  double point_sd_m = 4.0;      ///< where in a junction the car's turn is half done
+  double match_max_deg = 30.0;  ///< gyro turn against the road's turn at the node
+  int wait_epochs = 3;          ///< a turn waits this many epochs for a confident match
+  double gate_chi2 = 13.8;      ///< 2 dof, 99.9 %
+  TurnDetectorConfig detector;
+};
+
+class JunctionTurnAid {
+ public:
+  /// `lane_offset_m`: AcrossRoadConfig::lane_offset_m.
+  JunctionTurnAid(const JunctionTurnConfig& cfg, double lane_offset_m)
+      : cfg_(cfg), lane_offset_m_(lane_offset_m), detector_(cfg.detector) {}
+  /// One gyro step: distance driven, heading (rad) and estimated position after it.
+  void addMotion(double distance_m, double heading_rad, const EastNorth& position);
+  /// The map moved the position by `delta`.
+  void noteCorrection(const Eigen::Vector2d& delta) { corrections_ += delta; }
+  /// Every matcher epoch, confident or not: a pending turn waits only so long.
+  void onEpoch();
+  std::optional<Proposal<2>> propose(const MapEpoch& epoch, const NavFilter& filter) const;
+  void record(const UpdateResult& r);
+  void reset();
+  const AidRecord& outcomes() const { return record_; }
+  std::size_t turnsDetected() const { return turns_detected_; }
+  const JunctionTurnConfig& config() const { return cfg_; }
+
+ private:
+  /// The edge the car came in on: one of the history's, ending where the way out starts.
+  std::optional<EdgeIndex> wayIn(const MapEpoch& epoch) const;
+
+  JunctionTurnConfig cfg_;
+  double lane_offset_m_;
+  TurnDetector detector_;
+  std::optional<TurnEvent> pending_;
+  Eigen::Vector2d corrections_at_event_ = Eigen::Vector2d::Zero();
+  int pending_epochs_ = 0;
+  Eigen::Vector2d corrections_ = Eigen::Vector2d::Zero();  ///< sum of map corrections
+  AidRecord record_;
+  std::size_t turns_detected_ = 0;
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,113 @@
+#pragma once
+/// @file nav_filter.hpp
+/// The coupled navigation EKF: one state (nav_state.hpp), one prediction (process_model.hpp),
+/// one update (kalman_update.hpp). The measurement models live in models/; the policies that
+/// decide what to fuse (gates, calibration lifecycle, map feedback) live in the aids that
+/// propose measurements to it. This class is the maths and the states' lifecycle only.
+///
+/// Real-time rules: no member function allocates or throws; each costs O(n^2) at most.
+/// Not thread-safe: one thread owns a filter.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+
+#include "nav/fusion/kalman_update.hpp"
+#include "nav/fusion/process_model.hpp"
+
+namespace nav::fusion {
+
+class NavFilter {
+ public:
+  explicit NavFilter(const ProcessConfig& cfg = {});
+
+  /// eq. 17 and the dead reckoning over one gyro step.
+  void predict(const MotionStep& step);
+
+  /// Applies a measurement (gated at `gate_chi2`; only the `movable` states are corrected).
+  template <int M>
+  UpdateResult apply(const Measurement<M>& m, double gate_chi2,
+                     StateMask movable = StateMask::all()) {
+    // Consider states (course offset) and states not started are never moved.
+    const UpdateResult r = kalmanUpdate(x_, P_, m, gate_chi2, movable.without(inactive()));
+    if (r.fused()) {
+      clampState();
+      ++updates_;
+    }
+    return r;
+  }
+
+  /// Starts (or restarts) the heading at `theta_rad` with variance `var_rad2`, uncorrelated.
+  void startHeading(double theta_rad, double var_rad2);
+  /// Starts the heading from a measurement of the course (the motion's direction, theta +
+  /// delta) of variance `var_rad2`.
+  void startHeadingFromCourse(double course_rad, double var_rad2);
+  /// Starts states `idx` at `values` with covariance `cov` (their other covariances zero).
+  template <int K>
+  void startStates(const std::array<NavIndex, K>& idx, const Eigen::Matrix<double, K, 1>& values,
+                   const Eigen::Matrix<double, K, K>& cov) {
+    for (int a = 0; a < K; ++a) {
+      P_.row(idx[a]).setZero();
+      P_.col(idx[a]).setZero();
+    }
+    for (int a = 0; a < K; ++a) {
+      x_(idx[a]) = values(a);
+      for (int b = 0; b < K; ++b) P_(idx[a], idx[b]) = cov(a, b);
+    }
+    clampState();
+  }
+  /// Starts the position at (east, north), sd `sd_m` per axis, independent of the GPS error
+  /// (a given start); the GPS error states start at their stationary variance.
+  void startPosition(double east_m, double north_m, double sd_m);
+  /// Starts the position at a GPS fix whose white noise has variance `white_var_m2`: its error
+  /// is that noise plus the receiver's correlated error c, so P_pp = white + var(c) and
+  /// P_pc = -var(c) (the next fix, sharing c, constrains the motion, not the place).
+  void startPositionFromFix(double east_m, double north_m, double white_var_m2);
+  /// Marks the compass calibration states live (their values and covariance set by the caller).
+  void activateCompass() { active_.compass = true; }
+  void deactivateCompass();
+  /// Sets one state's variance, forgetting its correlations (e.g. reopening a calibration).
+  void reopenState(NavIndex i, double var);
+  /// Adds `var` to one state's variance (e.g. a time jump widening the heading).
+  void widen(NavIndex i, double var);
+  /// Adds `var_m2` to the position's variance in every direction.
+  void widenPosition(double var_m2);
+  /// Shifts the position by (de, dn) metres: a re-centred frame.
+  void shiftPosition(double de_m, double dn_m);
+  /// The correlated GPS error's stationary variance, m^2 (it follows the fixes' sigma).
+  void setGpsBiasVariance(double var_m2) { gps_bias_var_m2_ = var_m2; }
+  double gpsBiasVariance() const { return gps_bias_var_m2_; }
+
+  bool headingKnown() const { return active_.heading; }
+  bool positionKnown() const { return active_.position; }
+  bool compassActive() const { return active_.compass; }
+  const NavVector& state() const { return x_; }
+  const NavMatrix& covariance() const { return P_; }
+  const ActiveStates& active() const { return active_; }
+  const ProcessConfig& config() const { return cfg_; }
+  /// The last prediction's transition and noise (for the smoother).
+  const Propagation& lastPropagation() const { return last_; }
+  /// Measurement updates applied so far.
+  std::size_t updates() const { return updates_; }
+  /// Integrated bias- and scale-corrected rotation since the start (unwrapped), rad.
+  double rotationRad() const { return rotation_rad_; }
+
+  double headingSdRad() const;
+  /// 1-sigma along the longer axis of the horizontal error ellipse, metres.
+  double positionSdM() const;
+
+ private:
+  StateMask inactive() const;
+  void clampState();
+
+  ProcessConfig cfg_;
+  NavVector x_ = NavVector::Zero();
+  NavMatrix P_ = NavMatrix::Zero();
+  ActiveStates active_;
+  Propagation last_;
+  double gps_bias_var_m2_ = 25.0;
+  double rotation_rad_ = 0.0;
+  std::size_t updates_ = 0;
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,56 @@
+#pragma once
+/// @file road_heading_aid.hpp
+/// Map feedback: where the matched road is straight over the recent distance and the car drove
+/// straight too, the road's bearing in the direction of travel is a heading measurement
+/// (models/heading_model.hpp). It also keeps the gyro bias and the compass calibrated on long
+/// straights, through the filter's correlations. After several road headings in a row are
+/// rejected on the same side, the filter is taken to be overconfident (an unmodelled gyro scale
+/// error over many turns, say): its heading is widened by the disagreement and the road heading
+/// offered again; never while another reference vouches for the heading.
+
+#include <cstddef>
+#include <optional>
+
+#include "nav/fusion/map_epoch.hpp"
+#include "nav/fusion/measurement_status.hpp"
+#include "nav/fusion/nav_filter.hpp"
+
+namespace nav::fusion {
+
+struct RoadHeadingConfig {
+  bool enabled = true;
+  double sd_deg = 1.5;              ///< map accuracy of a straight road's bearing (40 m baseline)
+  double straight_window_m = 20.0;  ///< the road must be straight this far back and ahead
+  double straight_max_turn_deg = 3.0;
+  /// The car must have driven straight too (MapEpoch::car_straight): after a hairpin it aligns
+  /// with the road only slowly.
+  bool require_car_straight = true;
+  int overconfidence_after = 3;          ///< rejections in a row on one side
+  double overconfidence_max_deg = 60.0;  ///< a bigger disagreement is a wrong match
+  double gate_chi2 = 10.8;               ///< 1 dof, 99.9 %
+};
+
+class RoadHeadingAid {
+ public:
+  explicit RoadHeadingAid(const RoadHeadingConfig& cfg) : cfg_(cfg) {}
+  /// The road's heading, if the road and the car are straight here.
+  std::optional<Proposal<1>> propose(const MapEpoch& epoch, const NavFilter& filter) const;
+  /// The filter's verdict. Returns the heading variance (rad^2) to add before offering the same
+  /// road heading once more, when the filter looks overconfident.
+  std::optional<double> record(const UpdateResult& r, const MapEpoch& epoch,
+                               const NavFilter& filter);
+  void reset();
+  const AidRecord& outcomes() const { return record_; }
+  std::size_t widenings() const { return widenings_; }
+  const RoadHeadingConfig& config() const { return cfg_; }
+
+ private:
+  bool roadStraight(const maps::RoadNetwork& net, EdgeIndex e, double offset_m) const;
+  RoadHeadingConfig cfg_;
+  AidRecord record_;
+  std::size_t widenings_ = 0;
+  int rejections_in_row_ = 0;  ///< rejected in a row, all on the same side
+  double last_rejection_sign_ = 0.0;
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,73 @@
+#pragma once
+/// @file sign_check.hpp
+/// A wrong sign is caught, not driven silently. A yaw rate of the wrong sign (a gyro mounted
+/// upside down, a log that counts left turns positive) mirrors every turn. Against the GPS
+/// motion it shows at the first turns: the path dead-reckoned with the rate as given and with
+/// the rate negated are both fitted to the fixes (heading_alignment.hpp); when the car has
+/// turned enough, the one that fits far better says which sign is right. A compass whose
+/// y axis points right instead of left turns the other way from the gyro.
+///
+/// Real-time rules: no allocation, no exceptions, O(1) per call.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+
+#include "nav/fusion/heading_alignment.hpp"
+
+namespace nav::fusion {
+
+struct SignCheckConfig {
+  bool enabled = true;
+  double min_turn_deg = 90.0;       ///< the car turned this much (sum of |turn|) in a window
+  double min_distance_m = 100.0;
+  int min_fixes = 10;
+  double min_chi2_ratio = 4.0;      ///< the other sign must fit this much better to decide
+  double max_window_s = 120.0;      ///< an undecided window starts again
+  /// Compass: the raw compass heading turned the other way by at least this much while the
+  /// gyro turned min_turn_deg.
+  double compass_min_turn_deg = 45.0;
+};
+
+enum class SignVerdict : std::uint8_t { kUnknown, kConfirmed, kFlipped };
+
+class SignCheck {
+ public:
+  explicit SignCheck(const SignCheckConfig& cfg = {});
+
+  /// One gyro step: bias-corrected heading change as the filter integrates it, true distance.
+  void addMotion(double time_s, double turn_rad, double distance_m);
+  /// A GPS fix (local frame) with its sigma; `bias_sd_rad_s` the sd of the filter's bias.
+  void addFix(double time_s, const EastNorth& fix, double sigma_m, double bias_sd_rad_s);
+  /// A compass reading (any unit, axes as configured).
+  void addCompass(const Eigen::Vector2d& reading);
+
+  SignVerdict gyro() const { return gyro_; }
+  SignVerdict compass() const { return compass_; }
+  std::optional<double> gyroDecidedAtS() const { return gyro_at_s_; }
+  std::optional<double> compassDecidedAtS() const { return compass_at_s_; }
+  /// Distance driven when the gyro's verdict came, metres.
+  double gyroDecidedAfterM() const { return gyro_after_m_; }
+  /// Forgets the windows (a time jump); verdicts are kept.
+  void reset();
+
+ private:
+  void decideGyro(double time_s);
+  void decideCompass(double time_s);
+
+  SignCheckConfig cfg_;
+  HeadingAlignment as_given_, negated_;
+  SignVerdict gyro_ = SignVerdict::kUnknown;
+  SignVerdict compass_ = SignVerdict::kUnknown;
+  std::optional<double> gyro_at_s_, compass_at_s_;
+  double driven_m_ = 0.0;
+  double gyro_after_m_ = 0.0;
+  // Compass window: gyro turn and raw compass heading change since the window began.
+  double gyro_turn_rad_ = 0.0;
+  double compass_turn_rad_ = 0.0;
+  std::optional<double> last_compass_heading_rad_;
+  std::optional<double> window_start_s_;
+  double last_time_s_ = 0.0;
+};
+
+}  // namespace nav::fusion

@@ -1,0 +1,136 @@
+#include "nav/fusion/gps_aid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/fusion/models/gps_position_model.hpp"
+#include "nav/fusion/models/gps_speed_model.hpp"
+#include "nav/fusion/models/heading_model.hpp"
+
+namespace nav::fusion {
+
+GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix, double sigma_m,
+                                             NavFilter& filter) {
+  if (!std::isfinite(fix.east_m) || !std::isfinite(fix.north_m) || !(sigma_m > 0.0)) {
+    return {};
+  }
+  const GpsErrorConfig& e = cfg_.error;
+  // The correlated part's stationary level follows the fixes' reported sigma.
+  const double level = std::pow(e.bias_frac * sigma_m, 2);
+  const double since = last_fix_s_ ? std::max(time_s - *last_fix_s_, 0.0) : 0.0;
+  const double gain = have_bias_level_ ? 1.0 - std::exp(-since / e.bias_level_time_constant_s) : 1.0;
+  filter.setGpsBiasVariance(filter.gpsBiasVariance() + gain * (level - filter.gpsBiasVariance()));
+  have_bias_level_ = true;
+  // Fixes closer together than the white part's correlation time are not independent.
+  const double spacing = last_fix_s_ ? std::max(since, 1e-3) : e.white_correlation_s;
+  last_fix_s_ = time_s;
+  last_white_var_m2_ =
+      std::pow(e.white_frac * sigma_m, 2) * std::max(1.0, e.white_correlation_s / spacing);
+  if (!filter.positionKnown() || !filter.headingKnown()) {
+    // Without a heading the dead reckoning has no direction: the fix is the position.
+    if (filter.positionKnown()) ++counters_.passed_through;
+    filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
+    return {MeasurementStatus::kInitialized, std::nullopt};
+  }
+  Proposal<2> p;
+  p.measurement =
+      models::gpsPositionMeasurement(filter.state(), fix, std::sqrt(last_white_var_m2_));
+  p.gate_chi2 = cfg_.gate_chi2;
+  return {MeasurementStatus::kFused, p};
+}
+
+MeasurementStatus GpsAid::recordPosition(const EastNorth& fix, const UpdateResult& r,
+                                         NavFilter& filter) {
+  if (r.fused()) {
+    consecutive_rejections_ = 0;
+    ++counters_.fused;
+    return MeasurementStatus::kFused;
+  }
+  if (r.outcome != UpdateOutcome::kRejectedGate) return MeasurementStatus::kRejectedInvalid;
+  ++counters_.rejected_outlier;
+  if (++consecutive_rejections_ < cfg_.reset_after_rejections) {
+    return MeasurementStatus::kRejectedGate;
+  }
+  // GPS has disagreed for a while: dead reckoning is what went wrong.
+  ++counters_.resets;
+  consecutive_rejections_ = 0;
+  filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
+  return MeasurementStatus::kInitialized;
+}
+
+double GpsAid::courseSdRad(double speed_mps) const {
+  return std::max(degToRad(cfg_.course.min_sd_deg),
+                  std::atan2(cfg_.quality.speed_sigma_mps, speed_mps));
+}
+
+GpsAid::CourseStep GpsAid::proposeCourse(double course_deg, double speed_mps, bool reverse,
+                                         NavFilter& filter, HeadingSource source) {
+  if (!cfg_.course.use || !std::isfinite(course_deg) || !std::isfinite(speed_mps) ||
+      speed_mps < cfg_.course.min_speed_mps) {
+    return {};
+  }
+  pending_course_sd_rad_ = courseSdRad(speed_mps);
+  pending_course_rad_ = degToRad(course_deg + (reverse ? 180.0 : 0.0));
+  const double var = pending_course_sd_rad_ * pending_course_sd_rad_;
+  if (!filter.headingKnown()) {
+    filter.startHeadingFromCourse(pending_course_rad_, var);
+    ++counters_.heading_resets;
+    return {MeasurementStatus::kInitialized, std::nullopt, false};
+  }
+  Proposal<1> p;
+  p.measurement =
+      models::courseMeasurement(filter.state(), pending_course_rad_, pending_course_sd_rad_);
+  p.gate_chi2 = cfg_.course.gate_chi2;
+  if (source == HeadingSource::kCompass &&
+      !(normalisedInnovation(filter.covariance(), p.measurement) <= p.gate_chi2)) {
+    // The heading so far rests on the compass alone and the course contradicts it: the compass
+    // calibration was wrong. Restart the heading from the course.
+    filter.startHeadingFromCourse(pending_course_rad_, var);
+    ++counters_.heading_resets;
+    return {MeasurementStatus::kInitialized, std::nullopt, true};
+  }
+  return {MeasurementStatus::kFused, p, false};
+}
+
+GpsAid::CourseStep GpsAid::recordCourse(const UpdateResult& r, NavFilter& filter) {
+  if (r.fused()) {
+    ++counters_.course_fused;
+    course_rejections_ = 0;
+    return {MeasurementStatus::kFused, std::nullopt, false};
+  }
+  ++counters_.course_rejected;
+  if (r.outcome != UpdateOutcome::kRejectedGate ||
+      ++course_rejections_ < cfg_.course.rejections_to_reset) {
+    return {statusOf(r), std::nullopt, false};
+  }
+  // The course, independent of magnetics, disagrees again and again: trust it.
+  filter.startHeadingFromCourse(pending_course_rad_,
+                                pending_course_sd_rad_ * pending_course_sd_rad_);
+  ++counters_.heading_resets;
+  course_rejections_ = 0;
+  return {MeasurementStatus::kInitialized, std::nullopt, true};
+}
+
+std::optional<Proposal<1>> GpsAid::proposeSpeed(double gps_speed_mps, double measured_speed_mps,
+                                                const NavFilter& filter) const {
+  if (!cfg_.speed.use || !std::isfinite(gps_speed_mps) || !std::isfinite(measured_speed_mps) ||
+      gps_speed_mps < cfg_.speed.min_speed_mps || measured_speed_mps < cfg_.speed.min_speed_mps) {
+    return std::nullopt;
+  }
+  Proposal<1> p;
+  p.measurement = models::gpsSpeedMeasurement(filter.state(), gps_speed_mps, measured_speed_mps,
+                                              cfg_.quality.speed_sigma_mps);
+  p.gate_chi2 = cfg_.speed.gate_chi2;
+  return p;
+}
+
+void GpsAid::recordSpeed(const UpdateResult& r) {
+  if (r.fused()) {
+    ++counters_.speed_fused;
+  } else {
+    ++counters_.speed_rejected;
+  }
+}
+
+}  // namespace nav::fusion

@@ -1,0 +1,130 @@
+#include "nav/fusion/nav_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/fusion/models/compass_model.hpp"
+
+namespace nav::fusion {
+namespace {
+constexpr double kMinAmpFrac = 0.05;  // semi-axes stay positive
+constexpr double kMaxGyroScale = 0.2;
+constexpr double kMinOdoScale = 0.5, kMaxOdoScale = 1.5;
+}  // namespace
+
+NavFilter::NavFilter(const ProcessConfig& cfg) : cfg_(cfg) {
+  x_(kOdoScale) = 1.0;
+  active_.gyro_scale = cfg.gyro.estimate_scale;
+  active_.bias_rate = cfg.gyro.bias_rate_walk_dps2_sqrt_s > 0.0;
+  P_(kGyroBias, kGyroBias) = std::pow(degToRad(cfg.gyro.initial_bias_sd_dps), 2);
+  if (active_.bias_rate) {
+    P_(kGyroBiasRate, kGyroBiasRate) = std::pow(degToRad(cfg.gyro.initial_bias_rate_sd_dps2), 2);
+  }
+  if (active_.gyro_scale) P_(kGyroScale, kGyroScale) = std::pow(cfg.gyro.initial_scale_sd, 2);
+  P_(kOdoScale, kOdoScale) = std::pow(cfg.odometer.initial_scale_sd, 2);
+  P_(kCourseOffset, kCourseOffset) = std::pow(degToRad(cfg.vehicle.course_offset_sd_deg), 2);
+}
+
+StateMask NavFilter::inactive() const {
+  StateMask m = StateMask::consider();
+  if (!active_.heading) m = m.with(StateMask::of({kTheta}));
+  if (!active_.compass) m = m.with(StateMask::compassCalibration());
+  if (!active_.gyro_scale) m = m.with(StateMask::of({kGyroScale}));
+  if (!active_.bias_rate) m = m.with(StateMask::of({kGyroBiasRate}));
+  if (!active_.position) m = m.with(StateMask::of({kEast, kNorth, kGpsBiasEast, kGpsBiasNorth}));
+  return m;
+}
+
+void NavFilter::predict(const MotionStep& step) {
+  last_ = propagate(x_, step, active_, cfg_, gps_bias_var_m2_);
+  rotation_rad_ += last_.turn_rad;
+  propagateCovariance(P_, last_);
+}
+
+void NavFilter::startHeading(double theta_rad, double var_rad2) {
+  P_.row(kTheta).setZero();
+  P_.col(kTheta).setZero();
+  x_(kTheta) = wrapPi(theta_rad);
+  P_(kTheta, kTheta) = var_rad2;
+  active_.heading = true;
+}
+
+void NavFilter::startHeadingFromCourse(double course_rad, double var_rad2) {
+  // The heading is the course less the offset delta, whose estimate stays 0: its error is the
+  // course's plus delta, and it is correlated with delta's by -var(delta).
+  const double vd = P_(kCourseOffset, kCourseOffset);
+  startHeading(course_rad, var_rad2 + vd);
+  P_(kTheta, kCourseOffset) = P_(kCourseOffset, kTheta) = -vd;
+}
+
+void NavFilter::startPosition(double east_m, double north_m, double sd_m) {
+  for (int i : {kEast, kNorth, kGpsBiasEast, kGpsBiasNorth}) {
+    P_.row(i).setZero();
+    P_.col(i).setZero();
+  }
+  x_(kEast) = east_m;
+  x_(kNorth) = north_m;
+  x_(kGpsBiasEast) = x_(kGpsBiasNorth) = 0.0;
+  P_(kEast, kEast) = P_(kNorth, kNorth) = sd_m * sd_m;
+  P_(kGpsBiasEast, kGpsBiasEast) = P_(kGpsBiasNorth, kGpsBiasNorth) = gps_bias_var_m2_;
+  active_.position = true;
+}
+
+void NavFilter::startPositionFromFix(double east_m, double north_m, double white_var_m2) {
+  startPosition(east_m, north_m, std::sqrt(white_var_m2 + gps_bias_var_m2_));
+  P_(kEast, kGpsBiasEast) = P_(kGpsBiasEast, kEast) = -gps_bias_var_m2_;
+  P_(kNorth, kGpsBiasNorth) = P_(kGpsBiasNorth, kNorth) = -gps_bias_var_m2_;
+}
+
+void NavFilter::deactivateCompass() {
+  for (int i = kMagOffX; i <= kMagAmpY; ++i) {
+    P_.row(i).setZero();
+    P_.col(i).setZero();
+  }
+  active_.compass = false;
+}
+
+void NavFilter::reopenState(NavIndex i, double var) {
+  P_.row(i).setZero();
+  P_.col(i).setZero();
+  P_(i, i) = var;
+}
+
+void NavFilter::widen(NavIndex i, double var) {
+  if (var > 0.0) P_(i, i) += var;
+}
+
+void NavFilter::widenPosition(double var_m2) {
+  if (!(var_m2 > 0.0)) return;
+  P_(kEast, kEast) += var_m2;
+  P_(kNorth, kNorth) += var_m2;
+}
+
+void NavFilter::shiftPosition(double de_m, double dn_m) {
+  x_(kEast) += de_m;
+  x_(kNorth) += dn_m;
+}
+
+double NavFilter::headingSdRad() const { return std::sqrt(std::max(P_(kTheta, kTheta), 0.0)); }
+
+double NavFilter::positionSdM() const {
+  const Eigen::Matrix2d Pp = P_.block<2, 2>(kEast, kEast);
+  const double tr = Pp.trace();
+  const double det = Pp.determinant();
+  const double l_max = 0.5 * tr + std::sqrt(std::max(0.25 * tr * tr - det, 0.0));
+  return std::sqrt(std::max(l_max, 0.0));
+}
+
+void NavFilter::clampState() {
+  x_(kTheta) = wrapPi(x_(kTheta));
+  if (active_.compass) {
+    const double amp = models::compassAmplitude(x_);
+    x_(kMagAmpX) = std::max(x_(kMagAmpX), kMinAmpFrac * amp);
+    x_(kMagAmpY) = std::max(x_(kMagAmpY), kMinAmpFrac * amp);
+  }
+  x_(kGyroScale) = std::clamp(x_(kGyroScale), -kMaxGyroScale, kMaxGyroScale);
+  x_(kOdoScale) = std::clamp(x_(kOdoScale), kMinOdoScale, kMaxOdoScale);
+}
+
+}  // namespace nav::fusion

@@ -1,0 +1,62 @@
+#include "nav/fusion/road_heading_aid.hpp"
+
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/fusion/models/heading_model.hpp"
+
+namespace nav::fusion {
+
+bool RoadHeadingAid::roadStraight(const maps::RoadNetwork& net, EdgeIndex e,
+                                  double offset_m) const {
+  const double len = net.edge(e).length_m;
+  const double w = cfg_.straight_window_m;
+  if (offset_m < w || offset_m > len - w) return false;  // near a junction: not for heading
+  const double b0 = maps::pointAlongEdge(net, e, offset_m - w).bearing_rad;
+  const double b1 = maps::pointAlongEdge(net, e, offset_m).bearing_rad;
+  const double b2 = maps::pointAlongEdge(net, e, offset_m + w).bearing_rad;
+  const double lim = degToRad(cfg_.straight_max_turn_deg);
+  return std::abs(wrapPi(b1 - b0)) < lim && std::abs(wrapPi(b2 - b1)) < lim;
+}
+
+std::optional<Proposal<1>> RoadHeadingAid::propose(const MapEpoch& epoch,
+                                                   const NavFilter& filter) const {
+  if (!cfg_.enabled || (cfg_.require_car_straight && !epoch.car_straight) ||
+      !roadStraight(*epoch.net, epoch.match.edge, epoch.match.offset_m)) {
+    return std::nullopt;
+  }
+  const double road = epoch.match.bearing_rad + (epoch.reverse ? kPi : 0.0);
+  Proposal<1> p;
+  p.measurement = models::courseMeasurement(filter.state(), road, degToRad(cfg_.sd_deg));
+  p.gate_chi2 = cfg_.gate_chi2;
+  return p;
+}
+
+std::optional<double> RoadHeadingAid::record(const UpdateResult& r, const MapEpoch& epoch,
+                                             const NavFilter& filter) {
+  record_.note(r);
+  if (r.fused()) {
+    rejections_in_row_ = 0;
+    last_rejection_sign_ = 0.0;
+    return std::nullopt;
+  }
+  if (r.outcome != UpdateOutcome::kRejectedGate) return std::nullopt;
+  const double road = epoch.match.bearing_rad + (epoch.reverse ? kPi : 0.0);
+  const double disagreement = wrapPi(road - filter.state()(kTheta));
+  const double sign = disagreement > 0.0 ? 1.0 : -1.0;
+  rejections_in_row_ = sign == last_rejection_sign_ ? rejections_in_row_ + 1 : 1;
+  last_rejection_sign_ = sign;
+  if (epoch.heading_vouched || rejections_in_row_ < cfg_.overconfidence_after ||
+      std::abs(disagreement) >= degToRad(cfg_.overconfidence_max_deg)) {
+    return std::nullopt;
+  }
+  ++widenings_;
+  return disagreement * disagreement;
+}
+
+void RoadHeadingAid::reset() {
+  rejections_in_row_ = 0;
+  last_rejection_sign_ = 0.0;
+}
+
+}  // namespace nav::fusion

@@ -1,0 +1,88 @@
+#include "nav/fusion/sign_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+
+namespace nav::fusion {
+namespace {
+AlignmentConfig windowConfig() {
+  AlignmentConfig a;
+  a.min_scale = 0.0;
+  a.max_scale = 1e9;
+  return a;
+}
+}  // namespace
+
+SignCheck::SignCheck(const SignCheckConfig& cfg)
+    : cfg_(cfg), as_given_(windowConfig()), negated_(windowConfig()) {}
+
+void SignCheck::reset() {
+  as_given_.reset();
+  negated_.reset();
+  gyro_turn_rad_ = compass_turn_rad_ = 0.0;
+  last_compass_heading_rad_.reset();
+  window_start_s_.reset();
+}
+
+void SignCheck::addMotion(double time_s, double turn_rad, double distance_m) {
+  if (!cfg_.enabled) return;
+  if (!window_start_s_) window_start_s_ = time_s;
+  last_time_s_ = time_s;
+  driven_m_ += std::abs(distance_m);
+  gyro_turn_rad_ += turn_rad;
+  if (gyro_ == SignVerdict::kUnknown) {
+    as_given_.addMotion(time_s, turn_rad, distance_m);
+    negated_.addMotion(time_s, -turn_rad, distance_m);
+  }
+  if (time_s - *window_start_s_ > cfg_.max_window_s) reset();
+}
+
+void SignCheck::addFix(double time_s, const EastNorth& fix, double sigma_m,
+                       double bias_sd_rad_s) {
+  if (!cfg_.enabled || gyro_ != SignVerdict::kUnknown) return;
+  as_given_.addFix(time_s, fix, sigma_m, bias_sd_rad_s);
+  negated_.addFix(time_s, fix, sigma_m, bias_sd_rad_s);
+  decideGyro(time_s);
+}
+
+void SignCheck::decideGyro(double time_s) {
+  if (as_given_.fixes() < cfg_.min_fixes || as_given_.distanceM() < cfg_.min_distance_m ||
+      as_given_.turnedRad() < degToRad(cfg_.min_turn_deg)) {
+    return;
+  }
+  const double given = as_given_.residualChi2();
+  const double other = negated_.residualChi2();
+  if (given > cfg_.min_chi2_ratio * std::max(other, 1e-9)) {
+    gyro_ = SignVerdict::kFlipped;
+  } else if (other > cfg_.min_chi2_ratio * std::max(given, 1e-9)) {
+    gyro_ = SignVerdict::kConfirmed;
+  } else {
+    return;  // not decisive yet: the window grows until it expires
+  }
+  gyro_at_s_ = time_s;
+  gyro_after_m_ = driven_m_;
+}
+
+void SignCheck::addCompass(const Eigen::Vector2d& reading) {
+  if (!cfg_.enabled || compass_ != SignVerdict::kUnknown || reading.isZero()) return;
+  const double h = std::atan2(reading.y(), reading.x());
+  if (last_compass_heading_rad_) compass_turn_rad_ += wrapPi(h - *last_compass_heading_rad_);
+  last_compass_heading_rad_ = h;
+  decideCompass(last_time_s_);
+}
+
+void SignCheck::decideCompass(double time_s) {
+  if (std::abs(gyro_turn_rad_) < degToRad(cfg_.min_turn_deg)) return;
+  // psi_m = atan2(Vy, Vx) turns with the heading: the same sign as the gyro's turn.
+  const bool opposite = compass_turn_rad_ * gyro_turn_rad_ < 0.0 &&
+                        std::abs(compass_turn_rad_) >= degToRad(cfg_.compass_min_turn_deg);
+  const bool same = compass_turn_rad_ * gyro_turn_rad_ > 0.0 &&
+                    std::abs(compass_turn_rad_) >= degToRad(cfg_.compass_min_turn_deg);
+  if (!opposite && !same) return;
+  compass_ = opposite ? SignVerdict::kFlipped : SignVerdict::kConfirmed;
+  compass_at_s_ = time_s;
+}
+
+}  // namespace nav::fusion

@@ -1,0 +1,92 @@
+#include "nav/fusion/standstill.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/fusion/models/zero_rate_model.hpp"
+
+namespace nav::fusion {
+
+StandstillDetector::StandstillDetector(const StandstillConfig& cfg, double gyro_noise_dps)
+    : cfg_(cfg), gyro_noise_rad_s_(degToRad(gyro_noise_dps)) {}
+
+void StandstillDetector::reset() {
+  const StandstillCounters kept = counters_;
+  *this = StandstillDetector(cfg_, radToDeg(gyro_noise_rad_s_));
+  counters_ = kept;
+}
+
+bool StandstillDetector::speedZero(double time_s) const {
+  return speed_time_s_ && time_s - *speed_time_s_ <= cfg_.speed_timeout_s &&
+         speed_mps_ < cfg_.max_speed_mps;
+}
+
+bool StandstillDetector::moving(double time_s) const {
+  return speed_time_s_ && time_s - *speed_time_s_ <= cfg_.speed_timeout_s &&
+         speed_mps_ >= cfg_.max_speed_mps;
+}
+
+bool StandstillDetector::still(double time_s) const { return still_ && speedZero(time_s); }
+
+void StandstillDetector::addSpeed(double time_s, double speed_mps) {
+  speed_time_s_ = time_s;
+  speed_mps_ = speed_mps;
+  if (speed_mps >= cfg_.max_speed_mps) {
+    stopped_since_s_.reset();
+    still_ = false;
+    window_start_s_.reset();
+  } else if (!stopped_since_s_) {
+    stopped_since_s_ = time_s;
+  }
+}
+
+void StandstillDetector::restartWindow(double time_s) {
+  window_start_s_ = time_s;
+  n_ = 0;
+  sum_ = sum2_ = 0.0;
+}
+
+std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rate_rad_s,
+                                                       const NavFilter& filter) {
+  if (!speedZero(time_s) || !stopped_since_s_) {
+    still_ = false;
+    window_start_s_.reset();
+    return std::nullopt;
+  }
+  if (time_s - *stopped_since_s_ < cfg_.min_stopped_s) return std::nullopt;
+  if (!window_start_s_) restartWindow(time_s);
+  ++n_;
+  sum_ += rate_rad_s;
+  sum2_ += rate_rad_s * rate_rad_s;
+  if (time_s - *window_start_s_ < cfg_.window_s || n_ < static_cast<std::size_t>(cfg_.min_window_samples)) {
+    return std::nullopt;
+  }
+  const double n = static_cast<double>(n_);
+  const double mean = sum_ / n;
+  const double spread = std::sqrt(std::max(sum2_ / n - mean * mean, 0.0) * n / (n - 1.0));
+  restartWindow(time_s);
+  ++counters_.windows;
+  still_ = spread <= cfg_.max_spread_sigmas * gyro_noise_rad_s_;
+  if (!still_) {
+    ++counters_.moving_windows;
+    return std::nullopt;
+  }
+  ++counters_.still_windows;
+  // The noise of the window's mean: the gyro's own (or the spread seen, if larger) over n.
+  const double sd = std::max(gyro_noise_rad_s_, spread) / std::sqrt(n);
+  Proposal<1> p;
+  p.measurement = models::zeroRateMeasurement(filter.state(), mean, sd);
+  p.gate_chi2 = cfg_.gate_chi2;
+  return p;
+}
+
+void StandstillDetector::record(const UpdateResult& r) {
+  if (r.fused()) {
+    ++counters_.zero_rate_fused;
+  } else {
+    ++counters_.zero_rate_rejected;
+  }
+}
+
+}  // namespace nav::fusion
