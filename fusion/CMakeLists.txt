@@ -10,7 +10,7 @@ add_library(nav_fusion
   src/nav_filter.cpp
   src/compass_disturbance.cpp
   src/compass_calibration.cpp
-  src/compass_refit.cpp
+  src/compass_fit.cpp
   src/compass_aid.cpp
   src/gps_aid.cpp
   src/heading_alignment.cpp

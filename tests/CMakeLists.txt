@@ -26,8 +26,12 @@ nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_t
 add_dependencies(test_cli navigator embed_example)
 target_compile_definitions(test_cli PRIVATE NAV_EMBED_EXAMPLE_EXE="$<TARGET_FILE:embed_example>")
 
+nav_add_test(test_fusion_paper
+  SOURCES fusion/heading_paper_test.cpp
+  LIBS nav::fusion nav::sim)
+
 nav_add_test(test_fusion
-  SOURCES fusion/heading_paper_test.cpp fusion/engine_test.cpp fusion/engine_map_test.cpp fusion/turn_detector_test.cpp
+  SOURCES fusion/engine_test.cpp fusion/engine_map_test.cpp fusion/turn_detector_test.cpp
   LIBS nav::fusion nav::sim)
 
 nav_add_test(test_maps

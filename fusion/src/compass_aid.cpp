@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "nav/core/angles.hpp"
-#include "nav/fusion/compass_refit.hpp"
+#include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/models/compass_model.hpp"
 
 namespace nav::fusion {
@@ -33,6 +33,21 @@ CompassAid::CompassAid(const CompassConfig& cfg, double declination_deg)
       disturbance_(cfg.disturbance) {}
 
 void CompassAid::setDeclinationDeg(double d) { declination_rad_ = degToRad(d); }
+
+bool CompassAid::turnedSinceFusion(const NavFilter& filter) const {
+  // The gyro's rotation since the last fused reading, with today's bias.
+  return std::abs(filter.rotationSince(*rotation_at_fusion_)) >=
+         degToRad(cfg_.uncalibrated_min_turn_deg);
+}
+
+bool CompassAid::teachesGyro(const NavFilter& filter) const {
+  if (calibrated() || !cfg_.learning_keeps_gyro) return true;
+  // Part-way through learning, once several sectors are seen and the offsets are roughly known.
+  const double lim = cfg_.teach_gyro_offset_sd_frac * models::compassAmplitude(filter.state());
+  const NavMatrix& P = filter.covariance();
+  return calibration_.sectorsSeen() >= cfg_.teach_gyro_from_sectors &&
+         P(kMagOffX, kMagOffX) < lim * lim && P(kMagOffY, kMagOffY) < lim * lim;
+}
 
 double CompassAid::noiseSd(const NavFilter& filter) const {
   const double sigma = cfg_.noise_frac * models::compassAmplitude(filter.state());
@@ -73,7 +88,7 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
 }
 
 CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
-                                     bool external_heading) {
+                                     bool external_heading, bool stopped) {
   if (!z.allFinite() || z.isZero()) return {MeasurementStatus::kRejectedInvalid, std::nullopt};
   if (calibration_.state() == CompassCalibrationState::kUnseen) {
     const Step s = start(time_s, z, filter);
@@ -86,15 +101,18 @@ CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, Na
       !calibrated() || std::abs(models::compassNormalisedRadius(filter.state(), z) - 1.0) <=
                            cfg_.magnitude_gate_frac;
   if (auto s = screenDisturbance(time_s, z, filter, p, magnitude_ok)) return *s;
-  if (!calibrated() && rotation_at_fusion_ &&
-      std::abs(filter.rotationRad() - *rotation_at_fusion_) <
-          degToRad(cfg_.uncalibrated_min_turn_deg)) {
+  if (!calibrated() && rotation_at_fusion_ && (stopped || !turnedSinceFusion(filter))) {
     ++counters_.held_unobservable;
     return {MeasurementStatus::kHeldUnobservable, std::nullopt};
   }
   if (!magnitude_ok) return reject(MeasurementStatus::kRejectedMagnitude, time_s, filter);
   pending_steer_ = calibrated() || !external_heading;
-  p.movable = pending_steer_ ? StateMask::all() : StateMask::compassCalibration();
+  // While it learns, the compass may steer the heading but not teach the gyro: a wrong early
+  // calibration would otherwise become a wrong bias that outlives it.
+  const StateMask gyro = StateMask::of({kGyroBias, kGyroBiasRate, kGyroScale});
+  p.movable = !pending_steer_ ? StateMask::compassCalibration()
+              : teachesGyro(filter)   ? StateMask::all()
+                                      : StateMask::all().without(gyro);
   return {MeasurementStatus::kFused, p};
 }
 
@@ -120,7 +138,13 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
       ++counters_.rejected_disturbance;
       return Step{MeasurementStatus::kRejectedDisturbance, std::nullopt};
     case CompassDisturbanceDetector::Verdict::kMagnetizationChange:
-      if (!calibrated() || calibration_.relearnTooSoon(time_s)) {
+      if (!calibrated()) {
+        // While learning, a lasting shift is what learning absorbs: a new reference.
+        disturbance_.endDisturbance(time_s, z, filter.rotationRad());
+        ++counters_.rejected_disturbance;
+        return Step{MeasurementStatus::kRejectedDisturbance, std::nullopt};
+      }
+      if (calibration_.relearnTooSoon(time_s)) {
         // Shifts one after another are no magnet: the calibration itself is off. Learn it
         // again from turns while the gyro (and GPS) carry the heading.
         restartCalibration(filter);
@@ -137,13 +161,20 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
 MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z,
                                      const UpdateResult& r, NavFilter& filter) {
   if (r.outcome == UpdateOutcome::kRejectedGate) {
+    if (calibration_.state() == CompassCalibrationState::kLearning) {
+      // While learning, the EKF may have strayed: the batch fit judges the reading, not the
+      // gate. It is kept (its heading sector marked) as a fused one would be.
+      calibration_.noteFused(time_s, filter.state()(kTheta) - declination_rad_, z,
+                             filter.rotationMark().raw_rad, filter.rotationMark().elapsed_s);
+      completeLearningIfReady(time_s, filter);
+    }
     return reject(MeasurementStatus::kRejectedGate, time_s, filter).status;
   }
   if (!r.fused()) return MeasurementStatus::kRejectedInvalid;
   calibration_.noteAccepted();
-  rotation_at_fusion_ = filter.rotationRad();
+  rotation_at_fusion_ = filter.rotationMark();
   calibration_.noteFused(time_s, filter.state()(kTheta) - declination_rad_, z,
-                         filter.rotationRad());
+                         rotation_at_fusion_->raw_rad, rotation_at_fusion_->elapsed_s);
   if (pending_steer_) {
     ++counters_.fused;
     last_fused_s_ = time_s;
@@ -156,28 +187,54 @@ MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z,
 
 void CompassAid::completeLearningIfReady(double time_s, NavFilter& filter) {
   if (calibration_.state() != CompassCalibrationState::kLearning ||
-      !calibration_.coverageComplete()) {
+      calibration_.sectorsSeen() < cfg_.calibration.check_from_sectors ||
+      (last_fit_s_ && time_s - *last_fit_s_ < cfg_.fit_interval_s)) {
     return;
   }
-  const double lim = cfg_.calibration.calibrated_offset_sd_frac *
-                     models::compassAmplitude(filter.state());
-  const NavMatrix& P = filter.covariance();
-  if (P(kMagOffX, kMagOffX) >= lim * lim || P(kMagOffY, kMagOffY) >= lim * lim) return;
-  const CompassConsistency c =
-      checkCompassConsistency(calibration_, filter, time_s, declination_rad_, noiseSd(filter));
-  if (c.consistent) {
-    calibration_.complete(time_s);
-    return;
-  }
-  // A disturbance slipped into the learning: drop the readings that do not fit, forget the
-  // calibration's covariance and fuse the others again.
-  ++counters_.consistency_failures;
-  counters_.refit_outliers += c.outliers;
-  calibration_.dropKept(c.outlier);
+  last_fit_s_ = time_s;
+  // The kept readings are fitted as the calibration is learned (robustly: disturbed readings
+  // are dropped), and the EKF is put on the fit when it has strayed from it.
   const double amp = models::compassAmplitude(filter.state());
-  refitCompass(calibration_, filter, time_s, declination_rad_, noiseSd(filter),
-               cfg_.initial_offset_sd_frac * amp, cfg_.initial_amp_sd_frac * amp, pending_steer_,
-               cfg_.gate_chi2);
+  const CompassFit fit = fitCompass(calibration_, filter, declination_rad_, cfg_.noise_frac * amp,
+                                    !pending_steer_, cfg_.fit);
+  if (!fit.ok) return;
+  if (fit.outliers > 0) {
+    counters_.refit_outliers += fit.outliers;
+    calibration_.dropKept(fit.outlier);
+  }
+  if (strayedFromFit(filter, fit)) {
+    adoptFit(filter, fit);
+    ++counters_.consistency_failures;
+  }
+  const double lim = cfg_.calibration.calibrated_offset_sd_frac * amp;
+  const bool known = fit.covariance(2, 2) < lim * lim && fit.covariance(3, 3) < lim * lim;
+  const bool clean = static_cast<double>(fit.outliers) <=
+                     cfg_.calibration.max_outlier_fraction * static_cast<double>(fit.used);
+  if (calibration_.coverageComplete() && known && clean) calibration_.complete(time_s);
+}
+
+bool CompassAid::strayedFromFit(const NavFilter& filter, const CompassFit& fit) const {
+  const std::array<NavIndex, 6> idx{kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY};
+  CompassFitVector d;
+  CompassFitMatrix S;
+  for (int a = 0; a < 6; ++a) {
+    d(a) = filter.state()(idx[a]) - fit.x(a);
+    for (int b = 0; b < 6; ++b) S(a, b) = filter.covariance()(idx[a], idx[b]) + fit.covariance(a, b);
+  }
+  d(0) = wrapPi(d(0));
+  const double d2 = d.dot(S.ldlt().solve(d));
+  return !(d2 <= cfg_.fit_gate_chi2);
+}
+
+void CompassAid::adoptFit(NavFilter& filter, const CompassFit& fit) {
+  const double k2 = cfg_.fit_sd_inflation * cfg_.fit_sd_inflation;
+  if (pending_steer_) {
+    filter.startStates<6>({kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x,
+                          fit.covariance * k2);
+  } else {
+    filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x.tail<4>(),
+                          fit.covariance.bottomRightCorner<4, 4>() * k2);
+  }
 }
 
 CompassAid::Step CompassAid::reject(MeasurementStatus why, double time_s, NavFilter& filter) {

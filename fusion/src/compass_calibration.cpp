@@ -26,7 +26,7 @@ void CompassCalibration::restoreCalibrated() {
 }
 
 void CompassCalibration::noteFused(double time_s, double psi_m_rad, const Eigen::Vector2d& reading,
-                                   double rotation_rad) {
+                                   double raw_rotation_rad, double elapsed_s) {
   if (state_ != CompassCalibrationState::kLearning) return;
   const int s = compassSector(psi_m_rad);
   if (!sectors_[s]) {
@@ -37,7 +37,7 @@ void CompassCalibration::noteFused(double time_s, double psi_m_rad, const Eigen:
   const std::size_t slot = static_cast<std::size_t>(s * kKeptPerSector + next_slot_[s]);
   next_slot_[s] = (next_slot_[s] + 1) % kKeptPerSector;
   if (!kept_[slot].used) ++kept_count_;
-  kept_[slot] = {time_s, reading, rotation_rad, s, true};
+  kept_[slot] = {time_s, reading, raw_rotation_rad, elapsed_s, s, true};
 }
 
 void CompassCalibration::dropKept(const std::array<bool, kSectors * kKeptPerSector>& drop) {

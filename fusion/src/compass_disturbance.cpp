@@ -76,7 +76,8 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::whileDisturbed(
     const CompassDisturbanceContext& c) {
   double sigma = 0.0;
   const Eigen::Vector2d r = residual(ref_, reading, rotation_rad, c, sigma);
-  if (r.norm() < cfg_.end_sigmas * sigma) {
+  const double noise_only = std::sqrt(2.0) * c.noise_sd;
+  if (r.norm() < cfg_.end_sigmas * sigma && sigma <= cfg_.end_max_sigma_ratio * noise_only) {
     disturbed_ = false;
     push({time_s, reading, rotation_rad});
     return Verdict::kClean;

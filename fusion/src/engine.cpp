@@ -135,7 +135,11 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
   MotionStep step;
   step.dt_s = dt_s;
   step.yaw_rate_rad_s = rate_rad_s;
-  step.still = standstill_.still(time_s);
+  // Held only while the rate is that of a still car: the first sample of a turn from a stop
+  // comes before the speed that says the car moves.
+  const double noise = degToRad(cfg_.gyro.noise_dps) * cfg_.standstill.max_spread_sigmas;
+  step.still = standstill_.still(time_s) &&
+               std::abs(rate_rad_s - filter_.state()(kGyroBias)) <= noise;
   step.distance_m = takeDistance(time_s, dt_s);
   if (dt_s > cfg_.gyro.max_step_s) {
     // A gap: the turn during it is unknown. Widen the heading by what the last rate implies.
@@ -187,7 +191,8 @@ void Engine::pushCompass(const CompassSample& s) {
   sign_check_.addCompass(z);
   const bool had_heading = filter_.headingKnown();
   const CompassAid::Step step =
-      compass_.propose(s.time_s, z, filter_, heading_source_ == HeadingSource::kExternal);
+      compass_.propose(s.time_s, z, filter_, heading_source_ == HeadingSource::kExternal,
+                       standstill_.speedZero(s.time_s));
   if (!had_heading && filter_.headingKnown()) {
     heading_source_ = HeadingSource::kCompass;
     noteHeadingStart(s.time_s, HeadingOrigin::kCompass);

@@ -39,6 +39,10 @@ StateMask NavFilter::inactive() const {
 void NavFilter::predict(const MotionStep& step) {
   last_ = propagate(x_, step, active_, cfg_, gps_bias_var_m2_);
   rotation_rad_ += last_.turn_rad;
+  if (step.dt_s > 0.0) {
+    raw_rotation_rad_ += step.yaw_rate_rad_s * step.dt_s;
+    elapsed_s_ += step.dt_s;
+  }
   propagateCovariance(P_, last_);
 }
 
@@ -104,6 +108,13 @@ void NavFilter::widenPosition(double var_m2) {
 void NavFilter::shiftPosition(double de_m, double dn_m) {
   x_(kEast) += de_m;
   x_(kNorth) += dn_m;
+}
+
+double NavFilter::rotationSince(const RotationMark& mark) const {
+  const double raw = raw_rotation_rad_ - mark.raw_rad;
+  const double elapsed = elapsed_s_ - mark.elapsed_s;
+  const double one_e = 1.0 + (active_.gyro_scale ? x_(kGyroScale) : 0.0);
+  return (raw - x_(kGyroBias) * elapsed) / one_e;
 }
 
 double NavFilter::headingSdRad() const { return std::sqrt(std::max(P_(kTheta, kTheta), 0.0)); }

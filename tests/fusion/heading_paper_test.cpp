@@ -23,10 +23,10 @@ void printErrors(const char* name, const ScenarioTrace& tr) {
   const auto& c = tr.counters;
   std::printf(
       "[%s] compass fused %zu, held (no turn yet) %zu, rejected: gate %zu, magnitude %zu, "
-      "disturbance %zu; magnetization changes adopted %zu; calibrated at %.1f s\n",
-      name, c.compass_fused, c.compass_held_unobservable, c.compass_rejected_gate,
-      c.compass_rejected_magnitude, c.compass_rejected_disturbance, c.compass_relearned,
-      c.calibrated_at_s);
+      "disturbance %zu; magnetization changes adopted %zu; refits %zu; calibrated at %.1f s\n",
+      name, c.fused, c.held_unobservable, c.rejected_gate, c.rejected_magnitude,
+      c.rejected_disturbance, c.relearned, c.consistency_failures,
+      tr.calibrated_at_s.value_or(-1.0));
 }
 
 /// The drive of Fig. 7: bias 0.3 deg/s + 0.1 deg/s sine, body magnetization (4, -6) uT changed
@@ -70,7 +70,7 @@ TEST(HeadingPaper, GivenBodyMagnetizationStepAt300sWhenDrivingThenNewValueWithin
     ASSERT_NEAR(tr.off_y[i], -2.0, 1.0) << "t=" << tr.t_s[i];
   }
   EXPECT_LT(ScenarioTrace::maxAbs(tr.err_deg, tr.indexAt(290.0), tr.indexAt(450.0)), 5.0);
-  EXPECT_EQ(tr.counters.compass_relearned, 1u);
+  EXPECT_EQ(tr.counters.relearned, 1u);
 }
 
 // Fig. 3: no body effect; only rx*Hi and ry*Hi are observable.
@@ -127,8 +127,8 @@ TEST(HeadingPaper, GivenDisturbanceBurstsWhenDriving50MinutesThenHeadingMaxUnder
   EXPECT_LT(tr.maxAfter(120.0), 3.0);
   EXPECT_LT(tr.rmsAfter(120.0), 1.0);
   // The bursts were seen and kept out.
-  EXPECT_GT(tr.counters.compass_rejected_disturbance + tr.counters.compass_rejected_gate +
-                tr.counters.compass_rejected_magnitude,
+  EXPECT_GT(tr.counters.rejected_disturbance + tr.counters.rejected_gate +
+                tr.counters.rejected_magnitude,
             1000u);
   // Compass-only heading is far worse: the filter is doing the work.
   EXPECT_GT(ScenarioTrace::maxAbs(tr.compass_only_err_deg, tr.indexAt(120.0), tr.t_s.size()), 20.0);

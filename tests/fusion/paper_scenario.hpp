@@ -1,11 +1,13 @@
 #pragma once
-// The simulated drives of the paper's sections 4-5, run through the heading filter alone.
+// The simulated drives of the paper's sections 4-5, run through the engine with the gyro, the
+// speed (for standstills) and the compass only: the heading filter of the paper, no GPS.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "nav/core/angles.hpp"
-#include "nav/fusion/heading_filter.hpp"
+#include "nav/fusion/engine.hpp"
 #include "nav/sim/sensor_models.hpp"
 #include "nav/sim/urban_drive.hpp"
 
@@ -18,18 +20,22 @@ struct PaperScenario {
   sim::GyroErrorModel gyro;        // noise 0.05 deg/s per sample
   sim::CompassErrorModel compass;  // H = 30 uT, noise 0.3 uT
   sim::UrbanDriveConfig drive;     // straights, 90-degree turns, stops, 8-16 m/s
-  fusion::HeadingFilterConfig filter;
+  fusion::EngineConfig filter;
   PaperScenario() {
     compass.declination_deg = -7.4;  // Tokyo
     filter.declination_deg = -7.4;
-    filter.compass_noise_frac = 0.3 / 30.0;  // the sensor of the scenario
+    filter.compass.noise_frac = 0.3 / 30.0;  // the sensor of the scenario
+    // The paper's six states and its steady bias (a bias-rate state extends eq. 6).
+    filter.gyro.estimate_scale = false;
+    filter.gyro.bias_walk_dps_sqrt_s = 2e-4;
   }
 };
 
 struct ScenarioTrace {
   std::vector<double> t_s, err_deg, gyro_only_err_deg, compass_only_err_deg;
   std::vector<double> off_x, off_y, amp_x, amp_y, bias_dps, true_bias_dps, sd_deg;
-  fusion::HeadingCounters counters;
+  fusion::CompassCounters counters;
+  std::optional<double> calibrated_at_s;
 
   std::size_t indexAt(double t) const {
     return static_cast<std::size_t>(std::lower_bound(t_s.begin(), t_s.end(), t - 1e-9) -
@@ -53,7 +59,7 @@ inline ScenarioTrace runPaperScenario(const PaperScenario& sc) {
   sim::UrbanDrive drive(sc.drive, sc.seed);
   sim::GyroSimulator gyro(sc.gyro, sc.seed + 1);
   sim::CompassSimulator compass(sc.compass, sc.duration_s, sc.seed + 2);
-  fusion::HeadingFilter f(sc.filter);
+  fusion::Engine f(sc.filter);
   ScenarioTrace tr;
   const auto n = static_cast<std::size_t>(sc.duration_s / sc.dt_s);
   double gyro_only = drive.state().heading_deg;
@@ -61,24 +67,28 @@ inline ScenarioTrace runPaperScenario(const PaperScenario& sc) {
     const sim::TruthState& s = drive.step(sc.dt_s);
     const double w = gyro.measure(s.time_s, sc.dt_s, s.yaw_rate_dps);
     gyro_only += w * sc.dt_s;
-    f.predict(sc.dt_s, w, s.speed_mps == 0.0);
+    f.pushGyro({s.time_s, w});
+    f.pushSpeed({s.time_s, s.speed_mps, false});
     const CompassSample c = compass.measure(s.time_s, s.heading_deg);
-    f.updateCompass(c.time_s, c.mag_x, c.mag_y);
-    if (!f.initialized()) continue;
+    f.pushCompass(c);
+    const Estimate e = f.estimate();
+    if (!std::isfinite(e.heading_deg)) continue;
     tr.t_s.push_back(s.time_s);
-    tr.err_deg.push_back(wrap180Deg(f.headingDeg() - s.heading_deg));
+    tr.err_deg.push_back(wrap180Deg(e.heading_deg - s.heading_deg));
     tr.gyro_only_err_deg.push_back(wrap180Deg(gyro_only - s.heading_deg));
     const double compass_only = radToDeg(std::atan2(c.mag_y, c.mag_x)) + sc.compass.declination_deg;
     tr.compass_only_err_deg.push_back(wrap180Deg(compass_only - s.heading_deg));
-    tr.off_x.push_back(f.magOffX());
-    tr.off_y.push_back(f.magOffY());
-    tr.amp_x.push_back(f.magAmpX());
-    tr.amp_y.push_back(f.magAmpY());
-    tr.bias_dps.push_back(f.gyroBiasDps());
+    tr.off_x.push_back(e.mag_off_x);
+    tr.off_y.push_back(e.mag_off_y);
+    tr.amp_x.push_back(e.mag_amp_x);
+    tr.amp_y.push_back(e.mag_amp_y);
+    tr.bias_dps.push_back(e.gyro_bias_dps);
     tr.true_bias_dps.push_back(gyro.biasDps());
-    tr.sd_deg.push_back(f.headingSdDeg());
+    tr.sd_deg.push_back(e.heading_sd_deg);
   }
-  tr.counters = f.counters();
+  const fusion::Diagnostics d = f.diagnostics();
+  tr.counters = d.compass;
+  tr.calibrated_at_s = d.compass_calibrated_at_s;
   return tr;
 }
 

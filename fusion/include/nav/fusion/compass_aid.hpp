@@ -17,6 +17,7 @@
 
 #include "nav/fusion/compass_calibration.hpp"
 #include "nav/fusion/compass_disturbance.hpp"
+#include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 
@@ -37,11 +38,22 @@ struct CompassConfig {
   /// Before calibration the reading noise is taken this many times larger, so that each update
   /// moves the state a little and the linearisation stays valid while P is large.
   double uncalibrated_noise_factor = 5.0;
+  /// While learning, readings may not move the gyro's bias and scale (a wrong early calibration
+  /// would otherwise become a wrong bias that outlives it) ...
+  bool learning_keeps_gyro = true;
+  /// ... until this many heading sectors are seen and the offsets known to this fraction.
+  int teach_gyro_from_sectors = 3;
+  double teach_gyro_offset_sd_frac = 0.2;
   /// A newly adopted body magnetization is known to this many reading sigmas.
   double relearned_offset_sd_sigmas = 2.0;
   CompassDriftConfig drift;               ///< slow drift of the calibration (process noise)
   CompassDisturbanceConfig disturbance;   ///< the jump detector
   CompassCalibrationConfig calibration;   ///< the lifecycle
+  CompassFitConfig fit;                   ///< the batch fit of the kept readings while learning
+  double fit_interval_s = 1.0;            ///< at most one fit per this long
+  /// The EKF is put on the fit when they differ by more than this (chi-square, 6 dof, 99.9 %).
+  double fit_gate_chi2 = 22.5;
+  double fit_sd_inflation = 2.0;  ///< the fit's sds are taken this many times larger
 };
 
 struct CompassCounters {
@@ -53,8 +65,8 @@ struct CompassCounters {
   std::size_t held_unobservable = 0;
   std::size_t relearned = 0;             ///< body magnetization changes detected and adopted
   std::size_t recalibrations = 0;        ///< calibration lost and learned again
-  std::size_t consistency_failures = 0;  ///< learning complete but the readings did not fit
-  std::size_t refit_outliers = 0;        ///< readings dropped from the calibration by refits
+  std::size_t consistency_failures = 0;  ///< the EKF strayed from the batch fit: put back on it
+  std::size_t refit_outliers = 0;        ///< readings the batch fit dropped as disturbed
 };
 
 class CompassAid {
@@ -69,9 +81,10 @@ class CompassAid {
 
   /// Gates a reading. May start the compass states (first reading), adopt a change of body
   /// magnetization or restart the calibration on `filter`. `external_heading`: another
-  /// reference steers the heading (then an uncalibrated compass only learns).
+  /// reference steers the heading (then an uncalibrated compass only learns). `stopped`: the
+  /// speed sensor reads zero (the car cannot have turned: nothing to learn).
   Step propose(double time_s, const Eigen::Vector2d& reading, NavFilter& filter,
-               bool external_heading);
+               bool external_heading, bool stopped = false);
   /// The filter's verdict on the last proposal; completes learning when it may.
   MeasurementStatus record(double time_s, const Eigen::Vector2d& reading, const UpdateResult& r,
                            NavFilter& filter);
@@ -103,14 +116,20 @@ class CompassAid {
   void adoptMagnetizationChange(double time_s, NavFilter& filter);
   void completeLearningIfReady(double time_s, NavFilter& filter);
   double noiseSd(const NavFilter& filter) const;
+  bool teachesGyro(const NavFilter& filter) const;
+  bool strayedFromFit(const NavFilter& filter, const CompassFit& fit) const;
+  void adoptFit(NavFilter& filter, const CompassFit& fit);
+  bool turnedSinceFusion(const NavFilter& filter) const;
 
   CompassConfig cfg_;
   double declination_rad_;
   CompassCalibration calibration_;
   CompassDisturbanceDetector disturbance_;
   CompassCounters counters_;
-  std::optional<double> rotation_at_fusion_;  ///< the filter's rotation at the last fused one
+  /// The filter's rotation mark at the last fused reading.
+  std::optional<NavFilter::RotationMark> rotation_at_fusion_;
   std::optional<double> last_fused_s_;
+  std::optional<double> last_fit_s_;
   bool pending_steer_ = false;  ///< the pending proposal may move the heading
 };
 

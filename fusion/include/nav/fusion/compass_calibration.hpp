@@ -34,6 +34,8 @@ struct CompassCalibrationConfig {
   double consistency_chi2 = 13.8;
   /// ... and more than this fraction of outliers fails the check.
   double max_outlier_fraction = 0.05;
+  /// The check runs at every fused reading once this many sectors have been seen.
+  int check_from_sectors = 3;
 };
 
 enum class CompassCalibrationState : std::uint8_t { kUnseen, kLearning, kCalibrated };
@@ -42,7 +44,8 @@ enum class CompassCalibrationState : std::uint8_t { kUnseen, kLearning, kCalibra
 struct KeptCompassReading {
   double time_s = 0.0;
   Eigen::Vector2d reading = Eigen::Vector2d::Zero();
-  double rotation_rad = 0.0;  ///< the filter's integrated rotation at the reading
+  double raw_rotation_rad = 0.0;  ///< the filter's rotation mark at the reading
+  double elapsed_s = 0.0;
   int sector = 0;
   bool used = false;
 };
@@ -62,7 +65,7 @@ class CompassCalibration {
   void restoreCalibrated();
   /// A reading fused while learning, at magnetic heading `psi_m_rad`.
   void noteFused(double time_s, double psi_m_rad, const Eigen::Vector2d& reading,
-                 double rotation_rad);
+                 double raw_rotation_rad, double elapsed_s);
   int sectorsSeen() const { return sectors_seen_; }
   bool coverageComplete() const { return sectors_seen_ >= cfg_.sectors_required; }
   /// Learning is complete: marks the calibration calibrated at `time_s`.

@@ -31,6 +31,10 @@ struct CompassDisturbanceConfig {
   double shift_time_constant_s = 2.0;
   /// A displacement steadier than this many reading sigmas is a new magnetization.
   double steady_sigmas = 3.0;
+  /// A disturbance ends by the reference only while the reference still predicts: while the
+  /// prediction's sigma (noise and the model's error over the rotation since) is within this
+  /// many times a noise-only sigma. Past it (a turn with a poorly known calibration) it is held.
+  double end_max_sigma_ratio = 4.0;
 };
 
 /// What the detector needs of the filter at a reading.

@@ -89,8 +89,20 @@ class NavFilter {
   const Propagation& lastPropagation() const { return last_; }
   /// Measurement updates applied so far.
   std::size_t updates() const { return updates_; }
-  /// Integrated bias- and scale-corrected rotation since the start (unwrapped), rad.
+  /// Integrated bias- and scale-corrected rotation since the start (unwrapped), rad: each step
+  /// corrected with the bias known then.
   double rotationRad() const { return rotation_rad_; }
+  /// Where the gyro's clock of raw rotation stands: the measured rate integrated over every
+  /// step (standstills included) and the time integrated, for rotationSince().
+  struct RotationMark {
+    double raw_rad = 0.0;
+    double elapsed_s = 0.0;
+  };
+  RotationMark rotationMark() const { return {raw_rotation_rad_, elapsed_s_}; }
+  /// The rotation since `mark` with today's bias and scale: ((raw now - raw then) - b (t now -
+  /// t then)) / (1 + e). Unlike differences of rotationRad(), a bias learned later (at a
+  /// standstill, say) corrects the whole interval.
+  double rotationSince(const RotationMark& mark) const;
 
   double headingSdRad() const;
   /// 1-sigma along the longer axis of the horizontal error ellipse, metres.
@@ -107,6 +119,8 @@ class NavFilter {
   Propagation last_;
   double gps_bias_var_m2_ = 25.0;
   double rotation_rad_ = 0.0;
+  double raw_rotation_rad_ = 0.0;
+  double elapsed_s_ = 0.0;
   std::size_t updates_ = 0;
 };
 
