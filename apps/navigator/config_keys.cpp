@@ -92,6 +92,8 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(standstill.min_window_samples),
       NAV_CONFIG_KEY(standstill.max_spread_sigmas),
       NAV_CONFIG_KEY(standstill.gate_chi2),
+      NAV_CONFIG_KEY(standstill.max_bias_jump_dps),
+      NAV_CONFIG_KEY(standstill.unchecked_span_s),
       NAV_CONFIG_KEY(sign_check.enabled),
       NAV_CONFIG_KEY(sign_check.min_turn_deg),
       NAV_CONFIG_KEY(sign_check.min_distance_m),

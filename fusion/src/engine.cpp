@@ -155,7 +155,15 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
   }
   afterMotion(time_s, step);
   if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {
-    standstill_.record(filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable));
+    const UpdateResult r = filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable);
+    if (auto widen = standstill_.record(time_s, r, filter_)) {
+      // Still windows agree on a bias the filter is too sure is wrong: it moved, and turned the
+      // heading since it was last checked. Widen both, fuse.
+      filter_.widenBiasHistory(widen->var, widen->span_s);
+      standstill_.record(time_s,
+                         filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable),
+                         filter_);
+    }
   }
   feedMap(time_s);
   if (filter_.positionKnown()) {

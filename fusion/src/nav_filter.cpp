@@ -99,6 +99,17 @@ void NavFilter::widen(NavIndex i, double var) {
   if (var > 0.0) P_(i, i) += var;
 }
 
+void NavFilter::widenBiasHistory(double var, double span_s) {
+  if (!(var > 0.0)) return;
+  P_(kGyroBias, kGyroBias) += var;
+  if (!active_.heading) return;
+  const double one_e = 1.0 + (active_.gyro_scale ? x_(kGyroScale) : 0.0);
+  const double t = std::max(span_s, 0.0) / one_e;
+  P_(kTheta, kTheta) += var * t * t / 3.0;
+  P_(kTheta, kGyroBias) -= var * t / 2.0;
+  P_(kGyroBias, kTheta) = P_(kTheta, kGyroBias);
+}
+
 void NavFilter::widenPosition(double var_m2) {
   if (!(var_m2 > 0.0)) return;
   P_(kEast, kEast) += var_m2;

@@ -13,8 +13,10 @@ StandstillDetector::StandstillDetector(const StandstillConfig& cfg, double gyro_
 
 void StandstillDetector::reset() {
   const StandstillCounters kept = counters_;
+  const std::optional<double> fused = last_fused_s_;
   *this = StandstillDetector(cfg_, radToDeg(gyro_noise_rad_s_));
   counters_ = kept;
+  last_fused_s_ = fused;
 }
 
 bool StandstillDetector::speedZero(double time_s) const {
@@ -52,6 +54,7 @@ std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rat
   if (!speedZero(time_s) || !stopped_since_s_) {
     still_ = false;
     window_start_s_.reset();
+    rejected_.reset();
     return std::nullopt;
   }
   if (time_s - *stopped_since_s_ < cfg_.min_stopped_s) return std::nullopt;
@@ -75,18 +78,36 @@ std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rat
   ++counters_.still_windows;
   // The noise of the window's mean: the gyro's own (or the spread seen, if larger) over n.
   const double sd = std::max(gyro_noise_rad_s_, spread) / std::sqrt(n);
+  window_mean_ = mean;
+  window_sd_ = sd;
   Proposal<1> p;
   p.measurement = models::zeroRateMeasurement(filter.state(), mean, sd);
   p.gate_chi2 = cfg_.gate_chi2;
   return p;
 }
 
-void StandstillDetector::record(const UpdateResult& r) {
+std::optional<StandstillDetector::BiasWidening> StandstillDetector::record(
+    double time_s, const UpdateResult& r, const NavFilter& filter) {
   if (r.fused()) {
     ++counters_.zero_rate_fused;
-  } else {
-    ++counters_.zero_rate_rejected;
+    rejected_.reset();
+    last_fused_s_ = time_s;
+    return std::nullopt;
   }
+  ++counters_.zero_rate_rejected;
+  if (r.outcome != UpdateOutcome::kRejectedGate) return std::nullopt;
+  const double jump = window_mean_ - filter.state()(kGyroBias);
+  const bool agrees = rejected_ && std::abs(window_mean_ - rejected_->first) <=
+                                       3.0 * std::hypot(window_sd_, rejected_->second);
+  if (!agrees || std::abs(jump) > degToRad(cfg_.max_bias_jump_dps)) {
+    rejected_ = std::make_pair(window_mean_, window_sd_);
+    return std::nullopt;
+  }
+  rejected_.reset();
+  ++counters_.bias_widened;
+  // Unchecked since the last fused window (or a long drive's worth when there was none).
+  const double span = last_fused_s_ ? time_s - *last_fused_s_ : cfg_.unchecked_span_s;
+  return BiasWidening{jump * jump, std::min(span, cfg_.unchecked_span_s)};
 }
 
 }  // namespace nav::fusion

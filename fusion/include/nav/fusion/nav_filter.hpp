@@ -70,6 +70,10 @@ class NavFilter {
   void reopenState(NavIndex i, double var);
   /// Adds `var` to one state's variance (e.g. a time jump widening the heading).
   void widen(NavIndex i, double var);
+  /// The bias was wrong by about sqrt(`var`) over the last `span_s` seconds, more than its model
+  /// allowed: adds what such a bias error does, as a random walk over the span, to the bias
+  /// (var), the heading (var span^2 / 3) and their covariance (-var span / 2).
+  void widenBiasHistory(double var, double span_s);
   /// Adds `var_m2` to the position's variance in every direction.
   void widenPosition(double var_m2);
   /// Shifts the position by (de, dn) metres: a re-centred frame.

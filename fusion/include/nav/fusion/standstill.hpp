@@ -27,6 +27,13 @@ struct StandstillConfig {
   /// The window's sample sd must be within this many times the gyro's noise per sample.
   double max_spread_sigmas = 3.0;
   double gate_chi2 = 6.63;  ///< zero-rate innovation, 1 dof, 99 %
+  /// Two still windows in a row that agree with each other but not with the filter's bias
+  /// say the bias moved more than its model allows (a MEMS gyro warming up): the bias is
+  /// widened and the window fused, if the implied change is below this (a car turning on the
+  /// spot at a steady rate would imply more).
+  double max_bias_jump_dps = 0.5;
+  /// The longest time a bias is taken to have been wrong for when widened, s.
+  double unchecked_span_s = 600.0;
 };
 
 struct StandstillCounters {
@@ -35,6 +42,7 @@ struct StandstillCounters {
   std::size_t moving_windows = 0;   ///< speed zero but the gyro says the car moves (rocks, turns)
   std::size_t zero_rate_fused = 0;
   std::size_t zero_rate_rejected = 0;
+  std::size_t bias_widened = 0;  ///< the filter's bias was found overconfident and widened
 };
 
 class StandstillDetector {
@@ -45,8 +53,16 @@ class StandstillDetector {
   void addSpeed(double time_s, double speed_mps);
   /// A gyro sample (rad/s, sign applied). Returns a zero-rate proposal when a still window ends.
   std::optional<Proposal<1>> addGyro(double time_s, double yaw_rate_rad_s, const NavFilter& filter);
-  /// The filter's verdict on the last proposal.
-  void record(const UpdateResult& r);
+  /// What to widen when the filter's bias looks overconfident: its variance (rad^2/s^2) and the
+  /// time it has been unchecked (NavFilter::widenBiasHistory).
+  struct BiasWidening {
+    double var = 0.0;
+    double span_s = 0.0;
+  };
+  /// The filter's verdict on the last proposal. Returns the widening to apply before offering
+  /// the same window once more, when the filter's bias looks overconfident.
+  std::optional<BiasWidening> record(double time_s, const UpdateResult& r,
+                                     const NavFilter& filter);
   /// The car stands: the last window was still and the speed still reads zero.
   bool still(double time_s) const;
   /// The speed reads zero (for at least min_stopped_s or not).
@@ -69,6 +85,9 @@ class StandstillDetector {
   std::optional<double> window_start_s_;
   std::size_t n_ = 0;
   double sum_ = 0.0, sum2_ = 0.0;
+  double window_mean_ = 0.0, window_sd_ = 0.0;  ///< of the last proposal
+  std::optional<std::pair<double, double>> rejected_;  ///< mean and sd of a rejected window
+  std::optional<double> last_fused_s_;                 ///< the last fused zero-rate window
   StandstillCounters counters_;
 };
 
