@@ -11,7 +11,7 @@ function(nav_add_bench name source)
   nav_set_warnings(${name})
 endfunction()
 
-nav_add_bench(bench_heading_filter heading_filter_bench.cpp nav::fusion nav::sim)
+nav_add_bench(bench_nav_filter nav_filter_bench.cpp nav::fusion nav::sim)
 nav_add_bench(bench_run run_bench.cpp nav::sim)
 nav_add_bench(bench_maps maps_bench.cpp nav::maps)
 nav_add_bench(bench_match match_bench.cpp nav::mapmatch nav::gps nav::maps)

@@ -65,6 +65,8 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(gps.error.white_frac),
       NAV_CONFIG_KEY(gps.error.white_correlation_s),
       NAV_CONFIG_KEY(gps.error.bias_frac),
+      NAV_CONFIG_KEY(gps.error.dop_white_frac),
+      NAV_CONFIG_KEY(gps.error.dop_bias_frac),
       NAV_CONFIG_KEY(gps.error.bias_time_constant_s),
       NAV_CONFIG_KEY(gps.error.bias_level_time_constant_s),
       NAV_CONFIG_KEY(gps.gate_chi2),

@@ -14,7 +14,8 @@ void Engine::pushGps(const GpsFix& f) {
   if (stale(f.time_s, cfg_.gps.max_age_s)) return;
   ++counters_.gps;
   ensureFrame({f.lat_deg, f.lon_deg});
-  const double sigma = gps::horizontalSigmaM(f, cfg_.gps.quality);
+  const gps::FixSigma fix_sigma = gps::fixSigma(f, cfg_.gps.quality);
+  const double sigma = fix_sigma.sigma_m;
   // A late fix: move it by what the car has done since its time.
   Eigen::Vector2d moved_since = Eigen::Vector2d::Zero();
   double turned_since = 0.0;
@@ -28,7 +29,7 @@ void Engine::pushGps(const GpsFix& f) {
   const EastNorth at_fix = frame_->forward({f.lat_deg, f.lon_deg});
   const EastNorth fix{at_fix.east_m + moved_since.x(), at_fix.north_m + moved_since.y()};
   const double t = last_gyro_time_s_.value_or(f.time_s);
-  GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, sigma, filter_);
+  GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, fix_sigma, filter_);
   MeasurementStatus st = step.status;
   if (step.proposal) {
     const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);

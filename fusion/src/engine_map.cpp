@@ -38,7 +38,8 @@ void Engine::applyMapEpoch(const MapEpoch& epoch) {
       }
     }
   } else if (auto c = aid.curveHeading().propose(epoch, filter_)) {
-    aid.curveHeading().record(applyMapProposal(*c));
+    const UpdateResult rr = applyMapProposal(*c);
+      aid.curveHeading().record(rr);
   }
   if (!epoch.gps_quiet) return;
   bool moved = false;

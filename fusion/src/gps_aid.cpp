@@ -10,14 +10,18 @@
 
 namespace nav::fusion {
 
-GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix, double sigma_m,
-                                             NavFilter& filter) {
+GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix,
+                                             const gps::FixSigma& sigma, NavFilter& filter) {
+  const double sigma_m = sigma.sigma_m;
   if (!std::isfinite(fix.east_m) || !std::isfinite(fix.north_m) || !(sigma_m > 0.0)) {
     return {};
   }
   const GpsErrorConfig& e = cfg_.error;
-  // The correlated part's stationary level follows the fixes' reported sigma.
-  const double level = std::pow(e.bias_frac * sigma_m, 2);
+  const bool reported = sigma.source == gps::SigmaSource::kReceiverAccuracy;
+  const double white_frac = reported ? e.white_frac : e.dop_white_frac;
+  const double bias_frac = reported ? e.bias_frac : e.dop_bias_frac;
+  // The correlated part's stationary level follows the fixes' sigma.
+  const double level = std::pow(bias_frac * sigma_m, 2);
   const double since = last_fix_s_ ? std::max(time_s - *last_fix_s_, 0.0) : 0.0;
   const double gain = have_bias_level_ ? 1.0 - std::exp(-since / e.bias_level_time_constant_s) : 1.0;
   filter.setGpsBiasVariance(filter.gpsBiasVariance() + gain * (level - filter.gpsBiasVariance()));
@@ -26,7 +30,7 @@ GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix
   const double spacing = last_fix_s_ ? std::max(since, 1e-3) : e.white_correlation_s;
   last_fix_s_ = time_s;
   last_white_var_m2_ =
-      std::pow(e.white_frac * sigma_m, 2) * std::max(1.0, e.white_correlation_s / spacing);
+      std::pow(white_frac * sigma_m, 2) * std::max(1.0, e.white_correlation_s / spacing);
   if (!filter.positionKnown() || !filter.headingKnown()) {
     // Without a heading the dead reckoning has no direction: the fix is the position.
     if (filter.positionKnown()) ++counters_.passed_through;

@@ -111,10 +111,11 @@ Propagation propagate(NavVector& x, const MotionStep& step, const ActiveStates& 
 
 void propagateCovariance(NavMatrix& P, const Propagation& p) {
   const SparseTransition& D = p.F;
-  // F P = P + D P: every changed row from the rows of the P before.
-  std::array<Eigen::Matrix<double, 1, kNavStateSize>, SparseTransition::kMaxEntries> rows;
-  for (int k = 0; k < D.size; ++k) rows[k] = D.value[k] * P.row(D.col[k]);
-  for (int k = 0; k < D.size; ++k) P.row(D.row[k]) += rows[k];
+  // F P = P + D P: every changed row from the rows of the P before (P is symmetric: its rows
+  // are its contiguous columns).
+  std::array<Eigen::Matrix<double, kNavStateSize, 1>, SparseTransition::kMaxEntries> rows;
+  for (int k = 0; k < D.size; ++k) rows[k] = D.value[k] * P.col(D.col[k]);
+  for (int k = 0; k < D.size; ++k) P.row(D.row[k]) += rows[k].transpose();
   // (F P) F^T = F P + (F P) D^T: every changed column from the columns of F P.
   std::array<Eigen::Matrix<double, kNavStateSize, 1>, SparseTransition::kMaxEntries> cols;
   for (int k = 0; k < D.size; ++k) cols[k] = D.value[k] * P.col(D.col[k]);

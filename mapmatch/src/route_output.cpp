@@ -1,6 +1,7 @@
 #include "nav/mapmatch/route_output.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "nav/maps/router.hpp"
@@ -69,63 +70,134 @@ std::vector<std::vector<EastNorth>> routeGeometry(const maps::RoadNetwork& net,
   return lines;
 }
 
+namespace {
+
+/// Joins the matched points one by one (routeThrough). A point that no route reaches, or only
+/// a detour, is held back: a momentary wrong decision of the matcher is skipped; when the
+/// disagreement lasts (kMaxHeld points), the reference was the wrong one: a new piece starts at
+/// the first point held back.
+class PieceBuilder {
+ public:
+  PieceBuilder(const maps::RoadNetwork& net, double jitter_m, double max_gap_m)
+      : net_(net), router_(net), jitter_m_(jitter_m), max_gap_m_(max_gap_m) {}
+
+  void add(const RoutePoint& m) {
+    if (!ref_ || m.break_before) {
+      startPiece(m);
+      return;
+    }
+    switch (link(*ref_, m)) {
+      case Link::kBehind:
+        return;
+      case Link::kJoined:
+        extend(m);
+        return;
+      case Link::kHeld:
+        if (held_count_ < kMaxHeld) {
+          held_[held_count_++] = &m;
+          return;
+        }
+        restartAtHeld(m);
+        return;
+    }
+  }
+  std::vector<RoutePiece> take() { return std::move(pieces_); }
+
+ private:
+  static constexpr std::size_t kMaxHeld = 3;
+  enum class Link { kBehind, kJoined, kHeld };
+
+  /// How `m` follows `ref`; on kJoined route_ holds the route.
+  Link link(const RoutePoint& ref, const RoutePoint& m) {
+    const bool behind = (m.edge == ref.edge && m.offset_m <= ref.offset_m &&
+                         ref.offset_m - m.offset_m <= jitter_m_) ||
+                        (m.edge != ref.edge &&
+                         router_.route({m.edge, m.offset_m}, {ref.edge, ref.offset_m}, jitter_m_,
+                                       route_));
+    if (behind) return Link::kBehind;
+    bool ok = router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, max_gap_m_, route_);
+    if (!ok) {
+      router_.setAllowUTurns(true);  // the decoder may have linked these with a U-turn
+      ok = router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, max_gap_m_, route_);
+      router_.setAllowUTurns(false);
+    }
+    return ok && !isDetour(ref, m) ? Link::kJoined : Link::kHeld;
+  }
+
+  /// A point that only a long detour reaches (a momentary wrong direction or road) is an
+  /// outlier of the decisions, not a loop the car drove.
+  bool isDetour(const RoutePoint& ref, const RoutePoint& m) const {
+    const EastNorth a = maps::pointAlongEdge(net_, ref.edge, ref.offset_m).snapped;
+    const EastNorth b = maps::pointAlongEdge(net_, m.edge, m.offset_m).snapped;
+    const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
+    const double driven = m.travelled_m - ref.travelled_m;  // NaN without an odometer
+    const bool too_far_for_odometer =
+        std::isfinite(driven) && route_.distance_m > 2.0 * driven + 30.0;
+    return route_.distance_m > 3.0 * straight + 60.0 || too_far_for_odometer;
+  }
+
+  void startPiece(const RoutePoint& m) {
+    held_count_ = 0;
+    undo_ = {};
+    pieces_.emplace_back();
+    pieces_.back().edges.push_back(m.edge);
+    pieces_.back().start_offset_m = pieces_.back().end_offset_m = m.offset_m;
+    ref_ = &m;
+  }
+
+  void extend(const RoutePoint& m) {
+    held_count_ = 0;
+    RoutePiece& rp = pieces_.back();
+    undo_ = {ref_, rp.edges.size(), rp.end_offset_m};
+    for (std::size_t i = 1; i < route_.edges.size(); ++i) rp.edges.push_back(route_.edges[i]);
+    rp.end_offset_m = m.offset_m;
+    ref_ = &m;
+  }
+
+  /// The disagreement lasted. If the points held back follow the reference before it, the last
+  /// extension was the wrong decision: it is undone. Else a new piece starts at the first point
+  /// held back. Then the others are added again.
+  void restartAtHeld(const RoutePoint& m) {
+    std::array<const RoutePoint*, kMaxHeld> held = held_;
+    const std::size_t n = held_count_;
+    held_count_ = 0;
+    if (undo_.ref && link(*undo_.ref, *held[0]) == Link::kJoined) {
+      RoutePiece& rp = pieces_.back();
+      rp.edges.resize(undo_.edges);
+      rp.end_offset_m = undo_.end_offset_m;
+      ref_ = undo_.ref;
+      undo_ = {};
+      extend(*held[0]);
+    } else {
+      startPiece(*held[0]);
+    }
+    for (std::size_t i = 1; i < n; ++i) add(*held[i]);
+    add(m);
+  }
+
+  const maps::RoadNetwork& net_;
+  maps::Router router_;
+  maps::RouteResult route_;
+  double jitter_m_, max_gap_m_;
+  std::vector<RoutePiece> pieces_;
+  const RoutePoint* ref_ = nullptr;
+  std::array<const RoutePoint*, kMaxHeld> held_{};
+  std::size_t held_count_ = 0;
+  struct Undo {  ///< the piece before its last extension
+    const RoutePoint* ref = nullptr;
+    std::size_t edges = 0;
+    double end_offset_m = 0.0;
+  } undo_;
+};
+
+}  // namespace
+
 std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
                                      const std::vector<RoutePoint>& points, double jitter_m,
                                      double max_gap_m) {
-  std::vector<RoutePiece> pieces;
-  maps::Router router(net);
-  maps::RouteResult route;
-  const RoutePoint* ref = nullptr;
-  int skipped = 0;  // detour points skipped in a row
-  for (const RoutePoint& m : points) {
-    if (!ref || m.break_before || skipped >= 3) {  // a wrong reference must not block the rest
-      skipped = 0;
-      pieces.emplace_back();
-      pieces.back().edges.push_back(m.edge);
-      pieces.back().start_offset_m = pieces.back().end_offset_m = m.offset_m;
-      ref = &m;
-      continue;
-    }
-    RoutePiece& rp = pieces.back();
-    const bool behind =
-        (m.edge == ref->edge && m.offset_m <= ref->offset_m &&
-         ref->offset_m - m.offset_m <= jitter_m) ||
-        (m.edge != ref->edge &&
-         router.route({m.edge, m.offset_m}, {ref->edge, ref->offset_m}, jitter_m, route));
-    if (behind) continue;
-    bool ok = router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, max_gap_m, route);
-    if (!ok) {
-      router.setAllowUTurns(true);  // the decoder may have linked these with a U-turn
-      ok = router.route({ref->edge, ref->offset_m}, {m.edge, m.offset_m}, max_gap_m, route);
-      router.setAllowUTurns(false);
-    }
-    if (ok) {
-      // A point that only a long detour reaches (a momentary wrong direction or road) is an
-      // outlier of the decisions, not a loop the car drove: skip it.
-      const EastNorth a = maps::pointAlongEdge(net, ref->edge, ref->offset_m).snapped;
-      const EastNorth b = maps::pointAlongEdge(net, m.edge, m.offset_m).snapped;
-      const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
-      const double driven = m.travelled_m - ref->travelled_m;  // NaN without an odometer
-      const bool too_far_for_odometer =
-          std::isfinite(driven) && route.distance_m > 2.0 * driven + 30.0;
-      if (route.distance_m > 3.0 * straight + 60.0 || too_far_for_odometer) {
-        ++skipped;
-        continue;
-      }
-    }
-    skipped = 0;
-    if (!ok) {  // nothing joins them: a new piece
-      pieces.emplace_back();
-      pieces.back().edges.push_back(m.edge);
-      pieces.back().start_offset_m = pieces.back().end_offset_m = m.offset_m;
-      ref = &m;
-      continue;
-    }
-    for (std::size_t i = 1; i < route.edges.size(); ++i) rp.edges.push_back(route.edges[i]);
-    rp.end_offset_m = m.offset_m;
-    ref = &m;
-  }
-  return pieces;
+  PieceBuilder b(net, jitter_m, max_gap_m);
+  for (const RoutePoint& m : points) b.add(m);
+  return b.take();
 }
 
 std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,

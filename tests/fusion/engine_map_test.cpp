@@ -41,7 +41,7 @@ struct GridRun {
   double distance_m = 0.0;
   double odo_scale = 0.0;
   double last_wrong_road_s = -1.0;  ///< last time the engine's road was not the car's
-  MapAidCounters map;
+  MapDiagnostics map;
 };
 
 struct GridDrive {
@@ -64,14 +64,17 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
   om.pulse_m = 0.4;
   sim::OdometerSimulator odo(om, 13);
   sim::GpsSimulator gps({}, 14);
-  Engine e(cfg, &net);
+  EngineConfig c = cfg;
+  c.start.position_sd_m = 1.0;  // started where the car is, heading known
+  c.start.heading_sd_deg = 1.0;
+  Engine e(c, &net);
   const double dt = 0.1;
   GridRun r;
   std::size_t n = 0;
   const sim::TruthState first = car.step(dt);
   e.setStart(net.frame().reverse(
                  {first.east_m + d.start_offset.east_m, first.north_m + d.start_offset.north_m}),
-             1.0, first.heading_deg, 1.0);
+             first.heading_deg);
   for (double t = 2 * dt; t <= d.duration_s; t += dt) {
     const sim::TruthState& s = car.step(dt);
     e.pushOdometer({s.time_s, odo.advance(s.speed_mps * dt), false});
@@ -97,12 +100,13 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
     if (mid_block && est.way_id != net.edge(truth_edge).way_id.value()) {
       r.last_wrong_road_s = s.time_s;
     }
+    if (getenv("DBGRING") && std::fmod(s.time_s + 1e-6, 5.0) < 0.1) std::fprintf(stderr, "t %.1f truth way %lld off %.0f est way %lld conf %.2f herr %.1f perr %.1f sd %.1f\n", s.time_s, (long long)net.edge(truth_edge).way_id.value(), car.offsetM(), (long long)est.way_id, est.match_conf, he, r.end_error_m, est.pos_sd_m);
   }
   r.rms_error_m = std::sqrt(r.rms_error_m / static_cast<double>(std::max<std::size_t>(n, 1)));
   r.heading_rms_deg =
       std::sqrt(r.heading_rms_deg / static_cast<double>(std::max<std::size_t>(n, 1)));
   r.odo_scale = e.estimate().odo_scale;
-  r.map = e.mapAid()->counters();
+  r.map = e.diagnostics().map;
   return r;
 }
 
@@ -114,11 +118,11 @@ TEST(
   const auto net = cityGrid();
   EngineConfig all;  // road heading, across the road, along it at turns
   EngineConfig turns_only;
-  turns_only.map.across_feedback = false;
+  turns_only.map.across_road.enabled = false;
   EngineConfig across_only;
-  across_only.map.turn_feedback = false;
+  across_only.map.junction_turn.enabled = false;
   EngineConfig heading_only;
-  heading_only.map.position_feedback = false;
+  heading_only.map.across_road.enabled = heading_only.map.junction_turn.enabled = false;
   const GridRun a = drive(net, all, {});
   const GridRun t = drive(net, turns_only, {});
   const GridRun c = drive(net, across_only, {});
@@ -196,7 +200,7 @@ TEST(EngineWithMap, GivenAGyroOnlyCarOnARingRoadWhenRoadHeadingOnBendsIsFedThenT
   d.duration_s = 600.0;
   EngineConfig bends;
   EngineConfig straights_only;
-  straights_only.map.curve_heading_feedback = false;
+  straights_only.map.curve_heading.enabled = false;
   const GridRun on = drive(net, bends, d);
   const GridRun off = drive(net, straights_only, d);
   std::printf(

@@ -42,7 +42,7 @@ struct Scenario {
     gyro.bias_dps = 0.2;
     compass.off_x_ut = 3.0;
     compass.off_y_ut = -2.0;
-    engine.heading.compass_noise_frac = 0.01;
+    engine.compass.noise_frac = 0.01;
   }
 };
 
@@ -130,13 +130,13 @@ TEST(Engine, GivenMultipathJumpsWhenGpsIsFusedThenJumpsAreRejectedAndTrackStaysT
   sc.gps.outlier_probability = 0.05;
   sc.gps.outlier_m = 60.0;
   const auto r = run(sc);
-  const auto& pc = r->engine.positionFilter().counters();
+  const GpsCounters pc = r->engine.diagnostics().gps;
   std::printf(
       "[simulated] %zu multipath jumps written, %zu rejected, %zu resets; position p95 "
       "%.1f m\n",
-      r->outliers_written, pc.gps_rejected_outlier, pc.gps_resets, r->p95_error_m);
-  EXPECT_GE(pc.gps_rejected_outlier, r->outliers_written * 9 / 10);
-  EXPECT_EQ(pc.gps_resets, 0u);
+      r->outliers_written, pc.rejected_outlier, pc.resets, r->p95_error_m);
+  EXPECT_GE(pc.rejected_outlier, r->outliers_written * 9 / 10);
+  EXPECT_EQ(pc.resets, 0u);
   EXPECT_LT(r->p95_error_m, 6.0);
 }
 
@@ -156,7 +156,7 @@ TEST(Engine, GivenBadSamplesWhenPushedThenCountedSkippedAndEstimateStaysFinite) 
   bad.lat_deg = 0.0;
   bad.lon_deg = 0.0;
   e.pushGps(bad);
-  const auto& c = e.counters();
+  const EngineCounters c = e.diagnostics().samples;
   EXPECT_EQ(c.gyro_invalid, 2u);
   EXPECT_EQ(c.gyro_out_of_order, 1u);
   EXPECT_EQ(c.speed_invalid, 1u);
@@ -174,7 +174,7 @@ TEST(Engine, GivenATimeJumpWhenGyroResumesThenJumpCountedAndHeadingWidened) {
   for (int i = 1; i <= 10; ++i) e.pushGyro({0.1 * i, 0.0});
   const double sd_before = e.estimate().heading_sd_deg;
   e.pushGyro({60.0, 10.0});
-  EXPECT_EQ(e.counters().time_jumps, 1u);
+  EXPECT_EQ(e.diagnostics().samples.time_jumps, 1u);
   EXPECT_GT(e.estimate().heading_sd_deg, sd_before);
   EXPECT_TRUE(std::isfinite(e.estimate().heading_deg));
 }
@@ -192,19 +192,19 @@ TEST(Engine, GivenTheClockStepsBackWhenGyroResumesThenAJumpIsCountedAndTheDriveG
   const double pos_sd = e.estimate().pos_sd_m;
   // The clock restarts at 1000 s below (a receiver reboot, a new time base).
   e.pushGyro({-990.0, 0.0});
-  EXPECT_EQ(e.counters().time_jumps, 1u);
-  EXPECT_EQ(e.counters().gyro_out_of_order, 0u);
+  EXPECT_EQ(e.diagnostics().samples.time_jumps, 1u);
+  EXPECT_EQ(e.diagnostics().samples.gyro_out_of_order, 0u);
   EXPECT_GT(e.estimate().heading_sd_deg, heading_sd + 10.0);  // moving: it may have turned
   EXPECT_GT(e.estimate().pos_sd_m, pos_sd + 20.0);            // and driven 10 m/s * 5 s
   // After it, samples on the new clock integrate again.
-  const double before = e.distanceM();
+  const double before = e.diagnostics().distance_m;
   for (int i = 1; i <= 50; ++i) {
     e.pushSpeed({-990.0 + 0.1 * i, 10.0, false});
     e.pushGyro({-990.0 + 0.1 * i, 0.0});
   }
-  EXPECT_EQ(e.counters().gyro, 151u);
-  EXPECT_NEAR(e.distanceM() - before, 50.0, 1.0);
-  EXPECT_EQ(e.counters().skipped(), 0u);
+  EXPECT_EQ(e.diagnostics().samples.gyro, 151u);
+  EXPECT_NEAR(e.diagnostics().distance_m - before, 50.0, 1.0);
+  EXPECT_EQ(e.diagnostics().samples.skipped(), 0u);
 }
 
 TEST(Engine, GivenSensorsSlightlyOutOfOrderWhenPushedThenTheyAreUsedAndOnlyStaleOnesSkipped) {
@@ -216,15 +216,15 @@ TEST(Engine, GivenSensorsSlightlyOutOfOrderWhenPushedThenTheyAreUsedAndOnlyStale
   e.pushSpeed({1.7, 5.0, false});   // 0.3 s behind: used
   f.time_s = 1.0;                   // a fix delivered 1 s late: used
   e.pushGps(f);
-  EXPECT_EQ(e.counters().compass, 1u);
-  EXPECT_EQ(e.counters().speed, 1u);
-  EXPECT_EQ(e.counters().gps, 2u);
-  EXPECT_EQ(e.counters().stale, 0u);
+  EXPECT_EQ(e.diagnostics().samples.compass, 1u);
+  EXPECT_EQ(e.diagnostics().samples.speed, 1u);
+  EXPECT_EQ(e.diagnostics().samples.gps, 2u);
+  EXPECT_EQ(e.diagnostics().samples.stale, 0u);
   e.pushCompass({1.0, 30.0, 0.0});  // 1 s behind: stale
   f.time_s = 0.0;                   // 2 s late: stale
   e.pushGps(f);
-  EXPECT_EQ(e.counters().stale, 2u);
-  EXPECT_EQ(e.counters().skipped(), 2u);
+  EXPECT_EQ(e.diagnostics().samples.stale, 2u);
+  EXPECT_EQ(e.diagnostics().samples.skipped(), 2u);
 }
 
 TEST(Engine, GivenGpsFixesDeliveredLateWhenPushedThenEachIsComparedWithWhereTheCarWasThen) {
@@ -262,8 +262,8 @@ TEST(Engine, GivenGpsFixesDeliveredLateWhenPushedThenEachIsComparedWithWhereTheC
   const double rms_m = std::sqrt(sum2 / static_cast<double>(n));
   std::printf("[simulated] %zu GPS fixes 0.8 s late: position RMS %.2f m, worst %.2f m\n",
               late_fixes, rms_m, worst_m);
-  EXPECT_EQ(e.counters().gps, late_fixes);
-  EXPECT_EQ(e.counters().stale, 0u);
+  EXPECT_EQ(e.diagnostics().samples.gps, late_fixes);
+  EXPECT_EQ(e.diagnostics().samples.stale, 0u);
   EXPECT_LT(rms_m, 1.0);
   EXPECT_LT(worst_m, 3.0);
 }
@@ -280,12 +280,11 @@ TEST(Engine, GivenStandstillWithBiasedGyroWhenZeroRateUpdatesRunThenBiasFoundAnd
   EXPECT_NEAR(wrap180Deg(e.estimate().heading_deg - h0), 0.0, 0.01);
 }
 
-TEST(HeadingFilterCovariance,
+TEST(EngineCovariance,
      GivenThreeHoursWithAnHourStandingWhenFilteredThenPStaysSymmetricPositiveAndCalibrationStill) {
-  HeadingFilterConfig cfg;
-  cfg.compass_noise_frac = 0.01;
-  cfg.estimate_gyro_scale = true;
-  HeadingFilter f(cfg);
+  EngineConfig cfg;
+  cfg.compass.noise_frac = 0.01;
+  Engine f(cfg);
   sim::UrbanDrive drive({}, 3);
   sim::GyroSimulator gyro({}, 4);
   sim::CompassSimulator compass({}, 10800.0, 5);
@@ -299,29 +298,30 @@ TEST(HeadingFilterCovariance,
       s.yaw_rate_dps = 0.0;
       s.speed_mps = 0.0;
     }
-    f.predict(0.1, gyro.measure(t, 0.1, s.yaw_rate_dps), s.speed_mps == 0.0);
-    const CompassSample c = compass.measure(t, s.heading_deg);
-    f.updateCompass(t, c.mag_x, c.mag_y);
-    if (i % 100 == 0 && f.initialized()) {
-      const HeadingMatrix& P = f.covariance();
+    f.pushGyro({t, gyro.measure(t, 0.1, s.yaw_rate_dps)});
+    f.pushSpeed({t, s.speed_mps, false});
+    f.pushCompass(compass.measure(t, s.heading_deg));
+    if (i % 100 == 0 && f.filter().headingKnown()) {
+      const NavMatrix& P = f.filter().covariance();
       max_asym = std::max(max_asym, (P - P.transpose()).cwiseAbs().maxCoeff());
-      Eigen::SelfAdjointEigenSolver<HeadingMatrix> es(P);
-      // The scale's variance is tiny but must stay positive.
+      Eigen::SelfAdjointEigenSolver<NavMatrix> es(P);
+      // States not started have zero variance; every other eigenvalue stays positive.
       min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
     }
-    if (t == 3600.0 || i == 35999) off_at_stop = f.magOffX();
-    if (standing)
-      max_move_standing = std::max(max_move_standing, std::abs(f.magOffX() - off_at_stop));
+    if (t == 3600.0 || i == 35999) off_at_stop = f.estimate().mag_off_x;
+    if (standing) {
+      max_move_standing = std::max(max_move_standing, std::abs(f.estimate().mag_off_x - off_at_stop));
+    }
   }
   std::printf(
       "min eigenvalue %.3g, max asymmetry %.3g, offset moved %.4f uT while standing, "
       "heading sd at end %.3f deg\n",
-      min_eig, max_asym, max_move_standing, f.headingSdDeg());
-  EXPECT_GT(min_eig, 0.0);
+      min_eig, max_asym, max_move_standing, f.estimate().heading_sd_deg);
+  EXPECT_GE(min_eig, -1e-12);
   EXPECT_LT(max_asym, 1e-12);
   EXPECT_LT(max_move_standing, 0.05);
-  EXPECT_GT(f.headingSdDeg(), 0.01);  // not collapsed
-  EXPECT_LT(f.headingSdDeg(), 2.0);
+  EXPECT_GT(f.estimate().heading_sd_deg, 0.01);  // not collapsed
+  EXPECT_LT(f.estimate().heading_sd_deg, 2.0);
 }
 
 }  // namespace nav::fusion

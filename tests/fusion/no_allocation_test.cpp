@@ -100,7 +100,7 @@ TEST_P(EngineRealTime,
       "%zu after\n",
       GetParam(), samples, at_start, during);
   EXPECT_GT(samples, 38000u);
-  EXPECT_GT(e.mapAid()->counters().position_fused, 100u);  // the outage was map-aided
+  EXPECT_GT(e.diagnostics().map.across_fused, 100u);  // the outage was map-aided
   EXPECT_EQ(during, 0u);
 }
 

@@ -69,9 +69,9 @@ class GpsAid {
     MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
     std::optional<Proposal<2>> proposal;
   };
-  /// A fix at `fix` (local frame, already moved to now if it came late) with 1-sigma `sigma_m`.
+  /// A fix at `fix` (local frame, already moved to now if it came late) with its 1-sigma.
   /// Starts the position at the first fix.
-  PositionStep proposePosition(double time_s, const EastNorth& fix, double sigma_m,
+  PositionStep proposePosition(double time_s, const EastNorth& fix, const gps::FixSigma& sigma,
                                NavFilter& filter);
   /// The filter's verdict; resets the position after too many rejections in a row.
   MeasurementStatus recordPosition(const EastNorth& fix, const UpdateResult& r,
@@ -99,6 +99,7 @@ class GpsAid {
   const GpsConfig& config() const { return cfg_; }
   /// The white noise variance the last fix was given, m^2.
   double lastWhiteVarianceM2() const { return last_white_var_m2_; }
+
 
  private:
   double courseSdRad(double speed_mps) const;

@@ -52,15 +52,18 @@ struct VehicleConfig {
 };
 
 /// The GPS receiver's error: a white part and a time-correlated part (first-order Gauss-Markov
-/// per axis), both in proportion to the fix's reported 1-sigma (gps::horizontalSigmaM).
-/// Defaults from the real Berlin urban-canyon drive and simulated open-sky drives
-/// (docs/ENGINE.md): reported accuracies are optimistic where GPS is worst.
+/// per axis), both in proportion to the fix's 1-sigma (gps::fixSigma). A receiver's own
+/// accuracy estimate (gps_acc_m) is optimistic where GPS is worst: the real Berlin
+/// urban-canyon drive's errors are 1.6 times it, mostly correlated over minutes. A sigma from
+/// HDOP times the UERE (or the default) is a total error budget: it is split, not added to.
 struct GpsErrorConfig {
-  double white_frac = 1.0;  ///< white sd = this x the fix's sigma
+  double white_frac = 1.0;  ///< white sd = this x a receiver-reported sigma
   /// Fixes closer together than this are not independent (receiver filtering, multipath that
   /// changes slowly): the white variance is multiplied by this / the spacing.
   double white_correlation_s = 1.0;
-  double bias_frac = 1.5;               ///< stationary sd of the correlated part / fix sigma
+  double bias_frac = 1.5;  ///< correlated part's stationary sd / a receiver-reported sigma
+  double dop_white_frac = 0.6;  ///< the same two for a sigma from HDOP or the default
+  double dop_bias_frac = 0.8;
   double bias_time_constant_s = 120.0;  ///< correlation time of the correlated part
   /// The correlated part's stationary level follows the fixes' sigma with this time constant.
   double bias_level_time_constant_s = 10.0;

@@ -18,8 +18,22 @@ struct FixQualityConfig {
   double speed_sigma_mps = 0.3;
 };
 
-/// 1-sigma horizontal error of a fix, metres: gps_acc_m when present, else hdop * uere_m,
-/// else the default; never below min_sigma_m.
+/// Where a fix's sigma came from.
+enum class SigmaSource : unsigned char {
+  kReceiverAccuracy,  ///< the receiver's own accuracy estimate (gps_acc_m)
+  kDop,               ///< hdop * uere_m (a total error budget)
+  kDefault,           ///< nothing reported: default_sigma_m
+};
+
+struct FixSigma {
+  double sigma_m = 0.0;
+  SigmaSource source = SigmaSource::kDefault;
+};
+
+/// 1-sigma horizontal error of a fix, metres, and its source: gps_acc_m when present, else
+/// hdop * uere_m, else the default; never below min_sigma_m.
+FixSigma fixSigma(const GpsFix& fix, const FixQualityConfig& cfg);
+/// fixSigma(fix, cfg).sigma_m.
 double horizontalSigmaM(const GpsFix& fix, const FixQualityConfig& cfg);
 
 }  // namespace nav::gps
