@@ -1,6 +1,7 @@
 add_library(nav_fusion
   src/models/compass_model.cpp
   src/models/heading_model.cpp
+  src/models/road_tangent_model.cpp
   src/models/gps_position_model.cpp
   src/models/across_road_model.cpp
   src/models/position_offset_model.cpp

@@ -39,13 +39,14 @@ constexpr const char* kHelp =
     "\n";
 
 nlohmann::json statsJson(const ErrorStats& s) {
-  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max},
-          {"count", s.count}};
+  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
 }
 
 nlohmann::json consistencyJson(const Consistency& c) {
-  return {{"within_1sd", c.fraction(1)}, {"within_2sd", c.fraction(2)},
-          {"within_3sd", c.fraction(3)}, {"count", c.count}};
+  return {{"within_1sd", c.fraction(1)},
+          {"within_2sd", c.fraction(2)},
+          {"within_3sd", c.fraction(3)},
+          {"count", c.count}};
 }
 
 ScoringOptions scoringOptions(const Args& args) {
@@ -116,8 +117,11 @@ nlohmann::json evalTrack(const Args& args, bool json) {
   }
   nlohmann::json outages = nlohmann::json::array();
   for (const OutageDrift& d : scorer.outages()) {
-    outages.push_back({{"start_s", d.start_s}, {"end_s", d.end_s}, {"distance_m", d.distance_m},
-                       {"end_error_m", d.end_error_m}, {"drift_fraction", d.driftFraction()},
+    outages.push_back({{"start_s", d.start_s},
+                       {"end_s", d.end_s},
+                       {"distance_m", d.distance_m},
+                       {"end_error_m", d.end_error_m},
+                       {"drift_fraction", d.driftFraction()},
                        {"worst_error_m", d.worst_error_m}});
   }
   return {{"heading_error_deg", statsJson(h)},
@@ -148,10 +152,15 @@ nlohmann::json evalRoute(const Args& args, bool json) {
     return it == lengths.end() ? std::nan("") : it->second;
   });
   if (json) {
-    return {{"route_accuracy", s.accuracy()}, {"route_mismatch", s.mismatch()},
-            {"truth_m", s.truth_m}, {"matched_m", s.matched_m}, {"common_m", s.common_m},
-            {"missing_m", s.missing_m}, {"extra_m", s.extra_m},
-            {"truth_segments", s.truth_segments}, {"matched_segments", s.matched_segments},
+    return {{"route_accuracy", s.accuracy()},
+            {"route_mismatch", s.mismatch()},
+            {"truth_m", s.truth_m},
+            {"matched_m", s.matched_m},
+            {"common_m", s.common_m},
+            {"missing_m", s.missing_m},
+            {"extra_m", s.extra_m},
+            {"truth_segments", s.truth_segments},
+            {"matched_segments", s.matched_segments},
             {"unknown_segments", s.unknown_segments}};
   }
   std::printf("route accuracy: %.4f\nroute mismatch: %.4f\n", s.accuracy(), s.mismatch());
@@ -175,7 +184,7 @@ int runEval(const Argv& argv) {
              {"map", "MAP.gpkg", "road map the routes refer to"},
              {"track", "TRACK.csv", "estimated track (navigator run --out)"},
              {"drive", "DRIVE.csv", "the drive log with truth columns the track came from"},
-             {"outage", "A:B", "GPS outage to report the drift over (may repeat)", true},
+             {"outage", "A:B", "GPS outage to report the drift over", true},
              {"score-after", "S", "heading error counts from S seconds (default 120)"},
              {"min-speed-mps", "V", "heading error counts only where the speed is at least V"},
              {"consistency-after", "S",

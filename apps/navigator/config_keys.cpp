@@ -9,8 +9,10 @@
 namespace nav::cli {
 namespace {
 // The key is the field's path itself: the two cannot drift apart.
-#define NAV_CONFIG_KEY(path) \
-  ConfigKey { #path, [](fusion::EngineConfig& c) -> ConfigField { return &c.path; } }
+#define NAV_CONFIG_KEY(path)                                               \
+  ConfigKey {                                                              \
+#path, [](fusion::EngineConfig & c) -> ConfigField { return &c.path; } \
+  }
 }  // namespace
 
 const std::vector<ConfigKey>& configKeys() {
@@ -141,8 +143,9 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(map.curve_heading.enabled),
       NAV_CONFIG_KEY(map.curve_heading.min_distance_m),
       NAV_CONFIG_KEY(map.curve_heading.follow_max_deg),
-      NAV_CONFIG_KEY(map.curve_heading.max_sd_deg),
-      NAV_CONFIG_KEY(map.curve_heading.min_along_sd_m),
+      NAV_CONFIG_KEY(map.curve_heading.tangent_half_window_m),
+      NAV_CONFIG_KEY(map.curve_heading.curvature_window_m),
+      NAV_CONFIG_KEY(map.curve_heading.path_along_sd_m),
       NAV_CONFIG_KEY(map.curve_heading.gate_chi2),
       NAV_CONFIG_KEY(map.across_road.enabled),
       NAV_CONFIG_KEY(map.across_road.sd_m),
@@ -151,6 +154,7 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(map.across_road.heading_gap_sigmas),
       NAV_CONFIG_KEY(map.across_road.gate_chi2),
       NAV_CONFIG_KEY(map.junction_turn.enabled),
+      NAV_CONFIG_KEY(map.junction_turn.with_across_road),
       NAV_CONFIG_KEY(map.junction_turn.point_sd_m),
       NAV_CONFIG_KEY(map.junction_turn.match_max_deg),
       NAV_CONFIG_KEY(map.junction_turn.wait_epochs),
@@ -245,7 +249,8 @@ struct Setter {
   }
   std::string operator()(int* v) const {
     const auto d = parseFiniteDouble(text);
-    if (!d || *d != std::floor(*d) || std::abs(*d) > 1e9) return "'" + text + "' is not a whole number";
+    if (!d || *d != std::floor(*d) || std::abs(*d) > 1e9)
+      return "'" + text + "' is not a whole number";
     *v = static_cast<int>(*d);
     return {};
   }

@@ -4,9 +4,38 @@
 #include <cmath>
 
 #include "nav/core/angles.hpp"
-#include "nav/fusion/models/heading_model.hpp"
+#include "nav/fusion/models/road_tangent_model.hpp"
 
 namespace nav::fusion {
+namespace {
+
+/// A straight line through two points of an edge: its bearing and where along the edge its
+/// middle is. On a bend drawn as a polyline the bearing of the segment under a point is the
+/// tangent somewhere else (up to half a vertex's angle off); a chord over a few vertices is the
+/// tangent at its middle.
+struct Chord {
+  double bearing_rad = 0.0;
+  double middle_m = 0.0;
+  double length_m = 0.0;
+};
+
+Chord chordOf(const maps::RoadNetwork& net, EdgeIndex e, double from_m, double to_m) {
+  const double len = net.edge(e).length_m;
+  const double a = std::clamp(from_m, 0.0, len), b = std::clamp(to_m, 0.0, len);
+  Chord c;
+  c.middle_m = 0.5 * (a + b);
+  c.length_m = b - a;
+  if (c.length_m < 1e-3) {
+    c.bearing_rad = maps::pointAlongEdge(net, e, c.middle_m).bearing_rad;
+    return c;
+  }
+  const EastNorth p = maps::pointAlongEdge(net, e, a).snapped;
+  const EastNorth q = maps::pointAlongEdge(net, e, b).snapped;
+  c.bearing_rad = std::atan2(q.east_m - p.east_m, q.north_m - p.north_m);
+  return c;
+}
+
+}  // namespace
 
 std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
                                                     const NavFilter& filter) const {
@@ -16,17 +45,30 @@ std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
       m.offset_m < d) {
     return std::nullopt;
   }
-  const double back = maps::pointAlongEdge(*epoch.net, m.edge, m.offset_m - d).bearing_rad;
-  const double road_turn = wrapPi(m.bearing_rad - back);
+  const maps::RoadNetwork& net = *epoch.net;
+  const double half = std::max(cfg_.tangent_half_window_m, 0.5 * d);
+  const Chord now = chordOf(net, m.edge, m.offset_m - half, m.offset_m + half);
+  const Chord back = chordOf(net, m.edge, m.offset_m - d - half, m.offset_m - d + half);
+  const double road_turn = wrapPi(now.bearing_rad - back.bearing_rad);
   if (std::abs(road_turn - epoch.epoch_turn_rad) > degToRad(cfg_.follow_max_deg)) {
     return std::nullopt;
   }
-  const double curvature_deg_per_m = radToDeg(std::abs(road_turn)) / d;
-  const double along_sd_m = std::max(filter.positionSdM(), cfg_.min_along_sd_m);
-  const double sd_deg = std::hypot(road_sd_deg_, curvature_deg_per_m * along_sd_m);
-  if (sd_deg > cfg_.max_sd_deg) return std::nullopt;
+  // The curvature from two chords either side of the car, each over several vertices.
+  const double w = cfg_.curvature_window_m;
+  const Chord before = chordOf(net, m.edge, now.middle_m - w, now.middle_m);
+  const Chord after = chordOf(net, m.edge, now.middle_m, now.middle_m + w);
+  const double between_m = after.middle_m - before.middle_m;
+  if (between_m < 0.25 * w) return std::nullopt;  // too near the edge's ends to tell
+  models::RoadTangent road;
+  road.on_road = maps::pointAlongEdge(net, m.edge, now.middle_m).snapped;
+  road.bearing_rad = now.bearing_rad;
+  road.curvature_rad_per_m = wrapPi(after.bearing_rad - before.bearing_rad) / between_m;
   Proposal<1> p;
-  p.measurement = models::courseMeasurement(filter.state(), m.bearing_rad, degToRad(sd_deg));
+  // The car's path and the drawn road part by a few metres along a bend (corners cut, vertices
+  // placed by hand): the bearing at the car's place is uncertain by the curvature times that.
+  const double sd_rad =
+      std::hypot(degToRad(road_sd_deg_), road.curvature_rad_per_m * cfg_.path_along_sd_m);
+  p.measurement = models::roadTangentMeasurement(filter.state(), road, sd_rad);
   p.gate_chi2 = cfg_.gate_chi2;
   return p;
 }

@@ -36,7 +36,7 @@ std::optional<EdgeIndex> JunctionTurnAid::wayIn(const MapEpoch& epoch) const {
 std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
                                                     const NavFilter& filter) const {
   (void)filter;
-  if (!cfg_.enabled || !pending_ || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
+  if (!active_ || !pending_ || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
     return std::nullopt;
   }
   const std::optional<EdgeIndex> in = wayIn(epoch);

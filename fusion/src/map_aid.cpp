@@ -21,12 +21,11 @@ MapAid::MapAid(const maps::RoadNetwork& net, const MapAidConfig& cfg)
       road_heading_(cfg.road_heading),
       curve_heading_(cfg.curve_heading, cfg.road_heading.sd_deg),
       across_road_(cfg.across_road),
-      junction_(cfg.junction_turn, cfg.across_road.lane_offset_m) {
+      junction_(cfg.junction_turn, cfg.across_road.lane_offset_m, cfg.across_road.enabled) {
   motion_.recent_turn_rad.fill(kPi);  // unknown: not straight
 }
 
-void MapAid::addMotion(double distance_m, double turn_rad, double heading_rad,
-                       const EastNorth& p) {
+void MapAid::addMotion(double distance_m, double turn_rad, double heading_rad, const EastNorth& p) {
   motion_.distance_since_m += distance_m;
   motion_.turn_since_rad += turn_rad;
   junction_.addMotion(distance_m, heading_rad, p);
@@ -77,8 +76,7 @@ bool MapAid::carStraight() const {
 }
 
 std::optional<MapEpoch> MapAid::step(double time_s, double speed_mps, bool reverse,
-                                     const NavFilter& filter,
-                                     std::optional<double> compass_fused_s,
+                                     const NavFilter& filter, std::optional<double> compass_fused_s,
                                      bool compass_calibrated) {
   if ((motion_.next_epoch_s && time_s < *motion_.next_epoch_s) || !filter.headingKnown() ||
       !filter.positionKnown()) {
@@ -106,9 +104,8 @@ std::optional<MapEpoch> MapAid::step(double time_s, double speed_mps, bool rever
   e.epoch_distance_m = motion_.epoch_distance_m;
   const bool gps_recent = motion_.last_gps_s && time_s - *motion_.last_gps_s <= cfg_.gps_quiet_s;
   e.gps_quiet = !gps_recent;
-  e.heading_vouched =
-      gps_recent ||
-      (compass_calibrated && compass_fused_s && time_s - *compass_fused_s <= cfg_.compass_recent_s);
+  e.heading_vouched = gps_recent || (compass_calibrated && compass_fused_s &&
+                                     time_s - *compass_fused_s <= cfg_.compass_recent_s);
   e.history = motion_.history;
   return e;
 }

@@ -12,7 +12,9 @@ namespace {
 using test::capturedNumber;
 using test::dataPath;
 using test::navigator;
+using test::numberAt;
 using test::runCommand;
+using test::runJson;
 using test::TempDir;
 
 std::size_t lines(const std::string& path) {
@@ -29,27 +31,25 @@ TEST(
     GivenTheRealRav4LogWithGps20To50sWithheldWhenReplayedThenCompassKeptOutHeadingWithin2DegAndDriftUnder2Percent) {
   TempDir dir;
   const std::string track = dir.file("track.csv");
-  const auto r = runCommand(navigator() + " run --drive " + dataPath("rav4_i280.csv") + " --out " +
-                            track + " --date 2018-08-02 --gps-outage 20:50 --score-after 2");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::printf("%s", r.output.c_str());
+  const auto r =
+      runJson(navigator() + " run --json --drive " + dataPath("rav4_i280.csv") + " --out " + track +
+              " --date 2018-08-02 --gps-outage 20:50 --score-after 2");
+  ASSERT_EQ(r.exit_code, 0) << r.errors;
+  std::printf("[RAV4] %s\n", r.json.dump().c_str());
   // One row per gyro sample (6256) plus the header.
   EXPECT_EQ(lines(track), 6257u);
   // The raw compass (hard iron 7x the field, no turns) is never fused into the heading.
-  EXPECT_EQ(capturedNumber(r.output, "compass readings: 592: fused ([0-9]+)"), 0.0);
-  EXPECT_NE(r.output.find("compass calibrated never"), std::string::npos);
-  const double heading_max = capturedNumber(
-      r.output, "heading error: RMS [0-9.]+, median [0-9.]+, 95th pct [0-9.]+, max ([0-9.]+) deg");
-  EXPECT_GE(heading_max, 0.0);
-  EXPECT_LT(heading_max, 2.0);
-  const double drift_pct =
-      capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)");
-  const double driven = capturedNumber(r.output, "gps outage 20.0-50.0 s: ([0-9.]+) m driven");
-  EXPECT_GT(driven, 400.0);
-  EXPECT_GE(drift_pct, 0.0);
-  EXPECT_LT(drift_pct, 2.0);
+  EXPECT_EQ(numberAt(r.json, "/compass/readings"), 592.0);
+  EXPECT_EQ(numberAt(r.json, "/compass/fused"), 0.0);
+  EXPECT_TRUE(r.json["compass"]["calibrated_at_s"].is_null());
+  EXPECT_LT(numberAt(r.json, "/truth/heading_error_deg/max"), 2.0);
+  EXPECT_GT(numberAt(r.json, "/truth/outages/0/distance_m"), 400.0);
+  EXPECT_LT(numberAt(r.json, "/truth/outages/0/drift_fraction"), 0.02);
   // CAN speed reads ~0.8 % low: the odometer scale is learned from GPS speed.
-  EXPECT_NEAR(capturedNumber(r.output, "odometer scale ([0-9.]+)"), 1.008, 0.004);
+  EXPECT_NEAR(numberAt(r.json, "/calibration/odometer_scale"), 1.008, 0.004);
+  // Its reported uncertainty holds: errors within 3 sd nearly always.
+  EXPECT_GT(numberAt(r.json, "/truth/heading_consistency/within_3sd"), 0.95);
+  EXPECT_GT(numberAt(r.json, "/truth/position_consistency/within_3sd"), 0.95);
 }
 
 TEST(RunSimulated, GivenASimulatedUrbanDriveWhenReplayedThenHeadingRmsUnder1DegAndTrackComplete) {
@@ -66,14 +66,14 @@ TEST(RunSimulated, GivenASimulatedUrbanDriveWhenReplayedThenHeadingRmsUnder1DegA
     sim::writeSimulatedDrive(cfg, out);
   }
   const std::string track = dir.file("track.csv");
-  const auto r = runCommand(navigator() + " run --drive " + drive + " --out " + track +
-                            " --declination-deg -7.4 --gps-outage 400:700 --geojson " +
-                            dir.file("t.json") + " --gpx " + dir.file("t.gpx"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::printf("[simulated] %s", r.output.c_str());
+  const auto r = runJson(navigator() + " run --json --drive " + drive + " --out " + track +
+                         " --declination-deg -7.4 --gps-outage 400:700 --geojson " +
+                         dir.file("t.json") + " --gpx " + dir.file("t.gpx"));
+  ASSERT_EQ(r.exit_code, 0) << r.errors;
+  std::printf("[simulated] %s\n", r.json.dump().c_str());
   EXPECT_EQ(lines(track), 9001u);
-  EXPECT_LT(capturedNumber(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
-  EXPECT_LT(capturedNumber(r.output, "end error [0-9.]+ m \\(([0-9.]+) % of distance\\)"), 2.0);
+  EXPECT_LT(numberAt(r.json, "/truth/heading_error_deg/rms"), 1.0);
+  EXPECT_LT(numberAt(r.json, "/truth/outages/0/drift_fraction"), 0.02);
   std::ifstream json(dir.file("t.json"));
   std::string text((std::istreambuf_iterator<char>(json)), {});
   EXPECT_NE(text.find("\"FeatureCollection\""), std::string::npos);

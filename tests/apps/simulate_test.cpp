@@ -3,6 +3,7 @@
 
 #include <regex>
 
+#include "nav/core/angles.hpp"
 #include "run_command.hpp"
 
 namespace nav {
@@ -10,7 +11,9 @@ namespace {
 using test::capturedNumber;
 using test::dataPath;
 using test::navigator;
+using test::numberAt;
 using test::runCommand;
+using test::runJson;
 using test::TempDir;
 
 class SimulateMonaco : public ::testing::Test {
@@ -87,15 +90,15 @@ TEST_F(SimulateMonaco,
                 .exit_code,
             0);
   const std::string route = dir_->file("hw_route.csv"), track = dir_->file("hw_track.csv");
-  const auto r = runCommand(navigator() + " run --quiet --map " + map_ + " --drive " + drive +
-                            " --out " + track + " --route-out " + route + " --gps-outage 600:1200");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::printf("[simulated highway, with map] %s", r.output.substr(r.output.find("map:")).c_str());
-  EXPECT_GT(capturedNumber(r.output, "road heading fused ([0-9]+)"), 100.0);
-  EXPECT_GT(capturedNumber(r.output, "across-road position fused ([0-9]+)"), 100.0);
-  const auto e =
-      runCommand(navigator() + " eval --route " + route + " --gt-route " + gt + " --map " + map_);
-  const double acc = capturedNumber(e.output, "route accuracy: ([0-9.]+)");
+  const auto r = runJson(navigator() + " run --json --quiet --map " + map_ + " --drive " + drive +
+                         " --out " + track + " --route-out " + route + " --gps-outage 600:1200");
+  ASSERT_EQ(r.exit_code, 0) << r.errors;
+  std::printf("[simulated highway, with map] %s\n", r.json["map"].dump().c_str());
+  EXPECT_GT(numberAt(r.json, "/map/road_heading_fused"), 100.0);
+  EXPECT_GT(numberAt(r.json, "/map/across_fused"), 100.0);
+  const auto e = runJson(navigator() + " eval --json --route " + route + " --gt-route " + gt +
+                         " --map " + map_);
+  const double acc = numberAt(e.json, "/route_accuracy");
   std::printf("[simulated highway, with map] engine route accuracy %.4f\n", acc);
   EXPECT_GE(acc, 0.99);
   // Every track row after the first GPS fix names its road.
@@ -104,19 +107,22 @@ TEST_F(SimulateMonaco,
 
 TEST_F(SimulateMonaco, GivenTheBundledSampleDriveWhenReplayedWithTheMapThenTheIssueFiguresHold) {
   const std::string route = dir_->file("sample_route.csv");
-  const auto r = runCommand(navigator() + " run --quiet --date 2026-12-13 --drive " +
-                            std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_drive.csv.gz" +
-                            " --map " + map_ + " --out " + dir_->file("sample_track.csv") +
-                            " --gps-outage 600:1200 --route-out " + route);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto e = runCommand(navigator() + " eval --route " + route + " --gt-route " +
-                            std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_truth_route.csv" +
-                            " --map " + map_);
-  ASSERT_EQ(e.exit_code, 0) << e.output;
-  EXPECT_EQ(capturedNumber(r.output, "track rows: ([0-9]+)"), 18000.0);
-  EXPECT_LT(capturedNumber(r.output, "heading error: RMS ([0-9.]+)"), 1.0);
-  EXPECT_LT(capturedNumber(r.output, "worst ([0-9.]+) m"), 15.0);
-  EXPECT_GE(capturedNumber(e.output, "route accuracy: ([0-9.]+)"), 0.99);
+  const auto r = runJson(navigator() + " run --json --quiet --date 2026-12-13 --drive " +
+                         std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_drive.csv.gz" +
+                         " --map " + map_ + " --out " + dir_->file("sample_track.csv") +
+                         " --gps-outage 600:1200 --route-out " + route);
+  ASSERT_EQ(r.exit_code, 0) << r.errors;
+  const auto e = runJson(navigator() + " eval --json --route " + route + " --gt-route " +
+                         std::string(NAV_SOURCE_DIR) + "/data/sample/monaco_truth_route.csv" +
+                         " --map " + map_);
+  ASSERT_EQ(e.exit_code, 0) << e.errors;
+  std::printf("[bundled sample, with map] %s\n", r.json["truth"].dump().c_str());
+  EXPECT_EQ(numberAt(r.json, "/track_rows"), 18000.0);
+  EXPECT_LT(numberAt(r.json, "/truth/heading_error_deg/rms"), 1.0);
+  EXPECT_LT(numberAt(r.json, "/truth/outages/0/worst_error_m"), 15.0);
+  EXPECT_GT(numberAt(r.json, "/truth/heading_consistency/within_3sd"), 0.95);
+  EXPECT_GT(numberAt(r.json, "/truth/position_consistency/within_3sd"), 0.95);
+  EXPECT_GE(numberAt(e.json, "/route_accuracy"), 0.99);
 }
 
 TEST_F(SimulateMonaco, GivenADriveFarFromTheMapWhenRunWithItThenExit2NamingTheMapAndNoTrack) {
@@ -135,9 +141,10 @@ TEST_F(SimulateMonaco,
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("samples: gyro 600, speed 600, gps 60; skipped 0"), std::string::npos)
       << r.output;
-  EXPECT_NEAR(capturedNumber(r.output, "t  60.0 s  [0-9.]+ [0-9.]+  heading +([0-9.]+) deg"), 0.0,
-              1.0)
-      << r.output;
+  // The car drives north: the heading after a minute is within a degree of 0 (or 360).
+  const double heading_deg =
+      capturedNumber(r.output, "t  60.0 s  [0-9.]+ [0-9.]+  heading +([0-9.]+) deg");
+  EXPECT_LT(std::abs(wrap180Deg(heading_deg)), 1.0) << r.output;
   EXPECT_EQ(runCommand(std::string(NAV_EMBED_EXAMPLE_EXE)).exit_code, 2);
 }
 

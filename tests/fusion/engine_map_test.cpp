@@ -100,7 +100,6 @@ GridRun drive(const maps::MemoryRoadNetwork& net, const EngineConfig& cfg, const
     if (mid_block && est.way_id != net.edge(truth_edge).way_id.value()) {
       r.last_wrong_road_s = s.time_s;
     }
-    if (getenv("DBGRING") && std::fmod(s.time_s + 1e-6, 5.0) < 0.1) std::fprintf(stderr, "t %.1f truth way %lld off %.0f est way %lld conf %.2f herr %.1f perr %.1f sd %.1f\n", s.time_s, (long long)net.edge(truth_edge).way_id.value(), car.offsetM(), (long long)est.way_id, est.match_conf, he, r.end_error_m, est.pos_sd_m);
   }
   r.rms_error_m = std::sqrt(r.rms_error_m / static_cast<double>(std::max<std::size_t>(n, 1)));
   r.heading_rms_deg =
@@ -116,7 +115,9 @@ TEST(
     EngineWithMap,
     GivenAnOdometerReading4PercentLongAndNoGpsWhenTheMapCorrectsPositionThenAlongTrackErrorStaysBounded) {
   const auto net = cityGrid();
-  EngineConfig all;  // road heading, across the road, along it at turns
+  EngineConfig all;  // defaults: road heading, across the road (turns only without it)
+  EngineConfig both;
+  both.map.junction_turn.with_across_road = true;
   EngineConfig turns_only;
   turns_only.map.across_road.enabled = false;
   EngineConfig across_only;
@@ -124,6 +125,7 @@ TEST(
   EngineConfig heading_only;
   heading_only.map.across_road.enabled = heading_only.map.junction_turn.enabled = false;
   const GridRun a = drive(net, all, {});
+  const GridRun b = drive(net, both, {});
   const GridRun t = drive(net, turns_only, {});
   const GridRun c = drive(net, across_only, {});
   const GridRun h = drive(net, heading_only, {});
@@ -134,7 +136,8 @@ TEST(
         r.distance_m, what, r.rms_error_m, r.worst_error_m, r.odo_scale, 1.0 / 1.04,
         r.map.turn_fused, r.map.turns_detected, r.map.turn_rejected);
   };
-  line("all feedback", a);
+  line("defaults", a);
+  line("across the road and turns", b);
   line("along at turns only", t);
   line("across the road only", c);
   line("no position feedback", h);
@@ -149,11 +152,18 @@ TEST(
   EXPECT_LT(t.rms_error_m, 0.25 * h.rms_error_m);
   EXPECT_LT(t.worst_error_m, 0.5 * h.worst_error_m);
   EXPECT_LT(std::abs(t.odo_scale - 1.0 / 1.04), 0.004);
-  // All together: the best of both.
-  EXPECT_LT(a.worst_error_m, 15.0);
-  EXPECT_LT(a.rms_error_m, 4.0);
-  EXPECT_LT(a.rms_error_m, c.rms_error_m);
-  EXPECT_LT(std::abs(a.odo_scale - 1.0 / 1.04), 0.004);
+  // Across the road alone bounds it better: on the road after a turn it sees the old road's
+  // along-track error, and the filter's coupling carries it there.
+  EXPECT_LT(c.worst_error_m, 15.0);
+  EXPECT_LT(c.rms_error_m, 4.0);
+  EXPECT_LT(c.rms_error_m, 0.5 * t.rms_error_m);
+  EXPECT_LT(std::abs(c.odo_scale - 1.0 / 1.04), 0.004);
+  // Turns on top add their corner's own error and nothing the across-road aid had not seen:
+  // the defaults fuse turns only when across-road is off, and are the across-road run.
+  EXPECT_EQ(a.map.turn_fused, 0u);
+  EXPECT_DOUBLE_EQ(a.rms_error_m, c.rms_error_m);
+  EXPECT_GT(b.map.turn_fused, 10u);
+  EXPECT_GE(b.rms_error_m, c.rms_error_m);
 }
 
 TEST(EngineWithMap, GivenAStartOnTheWrongStreetWhenGpsReturnsThenTheEngineLeavesIt) {

@@ -1,10 +1,11 @@
 #pragma once
 /// @file curve_heading_aid.hpp
 /// Map feedback on bends: when the car's gyro turned over the last epoch as the matched road
-/// bends over the distance driven, the car follows the bend, and the road's bearing at the
-/// matched point is a heading measurement (models/heading_model.hpp) whose error grows with the
-/// bend's curvature times the position's along-road uncertainty (a wrong along-road position
-/// reads the bearing at the wrong place).
+/// bends over the distance driven, the car follows the bend, and the road's tangent at the car
+/// is a measurement of its course and its along-road position together
+/// (models/road_tangent_model.hpp: a car placed too far along reads the bearing of a later
+/// piece). On a ring road the two trade exactly (the car's pose turned about the centre fits as
+/// well), so a bend alone pins neither.
 
 #include <optional>
 
@@ -16,11 +17,15 @@ namespace nav::fusion {
 
 struct CurveHeadingConfig {
   bool enabled = true;
-  double min_distance_m = 5.0;   ///< driven over the epoch
-  double follow_max_deg = 3.0;   ///< gyro turn against the road's bend over the epoch
-  double max_sd_deg = 6.0;       ///< a larger sd is a wrong match, not a drift: not used
-  double min_along_sd_m = 3.0;   ///< the along-road uncertainty taken, at least
-  double gate_chi2 = 10.8;       ///< 1 dof, 99.9 %
+  double min_distance_m = 5.0;  ///< driven over the epoch
+  double follow_max_deg = 3.0;  ///< gyro turn against the road's bend over the epoch
+  /// The road's tangent is the chord over this far (or half the epoch's distance) each side.
+  double tangent_half_window_m = 5.0;
+  /// The curvature is the change between the chords over this far before and after the car.
+  double curvature_window_m = 30.0;
+  /// How far along a bend the car's path and the drawn road may part (1 sigma).
+  double path_along_sd_m = 8.0;
+  double gate_chi2 = 10.8;  ///< 1 dof, 99.9 %
 };
 
 class CurveHeadingAid {

@@ -4,8 +4,14 @@
 /// (TurnDetector: the instant half the turn was done) is the corner of the two lanes at the
 /// junction node the match turned at, when the match turned there by as much. The difference,
 /// less the map corrections applied since, is a position measurement
-/// (models/position_offset_model.hpp). It bounds the along-track error that no across-road
-/// correction can, and calibrates the odometer scale through the position-scale correlation.
+/// (models/position_offset_model.hpp). It bounds the along-track error and calibrates the
+/// odometer scale through the position-scale correlation.
+///
+/// In the coupled filter the across-road aid on the road after a turn observes the same
+/// along-track error (the old road's along is the new road's across), so by default the turn
+/// is fused only when the across-road aid is off: fused both, the junction point's own error
+/// (where in the corner a car's turn is half done: +-3 m) only adds noise (measured:
+/// docs/ENGINE.md, tests/fusion/engine_map_test.cpp).
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -20,18 +26,22 @@ namespace nav::fusion {
 
 struct JunctionTurnConfig {
   bool enabled = true;
-  double point_sd_m = 4.0;      ///< where in a junction the car's turn is half done
-  double match_max_deg = 30.0;  ///< gyro turn against the road's turn at the node
-  int wait_epochs = 3;          ///< a turn waits this many epochs for a confident match
-  double gate_chi2 = 13.8;      ///< 2 dof, 99.9 %
+  bool with_across_road = false;  ///< fuse turns also while the across-road aid is on
+  double point_sd_m = 4.0;        ///< where in a junction the car's turn is half done
+  double match_max_deg = 30.0;    ///< gyro turn against the road's turn at the node
+  int wait_epochs = 3;            ///< a turn waits this many epochs for a confident match
+  double gate_chi2 = 13.8;        ///< 2 dof, 99.9 %
   TurnDetectorConfig detector;
 };
 
 class JunctionTurnAid {
  public:
-  /// `lane_offset_m`: AcrossRoadConfig::lane_offset_m.
-  JunctionTurnAid(const JunctionTurnConfig& cfg, double lane_offset_m)
-      : cfg_(cfg), lane_offset_m_(lane_offset_m), detector_(cfg.detector) {}
+  /// `lane_offset_m`: AcrossRoadConfig::lane_offset_m; `across_road_on`: its `enabled`.
+  JunctionTurnAid(const JunctionTurnConfig& cfg, double lane_offset_m, bool across_road_on)
+      : cfg_(cfg),
+        lane_offset_m_(lane_offset_m),
+        active_(cfg.enabled && (cfg.with_across_road || !across_road_on)),
+        detector_(cfg.detector) {}
   /// One gyro step: distance driven, heading (rad) and estimated position after it.
   void addMotion(double distance_m, double heading_rad, const EastNorth& position);
   /// The map moved the position by `delta`.
@@ -51,6 +61,7 @@ class JunctionTurnAid {
 
   JunctionTurnConfig cfg_;
   double lane_offset_m_;
+  bool active_;  ///< enabled, and not redundant with the across-road aid
   TurnDetector detector_;
   std::optional<TurnEvent> pending_;
   Eigen::Vector2d corrections_at_event_ = Eigen::Vector2d::Zero();
