@@ -22,6 +22,7 @@ nav_add_test(test_core
 nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp LIBS nav::gps)
 
 nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp apps/simulate_test.cpp apps/engine_acceptance_test.cpp
+          apps/real_drive_test.cpp
   LIBS nav::core nav::sim)
 add_dependencies(test_cli navigator embed_example)
 target_compile_definitions(test_cli PRIVATE NAV_EMBED_EXAMPLE_EXE="$<TARGET_FILE:embed_example>")
@@ -46,3 +47,5 @@ add_dependencies(test_mapmatch navigator)
 # Its own binary: it replaces the global operator new to count allocations.
 nav_add_test(test_engine_realtime SOURCES fusion/no_allocation_test.cpp
   LIBS nav::fusion nav::sim nav::maps)
+
+nav_add_test(test_project SOURCES project/project_checks_test.cpp)

@@ -97,6 +97,7 @@ ReplayResult Replay::run() {
   }
   progress.done();
   warnings_.check(engine_.diagnostics(), opt_);
+  warnings_.finish(engine_.diagnostics());
   // The fixed-lag decisions trail by the matcher's lag: the drive's last metres come from the
   // newest (filtered) match.
   const mapmatch::OnlineMatch& m = engine_.lastMatch();
@@ -118,7 +119,8 @@ void Replay::pushRow(const DriveLogRow& row) {
       ++result_.gps_withheld;
     } else {
       engine_.pushGps(*f);
-      if (checkGpsFix(*f) == SampleCheck::kOk) sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
+      if (checkGpsFix(*f) == SampleCheck::kOk)
+        sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
     }
   }
   noteRoute();

@@ -139,7 +139,8 @@ void printTruth(const RunReport& r) {
   std::printf("against truth:\n");
   if (hs.count > 0) {
     std::printf("  (heading from %.0f s on", r.options.score_after_s);
-    if (r.options.min_speed_mps > 0.0) std::printf(", at %.1f m/s or more", r.options.min_speed_mps);
+    if (r.options.min_speed_mps > 0.0)
+      std::printf(", at %.1f m/s or more", r.options.min_speed_mps);
     std::printf(")\n");
     printErrorStats("  ", "heading error", hs, "deg");
   }
@@ -154,21 +155,25 @@ void printTruth(const RunReport& r) {
 }
 
 nlohmann::json statsJson(const ErrorStats& s) {
-  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max},
-          {"count", s.count}};
+  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
 }
 
 nlohmann::json consistencyJson(const Consistency& c) {
-  return {{"within_1sd", c.fraction(1)}, {"within_2sd", c.fraction(2)},
-          {"within_3sd", c.fraction(3)}, {"count", c.count}};
+  return {{"within_1sd", c.fraction(1)},
+          {"within_2sd", c.fraction(2)},
+          {"within_3sd", c.fraction(3)},
+          {"count", c.count}};
 }
 
 nlohmann::json truthJson(const RunReport& r) {
   const TrackScorer& s = r.scores;
   nlohmann::json outages = nlohmann::json::array();
   for (const OutageDrift& d : s.outages()) {
-    outages.push_back({{"start_s", d.start_s}, {"end_s", d.end_s}, {"distance_m", d.distance_m},
-                       {"end_error_m", d.end_error_m}, {"drift_fraction", d.driftFraction()},
+    outages.push_back({{"start_s", d.start_s},
+                       {"end_s", d.end_s},
+                       {"distance_m", d.distance_m},
+                       {"end_error_m", d.end_error_m},
+                       {"drift_fraction", d.driftFraction()},
                        {"worst_error_m", d.worst_error_m}});
   }
   return {{"heading_error_deg", statsJson(s.heading())},
@@ -187,41 +192,59 @@ nlohmann::json engineJson(const RunReport& r) {
   const fusion::StandstillCounters& st = d.standstill;
   const fusion::MapDiagnostics& m = d.map;
   const Estimate& e = r.final_estimate;
-  return {
-      {"heading", {{"started_at_s", relTime(d.heading_started_at_s, t0)},
-                   {"origin", fusion::headingOriginName(d.heading_origin)},
-                   {"restarts_from_gps_motion", d.heading_restarts_from_gps_motion}}},
-      {"compass", {{"readings", d.samples.compass}, {"fused", c.fused},
-                   {"calibration_only", c.calibration_only}, {"held", c.held_unobservable},
-                   {"rejected_gate", c.rejected_gate}, {"rejected_magnitude", c.rejected_magnitude},
-                   {"rejected_disturbance", c.rejected_disturbance}, {"relearned", c.relearned},
-                   {"recalibrations", c.recalibrations},
-                   {"consistency_failures", c.consistency_failures},
-                   {"state", compassStateName(d.compass_state)},
-                   {"calibrated_at_s", relTime(d.compass_calibrated_at_s, t0)}}},
-      {"gps", {{"fused", g.fused}, {"withheld", r.replay.gps_withheld},
-               {"rejected_outlier", g.rejected_outlier}, {"resets", g.resets},
-               {"course_fused", g.course_fused}, {"course_rejected", g.course_rejected},
-               {"speed_fused", g.speed_fused}}},
-      {"standstill", {{"still_windows", st.still_windows}, {"moving_windows", st.moving_windows},
-                      {"zero_rate_fused", st.zero_rate_fused},
-                      {"zero_rate_rejected", st.zero_rate_rejected}}},
-      {"calibration", {{"gyro_bias_dps", e.gyro_bias_dps}, {"gyro_scale_error", e.gyro_scale},
-                       {"compass_offset", {e.mag_off_x, e.mag_off_y}},
-                       {"compass_semi_axes", {e.mag_amp_x, e.mag_amp_y}},
-                       {"odometer_scale", e.odo_scale}}},
-      {"samples", {{"gyro", d.samples.gyro}, {"skipped", d.samples.skipped()},
-                   {"stale", d.samples.stale}, {"time_jumps", d.samples.time_jumps}}},
-      {"sign_check", {{"gyro", verdictName(d.gyro_sign)},
-                      {"gyro_decided_at_s", relTime(d.gyro_sign_decided_at_s, t0)},
-                      {"gyro_decided_after_m", d.gyro_sign_decided_after_m},
-                      {"compass_axes", verdictName(d.compass_axes)}}},
-      {"map", m.present ? nlohmann::json{{"epochs", m.epochs}, {"matched", m.matched},
-                                         {"road_heading_fused", m.road_heading_fused},
-                                         {"curve_heading_fused", m.curve_heading_fused},
-                                         {"across_fused", m.across_fused},
-                                         {"turn_fused", m.turn_fused}}
-                        : nlohmann::json(nullptr)}};
+  return {{"heading",
+           {{"started_at_s", relTime(d.heading_started_at_s, t0)},
+            {"origin", fusion::headingOriginName(d.heading_origin)},
+            {"restarts_from_gps_motion", d.heading_restarts_from_gps_motion}}},
+          {"compass",
+           {{"readings", d.samples.compass},
+            {"fused", c.fused},
+            {"calibration_only", c.calibration_only},
+            {"held", c.held_unobservable},
+            {"rejected_gate", c.rejected_gate},
+            {"rejected_magnitude", c.rejected_magnitude},
+            {"rejected_disturbance", c.rejected_disturbance},
+            {"relearned", c.relearned},
+            {"recalibrations", c.recalibrations},
+            {"consistency_failures", c.consistency_failures},
+            {"state", compassStateName(d.compass_state)},
+            {"calibrated_at_s", relTime(d.compass_calibrated_at_s, t0)}}},
+          {"gps",
+           {{"fused", g.fused},
+            {"withheld", r.replay.gps_withheld},
+            {"rejected_outlier", g.rejected_outlier},
+            {"resets", g.resets},
+            {"course_fused", g.course_fused},
+            {"course_rejected", g.course_rejected},
+            {"speed_fused", g.speed_fused}}},
+          {"standstill",
+           {{"still_windows", st.still_windows},
+            {"moving_windows", st.moving_windows},
+            {"zero_rate_fused", st.zero_rate_fused},
+            {"zero_rate_rejected", st.zero_rate_rejected}}},
+          {"calibration",
+           {{"gyro_bias_dps", e.gyro_bias_dps},
+            {"gyro_scale_error", e.gyro_scale},
+            {"compass_offset", {e.mag_off_x, e.mag_off_y}},
+            {"compass_semi_axes", {e.mag_amp_x, e.mag_amp_y}},
+            {"odometer_scale", e.odo_scale}}},
+          {"samples",
+           {{"gyro", d.samples.gyro},
+            {"skipped", d.samples.skipped()},
+            {"stale", d.samples.stale},
+            {"time_jumps", d.samples.time_jumps}}},
+          {"sign_check",
+           {{"gyro", verdictName(d.gyro_sign)},
+            {"gyro_decided_at_s", relTime(d.gyro_sign_decided_at_s, t0)},
+            {"gyro_decided_after_m", d.gyro_sign_decided_after_m},
+            {"compass_axes", verdictName(d.compass_axes)}}},
+          {"map", m.present ? nlohmann::json{{"epochs", m.epochs},
+                                             {"matched", m.matched},
+                                             {"road_heading_fused", m.road_heading_fused},
+                                             {"curve_heading_fused", m.curve_heading_fused},
+                                             {"across_fused", m.across_fused},
+                                             {"turn_fused", m.turn_fused}}
+                            : nlohmann::json(nullptr)}};
 }
 
 }  // namespace
@@ -234,20 +257,31 @@ void SignWarnings::check(const fusion::Diagnostics& d, const RunOptions& opt) {
                  "(seen after %.0f m of driving): give --gyro-sign %s\n",
                  d.gyro_sign_decided_after_m, opt.engine.gyro_sign > 0.0 ? "-1" : "1");
   }
-  if (!compass_warned_ && d.compass_axes == SignVerdict::kFlipped &&
-      d.gyro_sign != SignVerdict::kFlipped) {
+  if (!compass_warned_ && d.compass_axes == SignVerdict::kFlipped) {
     compass_warned_ = true;
     std::fprintf(stderr,
-                 "navigator run: warning: the compass turns the other way from the gyro%s: its y "
-                 "axis points right: give --compass-axes x,-y\n",
-                 d.gyro_sign == SignVerdict::kConfirmed ? " (whose sign the GPS motion confirms)"
-                                                        : "");
+                 "navigator run: warning: the compass turns the wrong way (against the gyro, "
+                 "whose sign the GPS motion %s): its y axis points right: give --compass-axes "
+                 "x,-y\n",
+                 d.gyro_sign == SignVerdict::kConfirmed ? "confirms" : "corrected");
   }
+}
+
+void SignWarnings::finish(const fusion::Diagnostics& d) {
+  if (compass_warned_ || gyro_warned_ || !d.compass_opposite_gyro ||
+      d.gyro_sign != SignVerdict::kUnknown) {
+    return;
+  }
+  compass_warned_ = true;
+  std::fprintf(stderr,
+               "navigator run: warning: the compass and the yaw rate turn opposite ways and no "
+               "GPS motion told which is wrong: give --gyro-sign -1 or --compass-axes x,-y\n");
 }
 
 void printRunSummary(const RunReport& r) {
   const ReplayResult& p = r.replay;
-  std::printf("navigator run: %s -> %s\n", r.options.drive_path.c_str(), r.options.out_path.c_str());
+  std::printf("navigator run: %s -> %s\n", r.options.drive_path.c_str(),
+              r.options.out_path.c_str());
   std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven%s%s\n", r.track_rows,
               p.last_s - p.first_s, r.diagnostics.distance_m,
               r.setup.state ? "; warm start from the state file" : "",

@@ -16,6 +16,8 @@ namespace nav::cli {
 class SignWarnings {
  public:
   void check(const fusion::Diagnostics& d, const RunOptions& opt);
+  /// At the end of the drive: the compass and the gyro disagree and nothing told which is wrong.
+  void finish(const fusion::Diagnostics& d);
 
  private:
   bool gyro_warned_ = false;

@@ -110,9 +110,9 @@ CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, Na
   // While it learns, the compass may steer the heading but not teach the gyro: a wrong early
   // calibration would otherwise become a wrong bias that outlives it.
   const StateMask gyro = StateMask::of({kGyroBias, kGyroBiasRate, kGyroScale});
-  p.movable = !pending_steer_ ? StateMask::compassCalibration()
-              : teachesGyro(filter)   ? StateMask::all()
-                                      : StateMask::all().without(gyro);
+  p.movable = !pending_steer_       ? StateMask::compassCalibration()
+              : teachesGyro(filter) ? StateMask::all()
+                                    : StateMask::all().without(gyro);
   return {MeasurementStatus::kFused, p};
 }
 
@@ -158,8 +158,8 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
   return std::nullopt;
 }
 
-MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z,
-                                     const UpdateResult& r, NavFilter& filter) {
+MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z, const UpdateResult& r,
+                                     NavFilter& filter) {
   if (r.outcome == UpdateOutcome::kRejectedGate) {
     if (calibration_.state() == CompassCalibrationState::kLearning) {
       // While learning, the EKF may have strayed: the batch fit judges the reading, not the
@@ -215,11 +215,17 @@ void CompassAid::completeLearningIfReady(double time_s, NavFilter& filter) {
 
 bool CompassAid::strayedFromFit(const NavFilter& filter, const CompassFit& fit) const {
   const std::array<NavIndex, 6> idx{kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY};
+  // A fit over enough sectors is the better estimate (the EKF's first readings were taken
+  // with a wrong calibration, and it linearised there): the EKF must lie within the fit's own
+  // uncertainty. Over fewer sectors the fit is still ill-conditioned: both uncertainties count.
+  const bool trust_fit = calibration_.sectorsSeen() >= cfg_.fit_trusted_from_sectors;
   CompassFitVector d;
   CompassFitMatrix S;
   for (int a = 0; a < 6; ++a) {
     d(a) = filter.state()(idx[a]) - fit.x(a);
-    for (int b = 0; b < 6; ++b) S(a, b) = filter.covariance()(idx[a], idx[b]) + fit.covariance(a, b);
+    for (int b = 0; b < 6; ++b) {
+      S(a, b) = fit.covariance(a, b) + (trust_fit ? 0.0 : filter.covariance()(idx[a], idx[b]));
+    }
   }
   d(0) = wrapPi(d(0));
   const double d2 = d.dot(S.ldlt().solve(d));
@@ -260,8 +266,8 @@ void CompassAid::adoptMagnetizationChange(double time_s, NavFilter& filter) {
   calibration_.noteRelearn(time_s);
   calibration_.noteAccepted();
   // The new magnetization is the old one plus the shift of the last seconds.
-  const double sd = cfg_.relearned_offset_sd_sigmas * cfg_.noise_frac *
-                    models::compassAmplitude(filter.state());
+  const double sd =
+      cfg_.relearned_offset_sd_sigmas * cfg_.noise_frac * models::compassAmplitude(filter.state());
   const Eigen::Vector2d off = Eigen::Vector2d(filter.state()(kMagOffX), filter.state()(kMagOffY)) +
                               disturbance_.persistentShift();
   filter.startStates<2>({kMagOffX, kMagOffY}, off, Eigen::Matrix2d::Identity() * (sd * sd));
@@ -275,10 +281,9 @@ void CompassAid::onHeadingRestart(NavFilter& filter) {
 
 void CompassAid::restore(NavFilter& filter, const Eigen::Vector4d& cal, double offset_sd,
                          double amp_sd) {
-  const Eigen::Matrix4d Pc =
-      Eigen::Vector4d(offset_sd * offset_sd, offset_sd * offset_sd, amp_sd * amp_sd,
-                      amp_sd * amp_sd)
-          .asDiagonal();
+  const Eigen::Matrix4d Pc = Eigen::Vector4d(offset_sd * offset_sd, offset_sd * offset_sd,
+                                             amp_sd * amp_sd, amp_sd * amp_sd)
+                                 .asDiagonal();
   filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, cal, Pc);
   filter.activateCompass();
   calibration_.restoreCalibrated();

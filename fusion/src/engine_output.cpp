@@ -92,6 +92,7 @@ Diagnostics Engine::diagnostics() const {
   d.gyro_sign_decided_at_s = sign_check_.gyroDecidedAtS();
   d.gyro_sign_decided_after_m = sign_check_.gyroDecidedAfterM();
   d.compass_axes = sign_check_.compass();
+  d.compass_opposite_gyro = sign_check_.compassOppositeGyro();
   d.compass_axes_decided_at_s = sign_check_.compassDecidedAtS();
   if (map_aid_) d.map = mapDiagnostics(*map_aid_);
   d.distance_m = distance_m_;
@@ -120,11 +121,13 @@ EngineState Engine::saveState() const {
 
 void Engine::restoreState(const EngineState& s) {
   const StartConfig& w = cfg_.start;
-  filter_.startStates<1>({kGyroBias}, Eigen::Matrix<double, 1, 1>(degToRad(s.gyro_bias_dps)),
-                         Eigen::Matrix<double, 1, 1>(std::pow(degToRad(w.warm_gyro_bias_sd_dps), 2)));
+  filter_.startStates<1>(
+      {kGyroBias}, Eigen::Matrix<double, 1, 1>(degToRad(s.gyro_bias_dps)),
+      Eigen::Matrix<double, 1, 1>(std::pow(degToRad(w.warm_gyro_bias_sd_dps), 2)));
   if (filter_.active().gyro_scale) {
-    filter_.startStates<1>({kGyroScale}, Eigen::Matrix<double, 1, 1>(s.gyro_scale_error),
-                           Eigen::Matrix<double, 1, 1>(w.warm_gyro_scale_sd * w.warm_gyro_scale_sd));
+    filter_.startStates<1>(
+        {kGyroScale}, Eigen::Matrix<double, 1, 1>(s.gyro_scale_error),
+        Eigen::Matrix<double, 1, 1>(w.warm_gyro_scale_sd * w.warm_gyro_scale_sd));
   }
   if (s.compass_calibrated) {
     const double amp = 0.5 * (s.mag_amp_x + s.mag_amp_y);

@@ -24,6 +24,8 @@ void SignCheck::reset() {
   gyro_turn_rad_ = compass_turn_rad_ = 0.0;
   last_compass_heading_rad_.reset();
   window_start_s_.reset();
+  given_better_since_s_.reset();
+  negated_better_since_s_.reset();
 }
 
 void SignCheck::addMotion(double time_s, double turn_rad, double distance_m) {
@@ -39,8 +41,7 @@ void SignCheck::addMotion(double time_s, double turn_rad, double distance_m) {
   if (time_s - *window_start_s_ > cfg_.max_window_s) reset();
 }
 
-void SignCheck::addFix(double time_s, const EastNorth& fix, double sigma_m,
-                       double bias_sd_rad_s) {
+void SignCheck::addFix(double time_s, const EastNorth& fix, double sigma_m, double bias_sd_rad_s) {
   if (!cfg_.enabled || gyro_ != SignVerdict::kUnknown) return;
   as_given_.addFix(time_s, fix, sigma_m, bias_sd_rad_s);
   negated_.addFix(time_s, fix, sigma_m, bias_sd_rad_s);
@@ -52,11 +53,22 @@ void SignCheck::decideGyro(double time_s) {
       as_given_.turnedRad() < degToRad(cfg_.min_turn_deg)) {
     return;
   }
-  const double given = as_given_.residualChi2();
-  const double other = negated_.residualChi2();
-  if (given > cfg_.min_chi2_ratio * std::max(other, 1e-9)) {
+  const double given = std::max(as_given_.residualChi2(), 1e-9);
+  const double other = std::max(negated_.residualChi2(), 1e-9);
+  const auto held = [&](std::optional<double>& since, bool better) {
+    if (!better) {
+      since.reset();
+      return false;
+    }
+    if (!since) since = time_s;
+    return time_s - *since >= cfg_.sustained_s;
+  };
+  const bool negated_held =
+      held(negated_better_since_s_, given > cfg_.sustained_chi2_ratio * other);
+  const bool given_held = held(given_better_since_s_, other > cfg_.sustained_chi2_ratio * given);
+  if (given > cfg_.min_chi2_ratio * other || negated_held) {
     gyro_ = SignVerdict::kFlipped;
-  } else if (other > cfg_.min_chi2_ratio * std::max(given, 1e-9)) {
+  } else if (other > cfg_.min_chi2_ratio * given || given_held) {
     gyro_ = SignVerdict::kConfirmed;
   } else {
     return;  // not decisive yet: the window grows until it expires
@@ -66,7 +78,7 @@ void SignCheck::decideGyro(double time_s) {
 }
 
 void SignCheck::addCompass(const Eigen::Vector2d& reading) {
-  if (!cfg_.enabled || compass_ != SignVerdict::kUnknown || reading.isZero()) return;
+  if (!cfg_.enabled || compass_vs_gyro_ != SignVerdict::kUnknown || reading.isZero()) return;
   const double h = std::atan2(reading.y(), reading.x());
   if (last_compass_heading_rad_) compass_turn_rad_ += wrapPi(h - *last_compass_heading_rad_);
   last_compass_heading_rad_ = h;
@@ -81,8 +93,18 @@ void SignCheck::decideCompass(double time_s) {
   const bool same = compass_turn_rad_ * gyro_turn_rad_ > 0.0 &&
                     std::abs(compass_turn_rad_) >= degToRad(cfg_.compass_min_turn_deg);
   if (!opposite && !same) return;
-  compass_ = opposite ? SignVerdict::kFlipped : SignVerdict::kConfirmed;
+  compass_vs_gyro_ = opposite ? SignVerdict::kFlipped : SignVerdict::kConfirmed;
   compass_at_s_ = time_s;
+}
+
+SignVerdict SignCheck::compass() const {
+  if (compass_vs_gyro_ == SignVerdict::kUnknown || gyro_ == SignVerdict::kUnknown) {
+    return SignVerdict::kUnknown;
+  }
+  // Against a flipped gyro, a compass that turns the other way turns the right way.
+  const bool gyro_right = gyro_ == SignVerdict::kConfirmed;
+  const bool with_gyro = compass_vs_gyro_ == SignVerdict::kConfirmed;
+  return gyro_right == with_gyro ? SignVerdict::kConfirmed : SignVerdict::kFlipped;
 }
 
 }  // namespace nav::fusion

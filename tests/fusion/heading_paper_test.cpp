@@ -127,9 +127,9 @@ TEST(HeadingPaper, GivenDisturbanceBurstsWhenDriving50MinutesThenHeadingMaxUnder
   EXPECT_LT(tr.maxAfter(120.0), 3.0);
   EXPECT_LT(tr.rmsAfter(120.0), 1.0);
   // The bursts were seen and kept out.
-  EXPECT_GT(tr.counters.rejected_disturbance + tr.counters.rejected_gate +
-                tr.counters.rejected_magnitude,
-            1000u);
+  EXPECT_GT(
+      tr.counters.rejected_disturbance + tr.counters.rejected_gate + tr.counters.rejected_magnitude,
+      1000u);
   // Compass-only heading is far worse: the filter is doing the work.
   EXPECT_GT(ScenarioTrace::maxAbs(tr.compass_only_err_deg, tr.indexAt(120.0), tr.t_s.size()), 20.0);
 }
@@ -143,6 +143,34 @@ TEST(HeadingPaper, GivenFiveSeedsOfTheFig7DriveWhenFilteredThenEveryOneMeetsTheB
     EXPECT_LT(tr.maxAfter(120.0), 3.0) << "seed " << seed;
     EXPECT_LT(tr.rmsAfter(120.0), 1.0) << "seed " << seed;
   }
+}
+
+// A cold start as a new car has it: the body's magnetization (4, -6) uT unknown to the filter,
+// and the disturbance bursts from t = 0, while the compass is still learning. The compass is
+// calibrated only on readings that agree; until then the heading's sd covers what the unknown
+// offsets can do.
+TEST(HeadingPaper,
+     GivenUnknownOffsetsAndBurstsFromTheStartWhenDrivingThenHeadingUnder5DegAndHonest) {
+  double within = 0.0;
+  constexpr std::uint64_t kSeeds = 12;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    PaperScenario sc = fig7(seed);
+    sc.compass.burst_first_s = 0.0;
+    const ScenarioTrace tr = runPaperScenario(sc);
+    within += tr.withinSdAfter(120.0, 3.0) / static_cast<double>(kSeeds);
+    std::printf(
+        "[cold start seed %llu] after 120 s: max %.2f deg, RMS %.2f deg, within 3 sd %.2f %%; "
+        "calibrated at %.1f s\n",
+        static_cast<unsigned long long>(seed), tr.maxAfter(120.0), tr.rmsAfter(120.0),
+        100.0 * tr.withinSdAfter(120.0, 3.0), tr.calibrated_at_s.value_or(-1.0));
+    EXPECT_LE(tr.maxAfter(120.0), 5.0) << "seed " << seed;
+    // Seed 1 is the weakest (98.7 %): after the magnetization step at 300 s the bias estimate
+    // lags the sine by 0.02 deg/s while the compass is held, and the sd does not cover it.
+    EXPECT_GE(tr.withinSdAfter(120.0, 3.0), 0.985) << "seed " << seed;
+  }
+  std::printf("[cold start, %llu seeds] within 3 sd after 120 s: %.2f %%\n",
+              static_cast<unsigned long long>(kSeeds), 100.0 * within);
+  EXPECT_GE(within, 0.99);
 }
 
 }  // namespace nav::test

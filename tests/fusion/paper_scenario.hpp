@@ -53,6 +53,14 @@ struct ScenarioTrace {
   }
   double rmsAfter(double t0) const { return rms(err_deg, indexAt(t0)); }
   double maxAfter(double t0) const { return maxAbs(err_deg, indexAt(t0), err_deg.size()); }
+  /// The share of samples from `t0` whose error is within k times the reported sd.
+  double withinSdAfter(double t0, double k) const {
+    std::size_t in = 0, n = 0;
+    for (std::size_t i = indexAt(t0); i < err_deg.size(); ++i, ++n) {
+      if (std::abs(err_deg[i]) <= k * sd_deg[i]) ++in;
+    }
+    return n ? static_cast<double>(in) / static_cast<double>(n) : 0.0;
+  }
 };
 
 inline ScenarioTrace runPaperScenario(const PaperScenario& sc) {

@@ -26,11 +26,11 @@ namespace nav::fusion {
 /// The compass and its calibration. Quantities are fractions of the field amplitude (the
 /// ellipse's mean semi-axis), so the filter works in any compass unit.
 struct CompassConfig {
-  double noise_frac = 0.02;              ///< reading noise, 1-sigma
-  double initial_offset_sd_frac = 0.5;   ///< default calibration: no offset, +-50 %
-  double initial_amp_sd_frac = 0.3;      ///< default calibration: circle of the first reading
-  double gate_chi2 = 13.8;               ///< innovation gate, 2 dof, 99.9 %
-  double magnitude_gate_frac = 0.15;     ///< |normalised radius - 1| above this: disturbed
+  double noise_frac = 0.02;             ///< reading noise, 1-sigma
+  double initial_offset_sd_frac = 0.5;  ///< default calibration: no offset, +-50 %
+  double initial_amp_sd_frac = 0.3;     ///< default calibration: circle of the first reading
+  double gate_chi2 = 13.8;              ///< innovation gate, 2 dof, 99.9 %
+  double magnitude_gate_frac = 0.15;    ///< |normalised radius - 1| above this: disturbed
   /// Before calibration, a reading is fused only after the car has turned this far since the
   /// last fused one: readings at one heading carry no calibration information, and fusing them
   /// makes the EKF overconfident (relinearisation with a large covariance).
@@ -46,13 +46,15 @@ struct CompassConfig {
   double teach_gyro_offset_sd_frac = 0.2;
   /// A newly adopted body magnetization is known to this many reading sigmas.
   double relearned_offset_sd_sigmas = 2.0;
-  CompassDriftConfig drift;               ///< slow drift of the calibration (process noise)
-  CompassDisturbanceConfig disturbance;   ///< the jump detector
-  CompassCalibrationConfig calibration;   ///< the lifecycle
-  CompassFitConfig fit;                   ///< the batch fit of the kept readings while learning
-  double fit_interval_s = 1.0;            ///< at most one fit per this long
+  CompassDriftConfig drift;              ///< slow drift of the calibration (process noise)
+  CompassDisturbanceConfig disturbance;  ///< the jump detector
+  CompassCalibrationConfig calibration;  ///< the lifecycle
+  CompassFitConfig fit;                  ///< the batch fit of the kept readings while learning
+  double fit_interval_s = 1.0;           ///< at most one fit per this long
   /// The EKF is put on the fit when they differ by more than this (chi-square, 6 dof, 99.9 %).
   double fit_gate_chi2 = 22.5;
+  /// From this many sectors seen the fit's covariance alone judges the EKF (see strayedFromFit).
+  int fit_trusted_from_sectors = 4;
   double fit_sd_inflation = 2.0;  ///< the fit's sds are taken this many times larger
 };
 

@@ -59,7 +59,8 @@ struct Diagnostics {
   SignVerdict gyro_sign = SignVerdict::kUnknown;
   std::optional<double> gyro_sign_decided_at_s;
   double gyro_sign_decided_after_m = 0.0;
-  SignVerdict compass_axes = SignVerdict::kUnknown;
+  SignVerdict compass_axes = SignVerdict::kUnknown;  ///< against the true turning
+  bool compass_opposite_gyro = false;  ///< the raw compass turned against the yaw rate as given
   std::optional<double> compass_axes_decided_at_s;
   MapDiagnostics map;
   double distance_m = 0.0;  ///< driven, by the scaled odometry

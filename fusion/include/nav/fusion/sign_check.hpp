@@ -19,11 +19,15 @@ namespace nav::fusion {
 
 struct SignCheckConfig {
   bool enabled = true;
-  double min_turn_deg = 90.0;       ///< the car turned this much (sum of |turn|) in a window
+  double min_turn_deg = 90.0;  ///< the car turned this much (sum of |turn|) in a window
   double min_distance_m = 100.0;
   int min_fixes = 10;
-  double min_chi2_ratio = 4.0;      ///< the other sign must fit this much better to decide
-  double max_window_s = 120.0;      ///< an undecided window starts again
+  double min_chi2_ratio = 4.0;  ///< the other sign fits this much better: decided at once
+  /// City GPS errors last for minutes, inflating both fits alike: a smaller ratio that holds
+  /// for a while decides too.
+  double sustained_chi2_ratio = 2.5;
+  double sustained_s = 10.0;
+  double max_window_s = 120.0;  ///< an undecided window starts again
   /// Compass: the raw compass heading turned the other way by at least this much while the
   /// gyro turned min_turn_deg.
   double compass_min_turn_deg = 45.0;
@@ -43,7 +47,11 @@ class SignCheck {
   void addCompass(const Eigen::Vector2d& reading);
 
   SignVerdict gyro() const { return gyro_; }
-  SignVerdict compass() const { return compass_; }
+  /// The compass's axes against the car's true turning: known once the gyro's sign is.
+  SignVerdict compass() const;
+  /// The raw compass turned the other way from the yaw rate as given (one of them is flipped;
+  /// which one, the GPS motion tells: gyro()).
+  bool compassOppositeGyro() const { return compass_vs_gyro_ == SignVerdict::kFlipped; }
   std::optional<double> gyroDecidedAtS() const { return gyro_at_s_; }
   std::optional<double> compassDecidedAtS() const { return compass_at_s_; }
   /// Distance driven when the gyro's verdict came, metres.
@@ -58,8 +66,10 @@ class SignCheck {
   SignCheckConfig cfg_;
   HeadingAlignment as_given_, negated_;
   SignVerdict gyro_ = SignVerdict::kUnknown;
-  SignVerdict compass_ = SignVerdict::kUnknown;
+  SignVerdict compass_vs_gyro_ = SignVerdict::kUnknown;  ///< flipped: opposite ways
   std::optional<double> gyro_at_s_, compass_at_s_;
+  /// Since when each sign has fitted sustained_chi2_ratio better, without a break.
+  std::optional<double> given_better_since_s_, negated_better_since_s_;
   double driven_m_ = 0.0;
   double gyro_after_m_ = 0.0;
   // Compass window: gyro turn and raw compass heading change since the window began.

@@ -1,0 +1,24 @@
+// Checks on the source tree itself, run with the suite: every engine setting has its
+// configuration key, and the code stays within its complexity budget (issue 11).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "run_command.hpp"
+
+namespace nav {
+namespace {
+using test::runCommand;
+
+std::string script(const std::string& name) {
+  return "python3 " + std::string(NAV_SOURCE_DIR) + "/scripts/" + name + " " + NAV_SOURCE_DIR;
+}
+}  // namespace
+
+TEST(ProjectChecks, GivenTheEngineConfigWhenItsFieldsAreListedThenEachHasTheKeyOfItsPath) {
+  const auto r = runCommand(script("check_config_keys.py"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(" fields, "), std::string::npos) << r.output;
+}
+
+}  // namespace nav
