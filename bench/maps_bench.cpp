@@ -101,7 +101,7 @@ void BM_BoundedRoute(benchmark::State& state) {
   std::size_t i = 0, found = 0;
   for (auto _ : state) {
     const auto& [a, b] = pairs[i++ & 255];
-    found += router.route(a, b, bound, r) ? 1 : 0;
+    found += router.route(a, b, {bound}, r) ? 1 : 0;
   }
   state.counters["found_frac"] =
       static_cast<double>(found) / static_cast<double>(state.iterations());

@@ -13,7 +13,8 @@ add_library(nav_core
   src/route_score.cpp
   src/atomic_file.cpp
   src/line_input.cpp
-  src/track_reader.cpp)
+  src/track_reader.cpp
+  src/key_value_file.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(ZLIB REQUIRED)

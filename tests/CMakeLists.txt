@@ -40,7 +40,8 @@ nav_add_test(test_maps
   LIBS nav::maps)
 
 nav_add_test(test_mapmatch
-  SOURCES mapmatch/matcher_test.cpp mapmatch/online_matcher_test.cpp gps/trace_test.cpp
+  SOURCES mapmatch/matcher_test.cpp mapmatch/online_matcher_test.cpp mapmatch/hmm_model_test.cpp
+          gps/trace_test.cpp
   LIBS nav::mapmatch nav::gps nav::maps)
 add_dependencies(test_mapmatch navigator)
 

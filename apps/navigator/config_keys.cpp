@@ -15,8 +15,10 @@ namespace {
   }
 }  // namespace
 
-const std::vector<ConfigKey>& configKeys() {
-  static const std::vector<ConfigKey> keys = {
+namespace {
+/// Keys of the gyro, the odometer, the vehicle.
+std::vector<ConfigKey> sensorKeys() {
+  return {
       NAV_CONFIG_KEY(gyro_sign),
       NAV_CONFIG_KEY(gyro.noise_dps),
       NAV_CONFIG_KEY(gyro.heading_walk_dps_sqrt_hz),
@@ -33,6 +35,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(odometer.initial_scale_sd),
       NAV_CONFIG_KEY(odometer.scale_walk_sqrt_s),
       NAV_CONFIG_KEY(vehicle.course_offset_sd_deg),
+  };
+}
+
+/// Keys of the compass.
+std::vector<ConfigKey> compassKeys() {
+  return {
       NAV_CONFIG_KEY(compass.noise_frac),
       NAV_CONFIG_KEY(compass.initial_offset_sd_frac),
       NAV_CONFIG_KEY(compass.initial_amp_sd_frac),
@@ -69,6 +77,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(compass.fit_gate_chi2),
       NAV_CONFIG_KEY(compass.fit_trusted_from_sectors),
       NAV_CONFIG_KEY(compass.fit_sd_inflation),
+  };
+}
+
+/// Keys of GPS.
+std::vector<ConfigKey> gpsKeys() {
+  return {
       NAV_CONFIG_KEY(gps.quality.uere_m),
       NAV_CONFIG_KEY(gps.quality.default_sigma_m),
       NAV_CONFIG_KEY(gps.quality.min_sigma_m),
@@ -91,6 +105,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(gps.speed.use),
       NAV_CONFIG_KEY(gps.speed.min_speed_mps),
       NAV_CONFIG_KEY(gps.speed.gate_chi2),
+  };
+}
+
+/// Keys of alignment from the GPS motion, standstill, sign checks.
+std::vector<ConfigKey> motionKeys() {
+  return {
       NAV_CONFIG_KEY(alignment.min_distance_m),
       NAV_CONFIG_KEY(alignment.min_fixes),
       NAV_CONFIG_KEY(alignment.max_heading_sd_deg),
@@ -116,6 +136,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(sign_check.sustained_s),
       NAV_CONFIG_KEY(sign_check.max_window_s),
       NAV_CONFIG_KEY(sign_check.compass_min_turn_deg),
+  };
+}
+
+/// Keys of time, start, frame and plausibility limits.
+std::vector<ConfigKey> clockAndStartKeys() {
+  return {
       NAV_CONFIG_KEY(time.max_time_jump_s),
       NAV_CONFIG_KEY(time.max_disorder_s),
       NAV_CONFIG_KEY(time.speed_timeout_s),
@@ -134,6 +160,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(frame.recentre_distance_m),
       NAV_CONFIG_KEY(limits.max_yaw_rate_dps),
       NAV_CONFIG_KEY(limits.max_speed_mps),
+  };
+}
+
+/// Keys of the map's feedback.
+std::vector<ConfigKey> mapFeedbackKeys() {
+  return {
       NAV_CONFIG_KEY(map.epoch_interval_s),
       NAV_CONFIG_KEY(map.lag_epochs),
       NAV_CONFIG_KEY(map.min_confidence),
@@ -177,6 +209,12 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(map.junction_turn.detector.straight_after_max_turn_deg),
       NAV_CONFIG_KEY(map.junction_turn.detector.arc_min_turn_deg_per_m),
       NAV_CONFIG_KEY(map.junction_turn.detector.sample_spacing_m),
+  };
+}
+
+/// Keys of the online matcher.
+std::vector<ConfigKey> mapMatchKeys() {
+  return {
       NAV_CONFIG_KEY(map.match.search_radius_m),
       NAV_CONFIG_KEY(map.match.min_search_radius_m),
       NAV_CONFIG_KEY(map.match.max_candidates),
@@ -193,6 +231,26 @@ const std::vector<ConfigKey>& configKeys() {
       NAV_CONFIG_KEY(map.match.turn_scale_deg),
       NAV_CONFIG_KEY(map.match.spike_sigmas),
   };
+}
+
+void append(std::vector<ConfigKey>& to, const std::vector<ConfigKey>& group) {
+  for (const ConfigKey& key : group) to.push_back(key);
+}
+
+}  // namespace
+
+const std::vector<ConfigKey>& configKeys() {
+  static const std::vector<ConfigKey> keys = [] {
+    std::vector<ConfigKey> k;
+    append(k, sensorKeys());
+    append(k, compassKeys());
+    append(k, gpsKeys());
+    append(k, motionKeys());
+    append(k, clockAndStartKeys());
+    append(k, mapFeedbackKeys());
+    append(k, mapMatchKeys());
+    return k;
+  }();
   return keys;
 }
 

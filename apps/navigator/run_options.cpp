@@ -8,6 +8,7 @@
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/key_value_file.hpp"
 
 namespace nav::cli {
 namespace {
@@ -71,23 +72,11 @@ void applyConfigLine(const std::string& key, const std::string& val, const std::
 }
 
 void readConfigFile(const std::string& path, RunOptions& o) {
-  if (std::filesystem::is_directory(path)) {
-    throw InputError(path, 0, "is a directory, not a config file");
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the config file");
-  std::string line;
-  std::size_t n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    line = trim(line.substr(0, line.find('#')));
-    if (line.empty()) continue;
-    const auto eq = line.find('=');
-    if (eq == std::string::npos) throw InputError(path, n, "expected 'key = value'");
+  for (const KeyValueEntry& e : readKeyValueFile(path).entries) {
     try {
-      applyConfigLine(trim(line.substr(0, eq)), trim(line.substr(eq + 1)), path, n, o);
-    } catch (const UsageError& e) {
-      throw InputError(path, n, e.what());
+      applyConfigLine(e.key, e.value, path, e.line, o);
+    } catch (const UsageError& err) {
+      throw InputError(path, e.line, err.what());
     }
   }
 }
@@ -143,10 +132,12 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"no-road-heading", "", "with --map: feed the road position back, not its heading"},
       {"config", "FILE", "sensor conventions and filter settings, key = value lines"},
       {"state", "FILE", "warm start: read calibration and last position, update it at the end"},
-      {"smooth", "", "replay: add a backward (Rauch-Tung-Striebel) pass; --out gets the smoothed track"},
+      {"smooth", "",
+       "replay: add a backward (Rauch-Tung-Striebel) pass; --out gets the smoothed track"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
       {"min-speed-mps", "V", "heading error counts only where the speed is at least V (default 0)"},
-      {"consistency-after", "S", "consistency (error within 1/2/3 sd) counts from S seconds (default 30)"},
+      {"consistency-after", "S",
+       "consistency (error within 1/2/3 sd) counts from S seconds (default 30)"},
       {"json", "", "print the summary as one JSON object"},
       {"print-config", "", "print every setting (key = value, after --config and flags) and exit"},
       {"quiet", "", "no progress line"},
@@ -224,7 +215,8 @@ RunOptions buildRunOptions(const Args& args) {
 
 std::string printConfig(fusion::EngineConfig cfg) {
   std::string out;
-  for (const ConfigKey& k : configKeys()) out += std::string(k.key) + " = " + configValue(cfg, k) + "\n";
+  for (const ConfigKey& k : configKeys())
+    out += std::string(k.key) + " = " + configValue(cfg, k) + "\n";
   return out;
 }
 

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "nav/core/atomic_file.hpp"
 #include "nav/core/csv_line.hpp"
+#include "nav/core/input_error.hpp"
+#include "nav/core/key_value_file.hpp"
 
 namespace nav::fusion {
 namespace {
@@ -14,62 +17,96 @@ constexpr const char* kMagic = "# navigator state v2";
 /// Version 1 files saved k, true rate = (measured - b)(1 + k), under the name of eq. 4's e;
 /// version 2 saves e itself: Omega_o = (1 + e) Omega_i + b, so e = -k / (1 + k).
 constexpr const char* kMagicV1 = "# navigator state v1";
+}  // namespace
+
+namespace {
+
+using Values = std::map<std::string, double>;
+
+std::optional<double> valueOf(const Values& v, const char* key) {
+  const auto it = v.find(key);
+  if (it == v.end()) return std::nullopt;
+  return it->second;
 }
 
+/// The numbers of a state file by key; an error names the line that is not a number.
+std::optional<Values> numbersOf(const KeyValueFile& f, const std::string& path, std::string& why) {
+  Values v;
+  for (const KeyValueEntry& e : f.entries) {
+    const auto num = parseFiniteDouble(e.value);
+    if (!num) {
+      why = path + ":" + std::to_string(e.line) + ": not 'key = number'";
+      return std::nullopt;
+    }
+    v[e.key] = *num;
+  }
+  return v;
+}
+
+/// The calibrated compass, when the file says so and every value is there and plausible.
+void readCompass(const Values& v, EngineState& s) {
+  const auto flag = valueOf(v, "compass_calibrated");
+  const auto ox = valueOf(v, "mag_off_x"), oy = valueOf(v, "mag_off_y");
+  const auto ax = valueOf(v, "mag_amp_x"), ay = valueOf(v, "mag_amp_y");
+  if (!flag || *flag == 0.0 || !ox || !oy || !ax || !ay || !(*ax > 0.0) || !(*ay > 0.0)) return;
+  s.compass_calibrated = true;
+  s.mag_off_x = *ox;
+  s.mag_off_y = *oy;
+  s.mag_amp_x = *ax;
+  s.mag_amp_y = *ay;
+}
+
+/// The gyro scale error e (eq. 4); version 1 files saved k = -e / (1 + e).
+void readGyroScale(const Values& v, bool v1, EngineState& s) {
+  const auto e = valueOf(v, "gyro_scale_error");
+  if (!e || std::abs(*e) > 0.2) return;
+  s.gyro_scale_error = v1 ? -*e / (1.0 + *e) : *e;
+}
+
+void readPositionAndHeading(const Values& v, EngineState& s) {
+  const auto lat = valueOf(v, "lat_deg"), lon = valueOf(v, "lon_deg");
+  if (lat && lon && std::abs(*lat) <= 90.0 && std::abs(*lon) <= 180.0) {
+    s.has_position = true;
+    s.lat_deg = *lat;
+    s.lon_deg = *lon;
+  }
+  if (const auto h = valueOf(v, "heading_deg")) {
+    s.has_heading = true;
+    s.heading_deg = *h;
+  }
+}
+
+}  // namespace
+
 std::optional<EngineState> readEngineState(const std::string& path, std::string& why) {
-  std::ifstream in(path);
-  if (!in) {
+  if (!std::filesystem::exists(path)) {
     why = "no state file " + path;
     return std::nullopt;
   }
-  std::string line;
-  if (!std::getline(in, line) || (line != kMagic && line != kMagicV1)) {
+  KeyValueFile f;
+  try {
+    f = readKeyValueFile(path);
+  } catch (const InputError& e) {
+    why = path + ": not a navigator state file (" + e.problem() + ")";
+    return std::nullopt;
+  }
+  if (f.first_line != kMagic && f.first_line != kMagicV1) {
     why = path + ": not a navigator state file";
     return std::nullopt;
   }
-  const bool v1 = line == kMagicV1;
-  std::map<std::string, double> v;
-  std::size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line[0] == '#') continue;
-    const auto eq = line.find('=');
-    const auto num =
-        eq == std::string::npos ? std::nullopt : parseFiniteDouble(line.substr(eq + 1));
-    if (!num) {
-      why = path + ":" + std::to_string(n) + ": not 'key = number'";
-      return std::nullopt;
-    }
-    std::string key = line.substr(0, eq);
-    while (!key.empty() && key.back() == ' ') key.pop_back();
-    v[key] = *num;
-  }
-  auto get = [&](const char* k, double& out) {
-    auto it = v.find(k);
-    if (it == v.end()) return false;
-    out = it->second;
-    return true;
-  };
+  const auto v = numbersOf(f, path, why);
+  if (!v) return std::nullopt;
   EngineState s;
-  double flag = 0.0;
-  if (!get("gyro_bias_dps", s.gyro_bias_dps) || !get("odo_scale", s.odo_scale) ||
-      !(s.odo_scale > 0.5 && s.odo_scale < 1.5) || std::abs(s.gyro_bias_dps) > 10.0) {
+  const auto bias = valueOf(*v, "gyro_bias_dps"), odo = valueOf(*v, "odo_scale");
+  if (!bias || !odo || !(*odo > 0.5 && *odo < 1.5) || std::abs(*bias) > 10.0) {
     why = path + ": missing or implausible calibration";
     return std::nullopt;
   }
-  if (get("compass_calibrated", flag) && flag != 0.0 && get("mag_off_x", s.mag_off_x) &&
-      get("mag_off_y", s.mag_off_y) && get("mag_amp_x", s.mag_amp_x) &&
-      get("mag_amp_y", s.mag_amp_y) && s.mag_amp_x > 0.0 && s.mag_amp_y > 0.0) {
-    s.compass_calibrated = true;
-  }
-  if (!get("gyro_scale_error", s.gyro_scale_error) || std::abs(s.gyro_scale_error) > 0.2) {
-    s.gyro_scale_error = 0.0;
-  } else if (v1) {
-    s.gyro_scale_error = -s.gyro_scale_error / (1.0 + s.gyro_scale_error);
-  }
-  s.has_position = get("lat_deg", s.lat_deg) && get("lon_deg", s.lon_deg) &&
-                   std::abs(s.lat_deg) <= 90.0 && std::abs(s.lon_deg) <= 180.0;
-  s.has_heading = get("heading_deg", s.heading_deg);
+  s.gyro_bias_dps = *bias;
+  s.odo_scale = *odo;
+  readCompass(*v, s);
+  readGyroScale(*v, f.first_line == kMagicV1, s);
+  readPositionAndHeading(*v, s);
   return s;
 }
 

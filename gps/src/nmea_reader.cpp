@@ -49,6 +49,75 @@ bool checksumOk(const std::string& line, std::string& body) {
   return sum == want;
 }
 
+/// The date of an RMC sentence (ddmmyy) as seconds since 1970 at 00:00 UTC; NaN if absent.
+double rmcDayS(const std::string& ddmmyy) {
+  if (ddmmyy.size() != 6) return kNaN;
+  // Two-digit years: GPS began in 1980, so 80-99 are 19xx.
+  const std::string century = ddmmyy.substr(4, 2) >= "80" ? "19" : "20";
+  return parseIsoTime(century + ddmmyy.substr(4, 2) + "-" + ddmmyy.substr(2, 2) + "-" +
+                      ddmmyy.substr(0, 2) + "T00:00:00Z");
+}
+
+/// Reads NMEA 0183 sentences into a trace: GGA gives the fixes, RMC the date and the speed and
+/// course of the fix of the same time.
+class NmeaParser {
+ public:
+  explicit NmeaParser(GpsTrace& trace) : trace_(trace) {}
+
+  void sentence(const std::vector<std::string>& f) {
+    if (f.empty() || f[0].size() < 5) return;
+    const std::string type = f[0].substr(f[0].size() - 3);
+    if (type == "RMC" && f.size() >= 10) {
+      rmc(f);
+    } else if (type == "GGA" && f.size() >= 9) {
+      gga(f);
+    }
+  }
+
+ private:
+  void rmc(const std::vector<std::string>& f) {
+    if (const double d = rmcDayS(f[9]); std::isfinite(d)) day_s_ = d;
+    // Speed and course go to the fix of the same time, if GGA gave it already.
+    const double t = nmeaTime(f[1]);
+    if (!trace_.fixes.empty() && std::isfinite(t)) {
+      GpsFix& last = trace_.fixes.back();
+      if (std::abs(std::fmod(last.time_s, 86400.0) - t) < 1e-3) {
+        if (auto v = parseFiniteDouble(f[7])) last.speed_mps = *v * kMetresPerSecondPerKnot;
+        if (auto v = parseFiniteDouble(f[8])) last.course_deg = *v;
+      }
+    }
+    if (f[2] != "A") ++trace_.counts.skipped_no_fix;
+  }
+
+  void gga(const std::vector<std::string>& f) {
+    if (f[6].empty() || f[6] == "0") {
+      ++trace_.counts.skipped_no_fix;
+      return;
+    }
+    GpsFix fix;
+    const double t = nmeaTime(f[1]);
+    fix.time_s = std::isfinite(day_s_) ? day_s_ + t : t;
+    fix.lat_deg = nmeaAngle(f[2], f[3], 2);
+    fix.lon_deg = nmeaAngle(f[4], f[5], 3);
+    if (auto v = parseFiniteDouble(f[8])) fix.hdop = *v;
+    if (f.size() > 9) {
+      if (auto v = parseFiniteDouble(f[9])) fix.alt_m = *v;
+    }
+    if (!std::isfinite(fix.time_s) || checkGpsFix(fix) != SampleCheck::kOk) {
+      ++trace_.counts.skipped_invalid;
+      return;
+    }
+    trace_.fixes.push_back(fix);
+    trace_.odometer_step_m.push_back(kNaN);
+    trace_.turn_step_deg.push_back(kNaN);
+    ++trace_.counts.fixes;
+  }
+
+  static constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
+  GpsTrace& trace_;
+  double day_s_ = kNaN;  ///< seconds since 1970 of the current date, from RMC
+};
+
 }  // namespace
 
 GpsTrace readNmea(const std::string& path) {
@@ -56,10 +125,10 @@ GpsTrace readNmea(const std::string& path) {
   if (!in) throw InputError(path, 0, "cannot open the file");
   GpsTrace trace;
   trace.format = "nmea";
+  NmeaParser parser(trace);
   std::string line, body;
   std::vector<std::string> f;
   std::size_t n = 0, sentences = 0;
-  double day_s = kNaN;  // seconds since 1970 of the current date, from RMC
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -71,51 +140,7 @@ GpsTrace readNmea(const std::string& path) {
       continue;
     }
     splitCsvLine(body, f);
-    if (f.empty() || f[0].size() < 5) continue;
-    const std::string type = f[0].substr(f[0].size() - 3);
-    if (type == "RMC" && f.size() >= 10) {
-      if (f[9].size() == 6) {
-        // Two-digit years: GPS began in 1980, so 80-99 are 19xx.
-        const std::string century = f[9].substr(4, 2) >= "80" ? "19" : "20";
-        const std::string iso = century + f[9].substr(4, 2) + "-" + f[9].substr(2, 2) + "-" +
-                                f[9].substr(0, 2) + "T00:00:00Z";
-        day_s = parseIsoTime(iso);
-      }
-      // Speed and course go to the fix of the same time, if GGA gave it already.
-      const double t = nmeaTime(f[1]);
-      if (!trace.fixes.empty() && std::isfinite(t)) {
-        GpsFix& last = trace.fixes.back();
-        const double last_day = std::fmod(last.time_s, 86400.0);
-        if (std::abs(last_day - t) < 1e-3) {
-          if (auto v = parseFiniteDouble(f[7])) last.speed_mps = *v * 0.514444;
-          if (auto v = parseFiniteDouble(f[8])) last.course_deg = *v;
-        }
-      }
-      if (f[2] != "A") ++trace.counts.skipped_no_fix;
-      continue;
-    }
-    if (type != "GGA" || f.size() < 9) continue;
-    if (f[6].empty() || f[6] == "0") {
-      ++trace.counts.skipped_no_fix;
-      continue;
-    }
-    GpsFix fix;
-    const double t = nmeaTime(f[1]);
-    fix.time_s = std::isfinite(day_s) ? day_s + t : t;
-    fix.lat_deg = nmeaAngle(f[2], f[3], 2);
-    fix.lon_deg = nmeaAngle(f[4], f[5], 3);
-    if (auto v = parseFiniteDouble(f[8])) fix.hdop = *v;
-    if (f.size() > 9) {
-      if (auto v = parseFiniteDouble(f[9])) fix.alt_m = *v;
-    }
-    if (!std::isfinite(fix.time_s) || checkGpsFix(fix) != SampleCheck::kOk) {
-      ++trace.counts.skipped_invalid;
-      continue;
-    }
-    trace.fixes.push_back(fix);
-    trace.odometer_step_m.push_back(kNaN);
-    trace.turn_step_deg.push_back(kNaN);
-    ++trace.counts.fixes;
+    parser.sentence(f);
   }
   if (sentences == 0) throw InputError(path, 0, "no NMEA sentence in the file");
   return trace;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nav/core/angles.hpp"
+#include "nav/mapmatch/hmm_model.hpp"
 
 namespace nav::mapmatch::detail {
 
@@ -27,19 +28,8 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
   const double radius =
       std::min(cfg_.search_radius_m, std::max(5.0 * o.sigma_m, cfg_.min_search_radius_m));
   net_.nearestEdges(o.position, radius, found_);
-  const double hsd =
-      std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg_.heading_sd_deg);
-  // Emission (log): Gaussian in the distance to the road, and in the difference between the
-  // observed heading and the road's bearing in the direction of travel.
-  auto emission = [&](const maps::EdgeProjection& p) {
-    const double z = p.distance_m / o.sigma_m;
-    double e = -0.5 * z * z;
-    if (o.gps && net_.edge(p.edge).tunnel) e -= cfg_.tunnel_penalty;
-    if (std::isfinite(o.heading_rad)) {
-      const double dh = wrapPi(o.heading_rad - p.bearing_rad) / hsd;
-      e += -0.5 * dh * dh;
-    }
-    return e;
+  const auto emission = [&](const maps::EdgeProjection& p) {
+    return emissionLogLikelihood(o, p, net_.edge(p.edge).tunnel, cfg_);
   };
   const auto better = [&](const maps::EdgeProjection& a, const maps::EdgeProjection& b) {
     return emission(a) > emission(b);
@@ -55,22 +45,63 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
   }
 }
 
-bool HmmStepper::relax(const Candidate& p, int i, Candidate& c, double route_m, double moved_m,
-                       double beta, double turn_rad, double extra_cost) {
-  // Transition (log): the route on the network against the distance the car moved and, with a
-  // gyro, the road's change of bearing against the car's change of heading.
-  double trans = -std::abs(route_m - moved_m) / beta - extra_cost;
-  if (std::isfinite(turn_rad)) {
-    const double road_turn = wrapPi(c.proj.bearing_rad - p.proj.bearing_rad);
-    trans += -std::abs(wrapPi(road_turn - turn_rad)) / degToRad(cfg_.turn_scale_deg);
-  }
-  const double s = p.score + trans + c.emission;
+void HmmStepper::accumulate(const Candidate& p, int i, Candidate& c, double transition) {
+  const double s = p.score + transition + c.emission;
   if (s > c.score) {
     c.score = s;
     c.back = i;
   }
-  c.forward = logSumExp(c.forward, p.forward + trans + c.emission);
-  return true;
+  c.forward = logSumExp(c.forward, p.forward + transition + c.emission);
+}
+
+double HmmStepper::routeBoundM(const Observation& a, const Observation& b, double moved_m) const {
+  const double straight =
+      std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
+  double bound = cfg_.route_factor * moved_m + cfg_.route_slack_m;
+  if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
+    bound = std::min(
+        bound, std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m));
+  }
+  return bound;
+}
+
+bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                             const Motion& motion, const maps::RouteOptions& options,
+                             double extra_cost) {
+  bool any = false;
+  for (std::size_t i = 0; i < prev.size(); ++i) {
+    if (prev[i].score == kNegInf) continue;
+    router_.routeToMany({prev[i].proj.edge, prev[i].proj.offset_m}, targets_, options, dist_);
+    for (std::size_t j = 0; j < cur.size(); ++j) {
+      if (!std::isfinite(dist_[j])) continue;
+      const double t = transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion);
+      accumulate(prev[i], static_cast<int>(i), cur[j], t - extra_cost);
+      any = true;
+    }
+  }
+  return any;
+}
+
+bool HmmStepper::backtrackPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                               const Motion& motion, double tolerance_m) {
+  Motion back = motion;
+  back.turn_rad = kUnknown;  // a jitter backwards says nothing of the turn
+  bool any = false;
+  for (Candidate& c : cur) {
+    if (c.score != kNegInf) continue;
+    for (std::size_t i = 0; i < prev.size(); ++i) {
+      if (prev[i].score == kNegInf ||
+          !router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
+                         {tolerance_m, false}, route_)) {
+        continue;
+      }
+      const double t = transitionLogLikelihood(route_.distance_m, prev[i].proj, c.proj, back);
+      accumulate(prev[i], static_cast<int>(i), c,
+                 t - cfg_.backtrack_penalty_per_m * route_.distance_m);
+      any = true;
+    }
+  }
+  return any;
 }
 
 Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m, bool odometer,
@@ -81,57 +112,26 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
     c.forward = kNegInf;
     c.back = -1;
   }
-  const double straight =
-      std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
-  const double beta = odometer ? cfg_.odometer_beta_m : cfg_.beta_m;
-  double bound = cfg_.route_factor * moved_m + cfg_.route_slack_m;
-  if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-    bound = std::min(
-        bound, std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m));
-  }
+  Motion motion;
+  motion.moved_m = moved_m;
+  motion.beta_m = odometer ? cfg_.odometer_beta_m : cfg_.beta_m;
+  motion.turn_rad = turn_rad;
+  motion.turn_scale_rad = degToRad(cfg_.turn_scale_deg);
+  const double bound = routeBoundM(a, b, moved_m);
   targets_.clear();
   for (const Candidate& c : cur) targets_.push_back({c.proj.edge, c.proj.offset_m});
   dist_.assign(targets_.size(), 0.0);
-  auto forward_pass = [&](double extra_cost) {
-    bool any = false;
-    for (std::size_t i = 0; i < prev.size(); ++i) {
-      if (prev[i].score == kNegInf) continue;
-      router_.routeToMany({prev[i].proj.edge, prev[i].proj.offset_m}, targets_, bound, dist_);
-      for (std::size_t j = 0; j < cur.size(); ++j) {
-        if (std::isfinite(dist_[j])) {
-          any = relax(prev[i], static_cast<int>(i), cur[j], dist_[j], moved_m, beta, turn_rad,
-                      extra_cost) ||
-                any;
-        }
-      }
-    }
-    return any;
-  };
-  const bool forward = forward_pass(0.0);
+  const bool forward = forwardPass(prev, cur, motion, {bound, false}, 0.0);
   // Standstill jitter: a fix a few metres behind the last one has no forward route short
   // enough. Link it backwards rather than break, loop round the block, or take the jitter for
   // a drive the other way: every candidate that got no forward link gets a backward one.
-  const double tol = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
-  bool any = false;
-  for (Candidate& c : cur) {
-    if (c.score != kNegInf) continue;
-    for (std::size_t i = 0; i < prev.size(); ++i) {
-      if (prev[i].score == kNegInf) continue;
-      if (router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
-                        tol, route_)) {
-        any = relax(prev[i], static_cast<int>(i), c, route_.distance_m, moved_m, beta, kUnknown,
-                    cfg_.backtrack_penalty_per_m * route_.distance_m) ||
-              any;
-      }
-    }
-  }
+  const double tolerance_m = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
+  const bool backward = backtrackPass(prev, cur, motion, tolerance_m);
   if (forward) return Link::kForward;
-  if (any) return Link::kBacktrack;
+  if (backward) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.
-  router_.setAllowUTurns(true);
-  any = forward_pass(cfg_.uturn_penalty);
-  router_.setAllowUTurns(false);
-  return any ? Link::kUTurn : Link::kNone;
+  return forwardPass(prev, cur, motion, {bound, true}, cfg_.uturn_penalty) ? Link::kUTurn
+                                                                           : Link::kNone;
 }
 
 void HmmStepper::start(std::vector<Candidate>& cur) {
@@ -156,3 +156,31 @@ void HmmStepper::normalise(std::vector<Candidate>& cur) {
 }
 
 }  // namespace nav::mapmatch::detail
+
+namespace nav::mapmatch {
+
+double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
+                             const MatchConfig& cfg) {
+  const double z = p.distance_m / o.sigma_m;
+  double e = -0.5 * z * z;
+  if (o.gps && tunnel) e -= cfg.tunnel_penalty;
+  if (std::isfinite(o.heading_rad)) {
+    const double sd =
+        std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
+    const double dh = wrapPi(o.heading_rad - p.bearing_rad) / sd;
+    e += -0.5 * dh * dh;
+  }
+  return e;
+}
+
+double transitionLogLikelihood(double route_m, const maps::EdgeProjection& a,
+                               const maps::EdgeProjection& b, const Motion& motion) {
+  double t = -std::abs(route_m - motion.moved_m) / motion.beta_m;
+  if (std::isfinite(motion.turn_rad)) {
+    const double road_turn = wrapPi(b.bearing_rad - a.bearing_rad);
+    t += -std::abs(wrapPi(road_turn - motion.turn_rad)) / motion.turn_scale_rad;
+  }
+  return t;
+}
+
+}  // namespace nav::mapmatch

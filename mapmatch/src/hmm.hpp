@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "nav/mapmatch/hmm_model.hpp"
 #include "nav/mapmatch/matcher.hpp"
 #include "nav/maps/router.hpp"
 
@@ -47,8 +48,17 @@ class HmmStepper {
   maps::Router& router() { return router_; }
 
  private:
-  bool relax(const Candidate& p, int i, Candidate& c, double route_m, double moved_m, double beta,
-             double turn_rad, double extra_cost);
+  /// Adds the path through `p` (index `i`) with log transition `transition` to `c`'s Viterbi
+  /// score and forward probability.
+  static void accumulate(const Candidate& p, int i, Candidate& c, double transition);
+  /// How far a route between the two epochs may be searched.
+  double routeBoundM(const Observation& a, const Observation& b, double moved_m) const;
+  /// Links every candidate of `cur` reachable forward from `prev`; false if none is.
+  bool forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                   const Motion& motion, const maps::RouteOptions& options, double extra_cost);
+  /// Links the unlinked candidates of `cur` backwards to `prev` within `tolerance_m`.
+  bool backtrackPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                     const Motion& motion, double tolerance_m);
   const maps::RoadNetwork& net_;
   const MatchConfig& cfg_;
   maps::Router router_;

@@ -109,18 +109,17 @@ class PieceBuilder {
 
   /// How `m` follows `ref`; on kJoined route_ holds the route.
   Link link(const RoutePoint& ref, const RoutePoint& m) {
-    const bool behind = (m.edge == ref.edge && m.offset_m <= ref.offset_m &&
-                         ref.offset_m - m.offset_m <= jitter_m_) ||
-                        (m.edge != ref.edge &&
-                         router_.route({m.edge, m.offset_m}, {ref.edge, ref.offset_m}, jitter_m_,
-                                       route_));
+    const bool behind =
+        (m.edge == ref.edge && m.offset_m <= ref.offset_m &&
+         ref.offset_m - m.offset_m <= jitter_m_) ||
+        (m.edge != ref.edge &&
+         router_.route({m.edge, m.offset_m}, {ref.edge, ref.offset_m}, {jitter_m_, false}, route_));
     if (behind) return Link::kBehind;
-    bool ok = router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, max_gap_m_, route_);
-    if (!ok) {
-      router_.setAllowUTurns(true);  // the decoder may have linked these with a U-turn
-      ok = router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, max_gap_m_, route_);
-      router_.setAllowUTurns(false);
-    }
+    // The decoder may have linked these with a U-turn.
+    const bool ok =
+        router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, {max_gap_m_, false},
+                      route_) ||
+        router_.route({ref.edge, ref.offset_m}, {m.edge, m.offset_m}, {max_gap_m_, true}, route_);
     return ok && !isDetour(ref, m) ? Link::kJoined : Link::kHeld;
   }
 

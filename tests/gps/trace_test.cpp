@@ -85,7 +85,7 @@ TEST(NmeaReader,
   EXPECT_EQ(t.counts.skipped_no_fix, 1u);
   EXPECT_NEAR(t.fixes[0].lat_deg, 48.1173, 1e-4);
   EXPECT_NEAR(t.fixes[0].lon_deg, 11.516667, 1e-5);
-  EXPECT_NEAR(t.fixes[0].speed_mps, 22.4 * 0.514444, 1e-6);
+  EXPECT_NEAR(t.fixes[0].speed_mps, 22.4 * 1852.0 / 3600.0, 1e-6);
   EXPECT_DOUBLE_EQ(t.fixes[0].course_deg, 84.4);
   EXPECT_DOUBLE_EQ(t.fixes[0].hdop, 0.9);
   EXPECT_DOUBLE_EQ(t.fixes[0].time_s, parseIsoTime("1994-03-23T12:35:20Z"));

@@ -128,7 +128,7 @@ TEST(OsmImport,
   Router router(net);
   RouteResult r;
   const double crow = std::hypot(pa.east_m - pb.east_m, pa.north_m - pb.north_m);
-  ASSERT_TRUE(router.route({a[0].edge, a[0].offset_m}, {b[0].edge, b[0].offset_m}, 10000.0, r));
+  ASSERT_TRUE(router.route({a[0].edge, a[0].offset_m}, {b[0].edge, b[0].offset_m}, {10000.0}, r));
   std::printf("route %.0f m for %.0f m as the crow flies, %zu edges\n", r.distance_m, crow,
               r.edges.size());
   EXPECT_GT(r.distance_m, crow - 100.0);

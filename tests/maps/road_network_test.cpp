@@ -93,7 +93,7 @@ TEST(Router, GivenTwoPointsOnTheGridWhenRoutedThenShortestDistanceAndEdges) {
   RouteResult r;
   // Ways: rows 100-105 (1-2, 2-3, 4-5, 5-6, 7-8, 8-9), columns 106-111 (1-4, 4-7, 2-5, 5-8,
   // 3-6, 6-9). From 10 m along 1->2 to 20 m along 6->9: 90 + 100 + 100 + 20 = 310 m.
-  ASSERT_TRUE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, 1000.0, r));
+  ASSERT_TRUE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, {1000.0}, r));
   EXPECT_NEAR(r.distance_m, 310.0, 0.05);
   EXPECT_EQ(r.edges.size(), 4u);
   EXPECT_EQ(r.edges.front(), edge(net, 100, 1));
@@ -104,10 +104,10 @@ TEST(Router, GivenADistanceBoundWhenTheTargetIsFartherThenNoRoute) {
   const MemoryRoadNetwork net = grid3().build();
   Router router(net);
   RouteResult r;
-  EXPECT_FALSE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, 300.0, r));
-  EXPECT_TRUE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, 311.0, r));
+  EXPECT_FALSE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, {300.0}, r));
+  EXPECT_TRUE(router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, {311.0}, r));
   // Bounded work: a 150 m bound settles only the edges near the source.
-  router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, 150.0, r);
+  router.route({edge(net, 100, 1), 10.0}, {edge(net, 111, 6), 20.0}, {150.0}, r);
   EXPECT_LT(router.lastSettled(), 8u);
 }
 
@@ -132,7 +132,7 @@ TEST(Router, GivenAOneWayStreetWhenRoutingAgainstItThenTheDetourIsTaken) {
   RouteResult r;
   // From node 5 (the end of 4->5) to node 2 (the end of 3->2): 5->2 is forbidden and a U-turn
   // at 5 too, so 5-6-3-2 = 300 m.
-  ASSERT_TRUE(router.route({edge(net, 102, 4), 100.0}, {edge(net, 101, 3), 100.0}, 2000.0, r));
+  ASSERT_TRUE(router.route({edge(net, 102, 4), 100.0}, {edge(net, 101, 3), 100.0}, {2000.0}, r));
   EXPECT_NEAR(r.distance_m, 300.0, 0.05);
 }
 
@@ -148,7 +148,7 @@ TEST(Router, GivenATwoWayRoadWhenTheTargetIsBehindThenNoUTurnMidBlockButAtADeadE
   RouteResult r;
   // From 50 m along 1->2 to 20 m along 2->1: no U-turn at node 2 (it has a way on), so the
   // car drives to the dead end 3, turns there, and comes back: 50 + 100 + 100 + 20 = 270 m.
-  ASSERT_TRUE(router.route({edge(net, 10, 1), 50.0}, {edge(net, 10, 2), 20.0}, 1000.0, r));
+  ASSERT_TRUE(router.route({edge(net, 10, 1), 50.0}, {edge(net, 10, 2), 20.0}, {1000.0}, r));
   EXPECT_NEAR(r.distance_m, 270.0, 0.05);
   EXPECT_EQ(r.edges.size(), 4u);
 }
@@ -162,13 +162,13 @@ TEST(Router, GivenTurnRestrictionsWhenRoutingThenTheyAreHonoured) {
   EXPECT_EQ(net.restrictionCount(), 1u);
   Router router(net);
   RouteResult r;
-  ASSERT_TRUE(router.route({edge(net, 100, 1), 0.0}, {edge(net, 103, 5), 50.0}, 2000.0, r));
+  ASSERT_TRUE(router.route({edge(net, 100, 1), 0.0}, {edge(net, 103, 5), 50.0}, {2000.0}, r));
   EXPECT_NEAR(r.distance_m, 650.0, 0.1);
   for (EdgeIndex e : r.edges) EXPECT_NE(e, edge(net, 108, 2));
   const MemoryRoadNetwork free_net = grid3().build();
   Router free_router(free_net);
-  ASSERT_TRUE(
-      free_router.route({edge(free_net, 100, 1), 0.0}, {edge(free_net, 103, 5), 50.0}, 2000.0, r));
+  ASSERT_TRUE(free_router.route({edge(free_net, 100, 1), 0.0}, {edge(free_net, 103, 5), 50.0},
+                                {2000.0}, r));
   EXPECT_NEAR(r.distance_m, 250.0, 0.1);
   // "Only straight on" from way 100 at node 2: only way 101 may follow.
   GridDrawer h = grid3();

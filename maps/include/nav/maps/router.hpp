@@ -20,6 +20,14 @@ struct EdgePosition {
   double offset_m = 0.0;  ///< from the edge's start
 };
 
+/// What one query may do.
+struct RouteOptions {
+  double max_distance_m = std::numeric_limits<double>::infinity();
+  /// U-turns onto the same road at intersections (never by default: the matcher asks for them
+  /// only to recover where no route without one joins two fixes).
+  bool allow_uturns = false;
+};
+
 struct RouteResult {
   bool found = false;
   double distance_m = std::numeric_limits<double>::infinity();
@@ -30,22 +38,25 @@ class Router {
  public:
   explicit Router(const RoadNetwork& net);
 
-  /// Shortest drive from `from` to `to` no longer than `max_distance_m`. Fills `out`.
-  bool route(const EdgePosition& from, const EdgePosition& to, double max_distance_m,
+  /// Shortest drive from `from` to `to` within the options' distance. Fills `out`.
+  bool route(const EdgePosition& from, const EdgePosition& to, const RouteOptions& options,
              RouteResult& out);
-  /// Shortest drive from `from` to each of `targets` within `max_distance_m`: `distances[i]`
-  /// is infinity for a target not reached. One search for all targets (the matcher's
-  /// transitions). `distances` must have targets.size() elements.
+  /// Shortest drive from `from` to each of `targets` within the options' distance:
+  /// `distances[i]` is infinity for a target not reached. One search for all targets (the
+  /// matcher's transitions). `distances` must have targets.size() elements.
   void routeToMany(const EdgePosition& from, std::span<const EdgePosition> targets,
-                   double max_distance_m, std::span<double> distances);
-  /// Allows U-turns onto the same road at intersections (off by default; the matcher uses it
-  /// to recover where no route without one joins two fixes).
-  void setAllowUTurns(bool allow) { allow_uturns_ = allow; }
+                   const RouteOptions& options, std::span<double> distances);
   /// Edges settled by the last query (its work).
   std::size_t lastSettled() const { return settled_; }
 
  private:
-  bool uTurn(EdgeIndex from, EdgeIndex to) const;
+  bool uTurn(EdgeIndex from, EdgeIndex to, bool allow_uturns) const;
+  /// The one Dijkstra over edges both queries run: from the end of `from`'s edge, settling
+  /// edges in order of the cost at their end. For every allowed step from a settled edge `e`
+  /// (cost at its end) onto `next`, `step(e, next, cost)` is called and returns the cost
+  /// beyond which nothing more is wanted (the search ends there).
+  template <class Step>
+  void search(const EdgePosition& from, const RouteOptions& options, Step&& step);
   const RoadNetwork& net_;
   std::vector<double> dist_;         ///< cost at the end of each edge
   std::vector<std::uint32_t> seen_;  ///< generation stamp per edge
@@ -53,7 +64,6 @@ class Router {
   std::uint32_t generation_ = 0;
   std::vector<std::pair<double, std::uint32_t>> heap_;
   std::size_t settled_ = 0;
-  bool allow_uturns_ = false;
 };
 
 }  // namespace nav::maps

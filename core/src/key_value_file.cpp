@@ -1,0 +1,37 @@
+#include "nav/core/key_value_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "nav/core/input_error.hpp"
+
+namespace nav {
+namespace {
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+}  // namespace
+
+KeyValueFile readKeyValueFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "is a directory");
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the file");
+  KeyValueFile f;
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    if (++n == 1) f.first_line = line;
+    const std::string text = trim(line.substr(0, line.find('#')));
+    if (text.empty()) continue;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) throw InputError(path, n, "expected 'key = value'");
+    f.entries.push_back({trim(text.substr(0, eq)), trim(text.substr(eq + 1)), n});
+  }
+  return f;
+}
+
+}  // namespace nav

@@ -1,0 +1,33 @@
+#pragma once
+/// @file hmm_model.hpp
+/// The hidden Markov model of the matcher (Newson & Krumm 2009, extended with the car's own
+/// sensors): the emission of an observation from a road candidate and the transition between
+/// two candidates, as log-likelihoods. The decoders (matchTrace, OnlineMatcher) only add them.
+
+#include "nav/mapmatch/matcher.hpp"
+#include "nav/maps/road_network.hpp"
+
+namespace nav::mapmatch {
+
+/// log p(observation | car on candidate `p`): Gaussian in the distance to the road in units of
+/// the fix's sigma, and in the observed heading against the road's bearing (sd: the
+/// observation's, else MatchConfig::heading_sd_deg); a GPS fix on a tunnel edge costs
+/// MatchConfig::tunnel_penalty (no satellites in a tunnel).
+double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
+                             const MatchConfig& cfg);
+
+/// What the car did between two epochs, for the transition.
+struct Motion {
+  double moved_m = 0.0;          ///< distance driven (odometer) or the straight line
+  double beta_m = 5.0;           ///< the scale of |route - moved| (MatchConfig::beta_m...)
+  double turn_rad = kUnknown;    ///< the gyro's heading change, NaN without a gyro
+  double turn_scale_rad = 0.26;  ///< the scale of the turn mismatch
+};
+
+/// log p(candidate b | candidate a): Laplace in the route length against the distance moved,
+/// exp(-|route - moved| / beta), and, with a gyro, in the road's change of bearing from `a` to
+/// `b` against the car's turn, exp(-|road turn - turn| / turn scale).
+double transitionLogLikelihood(double route_m, const maps::EdgeProjection& a,
+                               const maps::EdgeProjection& b, const Motion& motion);
+
+}  // namespace nav::mapmatch

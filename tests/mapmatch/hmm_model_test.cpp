@@ -1,0 +1,75 @@
+// The matcher's HMM terms on their own: emission and transition log-likelihoods.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nav/core/angles.hpp"
+#include "nav/mapmatch/hmm_model.hpp"
+
+namespace nav::mapmatch {
+namespace {
+
+maps::EdgeProjection candidate(double distance_m, double bearing_deg) {
+  maps::EdgeProjection p;
+  p.distance_m = distance_m;
+  p.bearing_rad = degToRad(bearing_deg);
+  return p;
+}
+
+}  // namespace
+
+TEST(HmmEmission, GivenAFixTwoSigmasFromTheRoadWithoutHeadingThenMinusTwo) {
+  Observation o;
+  o.sigma_m = 5.0;
+  EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(10.0, 0.0), false, {}), -2.0);
+}
+
+TEST(HmmEmission, GivenAHeadingOneSdOffTheRoadsBearingThenHalfAUnitMore) {
+  Observation o;
+  o.sigma_m = 5.0;
+  o.heading_rad = degToRad(30.0);
+  o.heading_sd_rad = degToRad(20.0);
+  // Across north: 350 deg is 20 deg from 10 deg, wrapped.
+  EXPECT_NEAR(emissionLogLikelihood(o, candidate(0.0, 10.0), false, {}), -0.5, 1e-12);
+  EXPECT_NEAR(emissionLogLikelihood(o, candidate(0.0, 50.0), false, {}), -0.5, 1e-12);
+  o.heading_rad = degToRad(350.0);
+  EXPECT_NEAR(emissionLogLikelihood(o, candidate(0.0, 10.0), false, {}), -0.5, 1e-12);
+  // Without its own sd, the config's.
+  o.heading_sd_rad = kUnknown;
+  MatchConfig cfg;
+  cfg.heading_sd_deg = 10.0;
+  EXPECT_NEAR(emissionLogLikelihood(o, candidate(0.0, 10.0), false, cfg), -2.0, 1e-12);
+}
+
+TEST(HmmEmission, GivenAGpsFixOnATunnelEdgeThenTheTunnelPenaltyButNotForDeadReckoning) {
+  Observation o;
+  MatchConfig cfg;
+  cfg.tunnel_penalty = 6.0;
+  EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(0.0, 0.0), true, cfg), -6.0);
+  o.gps = false;
+  EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(0.0, 0.0), true, cfg), 0.0);
+}
+
+TEST(HmmTransition, GivenARouteTenMetresLongerThanTheDriveThenMinusTenOverBeta) {
+  Motion m;
+  m.moved_m = 100.0;
+  m.beta_m = 5.0;
+  EXPECT_DOUBLE_EQ(transitionLogLikelihood(110.0, candidate(0, 0), candidate(0, 90), m), -2.0);
+  EXPECT_DOUBLE_EQ(transitionLogLikelihood(90.0, candidate(0, 0), candidate(0, 90), m), -2.0);
+}
+
+TEST(HmmTransition, GivenAGyroTurnThenTheRoadsTurnIsComparedWithIt) {
+  Motion m;
+  m.moved_m = 50.0;
+  m.beta_m = 2.0;
+  m.turn_rad = degToRad(90.0);
+  m.turn_scale_rad = degToRad(15.0);
+  // The road turned right by 90 deg as the car did: no cost beyond the distance's.
+  EXPECT_NEAR(transitionLogLikelihood(50.0, candidate(0, 350), candidate(0, 80), m), 0.0, 1e-12);
+  // The road went straight on: 90 deg of mismatch over a 15-deg scale.
+  EXPECT_NEAR(transitionLogLikelihood(50.0, candidate(0, 0), candidate(0, 0), m), -6.0, 1e-12);
+  // The road turned left: 180 deg of mismatch.
+  EXPECT_NEAR(transitionLogLikelihood(50.0, candidate(0, 0), candidate(0, 270), m), -12.0, 1e-9);
+}
+
+}  // namespace nav::mapmatch
