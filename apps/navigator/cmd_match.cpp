@@ -1,8 +1,12 @@
 // navigator match: map-matches a plain GPS trace (GPX, NMEA or a drive log).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -28,6 +32,105 @@ constexpr const char* kHelp =
     "one row per fix. A bad file exits 2 with its line; a bad fix is skipped and counted.\n"
     "\n";
 
+struct MatchOptions {
+  std::string map_path, gps_path, route_path;
+  std::optional<std::string> points_path;
+  std::size_t every = 1;
+  bool use_heading = true;
+  mapmatch::MatchConfig cfg;
+  gps::FixQualityConfig quality;
+};
+
+MatchOptions readOptions(const Args& args) {
+  MatchOptions o;
+  o.map_path = args.required("map");
+  o.gps_path = args.required("gps");
+  o.route_path = args.required("route-out");
+  o.points_path = args.value("out");
+  const double every = args.number("every").value_or(1.0);
+  if (every < 1.0) throw UsageError("option --every must be at least 1");
+  o.every = static_cast<std::size_t>(every);
+  o.use_heading = !args.has("no-heading");
+  if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
+  if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
+  return o;
+}
+
+/// The kept fixes as observations (with the index of each in the trace): position, sigma,
+/// course (above 3 m/s), and the car's odometer and gyro since the previous kept fix.
+std::vector<mapmatch::Observation> observations(const gps::GpsTrace& trace,
+                                                const maps::RoadNetwork& net,
+                                                const MatchOptions& opt,
+                                                std::vector<std::size_t>& fix_index) {
+  std::vector<mapmatch::Observation> obs;
+  for (std::size_t i = 0; i < trace.fixes.size(); i += opt.every) {
+    const GpsFix& f = trace.fixes[i];
+    mapmatch::Observation o;
+    o.time_s = f.time_s;
+    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
+    o.sigma_m = gps::horizontalSigmaM(f, opt.quality);
+    if (opt.use_heading && std::isfinite(f.course_deg) && f.speed_mps >= 3.0) {
+      o.heading_rad = degToRad(f.course_deg);
+    }
+    if (i > 0) {
+      double odo = 0.0, turn = 0.0;
+      for (std::size_t k = i + 1 - std::min(i, opt.every); k <= i; ++k) {
+        odo += trace.odometer_step_m[k];
+        turn += trace.turn_step_deg[k];
+      }
+      o.distance_since_prev_m = odo;
+      o.turn_since_prev_rad = degToRad(turn);
+    }
+    obs.push_back(o);
+    fix_index.push_back(i);
+  }
+  if (opt.use_heading) mapmatch::deriveCourses(obs, {});
+  return obs;
+}
+
+/// POINTS.csv: one row per kept fix with its match.
+void writePoints(const std::string& path, const gps::GpsTrace& trace, const maps::RoadNetwork& net,
+                 const mapmatch::MatchResult& res, const std::vector<std::size_t>& fix_index) {
+  AtomicOutputFile out(path);
+  auto& o = out.stream();
+  o << "time_s,lat_deg,lon_deg,matched_lat_deg,matched_lon_deg,way_id,distance_m,confidence,"
+       "candidates,piece\n";
+  char buf[256];
+  for (std::size_t k = 0; k < fix_index.size(); ++k) {
+    const GpsFix& f = trace.fixes[fix_index[k]];
+    const mapmatch::MatchedEpoch& m = res.epochs[k];
+    if (m.matched) {
+      const LatLon s = net.frame().reverse(m.snapped);
+      std::snprintf(buf, sizeof(buf), "%.3f,%.8f,%.8f,%.8f,%.8f,%lld,%.2f,%.4f,%zu,%d\n", f.time_s,
+                    f.lat_deg, f.lon_deg, s.lat_deg, s.lon_deg,
+                    static_cast<long long>(net.edge(m.edge).way_id.value()), m.distance_m,
+                    m.confidence, m.candidates, m.piece);
+    } else {
+      std::snprintf(buf, sizeof(buf), "%.3f,%.8f,%.8f,,,,,,0,\n", f.time_s, f.lat_deg, f.lon_deg);
+    }
+    o << buf;
+  }
+  out.commit();
+}
+
+void printSummary(const MatchOptions& opt, const gps::GpsTrace& trace,
+                  const mapmatch::MatchResult& res, std::size_t kept, double load_s,
+                  double match_s) {
+  std::size_t matched = 0;
+  for (const auto& e : res.epochs) matched += e.matched ? 1 : 0;
+  std::printf("navigator match: %s on %s -> %s\n", opt.gps_path.c_str(), opt.map_path.c_str(),
+              opt.route_path.c_str());
+  std::printf(
+      "trace: %s, %zu fixes kept of %zu; skipped: %zu invalid, %zu bad checksum, %zu "
+      "without a fix\n",
+      trace.format.c_str(), kept, trace.fixes.size(), trace.counts.skipped_invalid,
+      trace.counts.skipped_checksum, trace.counts.skipped_no_fix);
+  std::printf("matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road)\n",
+              matched, kept, res.pieces.size(), res.breaks, res.unmatched);
+  std::printf("map load %.3f s, reading and matching %.3f s (%.0f fixes/s)\n", load_s, match_s,
+              static_cast<double>(kept) / std::max(match_s, 1e-9));
+}
+
 }  // namespace
 
 int runMatch(const Argv& argv) {
@@ -46,92 +149,27 @@ int runMatch(const Argv& argv) {
     std::cout << kHelp << args.optionsHelp();
     return 0;
   }
-  const std::string map_path = args.required("map");
-  const std::string gps_path = args.required("gps");
-  const std::string route_path = args.required("route-out");
-  const auto every = static_cast<std::size_t>(args.number("every").value_or(1.0));
-  if (every < 1) throw UsageError("option --every must be at least 1");
-  mapmatch::MatchConfig cfg;
-  if (auto r = args.number("radius")) cfg.search_radius_m = *r;
-  gps::FixQualityConfig quality;
-  if (auto s = args.number("sigma")) quality.default_sigma_m = *s;
-
+  const MatchOptions opt = readOptions(args);
   const auto t0 = std::chrono::steady_clock::now();
-  const maps::MemoryRoadNetwork net(maps::readGeoPackage(map_path));
+  const maps::MemoryRoadNetwork net(maps::readGeoPackage(opt.map_path));
   const auto t1 = std::chrono::steady_clock::now();
-  const gps::GpsTrace trace = gps::readGpsTrace(gps_path);
-  std::vector<mapmatch::Observation> obs;
+  const gps::GpsTrace trace = gps::readGpsTrace(opt.gps_path);
   std::vector<std::size_t> fix_index;
-  for (std::size_t i = 0; i < trace.fixes.size(); i += every) {
-    const GpsFix& f = trace.fixes[i];
-    mapmatch::Observation o;
-    o.time_s = f.time_s;
-    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
-    o.sigma_m = gps::horizontalSigmaM(f, quality);
-    if (!args.has("no-heading") && std::isfinite(f.course_deg) && f.speed_mps >= 3.0) {
-      o.heading_rad = degToRad(f.course_deg);
-    }
-    // The car's own motion since the previous kept fix: odometer distance and gyro turn.
-    if (i > 0) {
-      double odo = 0.0, turn = 0.0;
-      for (std::size_t k = i + 1 - std::min(i, every); k <= i; ++k) {
-        odo += trace.odometer_step_m[k];
-        turn += trace.turn_step_deg[k];
-      }
-      o.distance_since_prev_m = odo;
-      o.turn_since_prev_rad = degToRad(turn);
-    }
-    obs.push_back(o);
-    fix_index.push_back(i);
-  }
-  if (!args.has("no-heading")) mapmatch::deriveCourses(obs, {});
-  const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, cfg);
+  const std::vector<mapmatch::Observation> obs = observations(trace, net, opt, fix_index);
+  const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, opt.cfg);
   const auto t2 = std::chrono::steady_clock::now();
   if (interrupted()) return kExitInterrupted;
-
   {
-    AtomicOutputFile out(route_path);
+    AtomicOutputFile out(opt.route_path);
     mapmatch::writeRouteCsv(out.stream(), mapmatch::routeNodes(net, res.pieces));
     out.commit();
   }
-  if (auto points = args.value("out")) {
-    AtomicOutputFile out(*points);
-    auto& o = out.stream();
-    o << "time_s,lat_deg,lon_deg,matched_lat_deg,matched_lon_deg,way_id,distance_m,confidence,"
-         "candidates,piece\n";
-    char buf[256];
-    for (std::size_t k = 0; k < obs.size(); ++k) {
-      const GpsFix& f = trace.fixes[fix_index[k]];
-      const mapmatch::MatchedEpoch& m = res.epochs[k];
-      if (m.matched) {
-        const LatLon s = net.frame().reverse(m.snapped);
-        std::snprintf(buf, sizeof(buf), "%.3f,%.8f,%.8f,%.8f,%.8f,%lld,%.2f,%.4f,%zu,%d\n",
-                      f.time_s, f.lat_deg, f.lon_deg, s.lat_deg, s.lon_deg,
-                      static_cast<long long>(net.edge(m.edge).way_id.value()), m.distance_m,
-                      m.confidence, m.candidates, m.piece);
-      } else {
-        std::snprintf(buf, sizeof(buf), "%.3f,%.8f,%.8f,,,,,,0,\n", f.time_s, f.lat_deg, f.lon_deg);
-      }
-      o << buf;
-    }
-    out.commit();
-  }
-  const double load_s = std::chrono::duration<double>(t1 - t0).count();
-  const double match_s = std::chrono::duration<double>(t2 - t1).count();
-  std::size_t matched = 0;
-  for (const auto& e : res.epochs) matched += e.matched ? 1 : 0;
-  std::printf("navigator match: %s on %s -> %s\n", gps_path.c_str(), map_path.c_str(),
-              route_path.c_str());
-  std::printf(
-      "trace: %s, %zu fixes kept of %zu; skipped: %zu invalid, %zu bad checksum, %zu "
-      "without a fix\n",
-      trace.format.c_str(), obs.size(), trace.fixes.size(), trace.counts.skipped_invalid,
-      trace.counts.skipped_checksum, trace.counts.skipped_no_fix);
-  std::printf("matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road)\n",
-              matched, obs.size(), res.pieces.size(), res.breaks, res.unmatched);
-  std::printf("map load %.3f s, reading and matching %.3f s (%.0f fixes/s)\n", load_s, match_s,
-              static_cast<double>(obs.size()) / std::max(match_s, 1e-9));
-  if (matched == 0) {
+  if (opt.points_path) writePoints(*opt.points_path, trace, net, res, fix_index);
+  printSummary(opt, trace, res, obs.size(), std::chrono::duration<double>(t1 - t0).count(),
+               std::chrono::duration<double>(t2 - t1).count());
+  const bool any = std::any_of(res.epochs.begin(), res.epochs.end(),
+                               [](const mapmatch::MatchedEpoch& e) { return e.matched; });
+  if (!any) {
     std::cerr << "navigator match: nothing matched\n";
     return 1;
   }

@@ -29,6 +29,54 @@ constexpr const char* kHelp =
     "the same drive. Figures from these drives are simulated.\n"
     "\n";
 
+/// The scenario's sensors, as --scenario, --duration, --seed and --gps-outage set them.
+sim::SimulatedDriveConfig sensorConfig(const Args& args, const std::string& name) {
+  sim::SimulatedDriveConfig cfg;
+  try {
+    cfg = sim::scenario(name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("option --scenario: ") + e.what());
+  }
+  cfg.duration_s = args.number("duration").value_or(1800.0);
+  if (!(cfg.duration_s > 0.0)) throw UsageError("option --duration must be positive");
+  cfg.seed = static_cast<std::uint64_t>(args.number("seed").value_or(1.0));
+  for (const auto& r : args.values("gps-outage")) {
+    const auto [a, b] = parseRange("gps-outage", r);
+    cfg.gps.outages.push_back({a, b});
+  }
+  return cfg;
+}
+
+/// The Earth's field at the map's centre on --date (default today), for the compass.
+Declination fieldAt(const maps::RoadNetwork& net, const Args& args) {
+  double year = decimalYearToday();
+  if (auto d = args.value("date")) {
+    auto y = decimalYearFromIsoDate(*d);
+    if (!y) throw UsageError("option --date: '" + *d + "' is not YYYY-MM-DD");
+    year = *y;
+  }
+  const LatLon centre = net.frame().origin();
+  return worldMagneticDeclination(centre.lat_deg, centre.lon_deg, year);
+}
+
+/// GT.csv: the driven route as consecutive node pairs.
+void writeTruthRoute(const std::string& path, const maps::RoadNetwork& net,
+                     const sim::RoadDrive& drive) {
+  mapmatch::RoutePiece piece;
+  piece.edges = drive.drivenEdges();
+  piece.start_offset_m = drive.startOffsetM();
+  piece.end_offset_m = drive.offsetM();
+  const auto nodes = mapmatch::routeNodes(net, {piece});
+  AtomicOutputFile out(path);
+  out.stream() << "from_node_id,to_node_id\n";
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    if (nodes[i].node != nodes[i - 1].node) {
+      out.stream() << nodes[i - 1].node.value() << ',' << nodes[i].node.value() << '\n';
+    }
+  }
+  out.commit();
+}
+
 }  // namespace
 
 int runSimulate(const Argv& argv) {
@@ -50,37 +98,16 @@ int runSimulate(const Argv& argv) {
   }
   const std::string map_path = args.required("map");
   const std::string out_path = args.required("out");
-  const double duration = args.number("duration").value_or(1800.0);
-  if (!(duration > 0.0)) throw UsageError("option --duration must be positive");
-  const auto seed = static_cast<std::uint64_t>(args.number("seed").value_or(1.0));
-  const std::string name = args.value("scenario").value_or("");
-  sim::SimulatedDriveConfig cfg;
-  try {
-    cfg = sim::scenario(name.empty() ? "urban" : name);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("option --scenario: ") + e.what());
-  }
-  cfg.duration_s = duration;
-  cfg.seed = seed;
-  for (const auto& r : args.values("gps-outage")) {
-    const auto [a, b] = parseRange("gps-outage", r);
-    cfg.gps.outages.push_back({a, b});
-  }
+  const std::string name = args.value("scenario").value_or("urban");
+  sim::SimulatedDriveConfig cfg = sensorConfig(args, name);
   const maps::MemoryRoadNetwork net(maps::readGeoPackage(map_path));
-  double year = decimalYearToday();
-  if (auto d = args.value("date")) {
-    auto y = decimalYearFromIsoDate(*d);
-    if (!y) throw UsageError("option --date: '" + *d + "' is not YYYY-MM-DD");
-    year = *y;
-  }
-  const LatLon centre = net.frame().origin();
-  const Declination dec = worldMagneticDeclination(centre.lat_deg, centre.lon_deg, year);
+  const Declination dec = fieldAt(net, args);
   cfg.compass.declination_deg = dec.declination_deg;
   cfg.compass.horizontal_field_ut = dec.horizontal_nt / 1000.0;
   sim::RoadDriveConfig road;
   road.prefer_highways = name == "highway";
   if (road.prefer_highways) road.stop_probability = 0.02;
-  sim::RoadDrive drive(net, road, seed);
+  sim::RoadDrive drive(net, road, cfg.seed);
   sim::SimulatedDriveSummary sum;
   {
     AtomicOutputFile out(out_path);
@@ -90,26 +117,12 @@ int runSimulate(const Argv& argv) {
     if (interrupted()) return kExitInterrupted;
     out.commit();
   }
-  if (auto gt = args.value("truth-route")) {
-    mapmatch::RoutePiece piece;
-    piece.edges = drive.drivenEdges();
-    piece.start_offset_m = drive.startOffsetM();
-    piece.end_offset_m = drive.offsetM();
-    const auto nodes = mapmatch::routeNodes(net, {piece});
-    AtomicOutputFile out(*gt);
-    out.stream() << "from_node_id,to_node_id\n";
-    for (std::size_t i = 1; i < nodes.size(); ++i) {
-      if (nodes[i].node != nodes[i - 1].node) {
-        out.stream() << nodes[i - 1].node.value() << ',' << nodes[i].node.value() << '\n';
-      }
-    }
-    out.commit();
-  }
+  if (auto gt = args.value("truth-route")) writeTruthRoute(*gt, net, drive);
   std::printf("navigator simulate: %s on %s, scenario %s, seed %llu (simulated data)\n",
-              out_path.c_str(), map_path.c_str(), name.empty() ? "urban" : name.c_str(),
-              static_cast<unsigned long long>(seed));
+              out_path.c_str(), map_path.c_str(), name.c_str(),
+              static_cast<unsigned long long>(cfg.seed));
   std::printf("%zu rows, %.0f s, %.1f km driven over %zu edges, %zu GPS fixes (%zu multipath)\n",
-              sum.rows, duration, sum.distance_m / 1000.0, drive.drivenEdges().size(),
+              sum.rows, cfg.duration_s, sum.distance_m / 1000.0, drive.drivenEdges().size(),
               sum.gps_fixes, sum.gps_outliers);
   std::printf("compass: field %.1f uT, declination %.2f deg (%s)\n",
               cfg.compass.horizontal_field_ut, cfg.compass.declination_deg, dec.model.c_str());

@@ -230,6 +230,8 @@ std::vector<ConfigKey> mapMatchKeys() {
       NAV_CONFIG_KEY(map.match.uturn_penalty),
       NAV_CONFIG_KEY(map.match.turn_scale_deg),
       NAV_CONFIG_KEY(map.match.spike_sigmas),
+      NAV_CONFIG_KEY(map.match.ambiguous_below_confidence),
+      NAV_CONFIG_KEY(map.match.ambiguous_second_ratio),
   };
 }
 

@@ -58,15 +58,25 @@ void DriveLogSummary::add(const DriveLogRow& row) {
   if (rows_ > 0 && t == last_s_) ++anomalies_.time_repeats;
   last_s_ = t;
   ++rows_;
-
-  if (auto w = row.get(DriveColumn::kYawRate)) {
-    addSample(DriveSensor::kGyro, t);
-    if (checkGyro({t, *w}) != SampleCheck::kOk) ++anomalies_.yaw_rate;
-  }
+  addMotionSensors(row, t);
   if (row.has(DriveColumn::kMagX)) {
     addSample(DriveSensor::kCompass, t);
     const CompassSample c{t, row.value(DriveColumn::kMagX), row.value(DriveColumn::kMagY)};
     if (checkCompass(c) != SampleCheck::kOk) ++anomalies_.compass;
+  }
+  if (row.has(DriveColumn::kGpsLat)) {
+    addSample(DriveSensor::kGps, t);
+    if (checkGpsFix(gpsFixFromRow(row)) != SampleCheck::kOk) ++anomalies_.gps;
+  }
+  if (row.has(DriveColumn::kTrueLat) || row.has(DriveColumn::kTrueHeading)) {
+    addSample(DriveSensor::kTruth, t);
+  }
+}
+
+void DriveLogSummary::addMotionSensors(const DriveLogRow& row, double t) {
+  if (auto w = row.get(DriveColumn::kYawRate)) {
+    addSample(DriveSensor::kGyro, t);
+    if (checkGyro({t, *w}) != SampleCheck::kOk) ++anomalies_.yaw_rate;
   }
   if (auto v = row.get(DriveColumn::kSpeed)) {
     addSample(DriveSensor::kSpeed, t);
@@ -80,13 +90,6 @@ void DriveLogSummary::add(const DriveLogRow& row) {
   }
   if (auto r = row.get(DriveColumn::kReverse)) {
     if (*r != 0.0 && *r != 1.0) ++anomalies_.reverse;
-  }
-  if (row.has(DriveColumn::kGpsLat)) {
-    addSample(DriveSensor::kGps, t);
-    if (checkGpsFix(gpsFixFromRow(row)) != SampleCheck::kOk) ++anomalies_.gps;
-  }
-  if (row.has(DriveColumn::kTrueLat) || row.has(DriveColumn::kTrueHeading)) {
-    addSample(DriveSensor::kTruth, t);
   }
 }
 

@@ -1,7 +1,9 @@
 #include "nav/core/route_score.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include "nav/core/csv_line.hpp"
@@ -9,6 +11,34 @@
 
 namespace nav {
 namespace {
+
+/// The index of each of `names` in a header row; an error names the missing column.
+std::vector<std::size_t> columnIndex(const std::vector<std::string>& header,
+                                     const std::vector<std::string>& names, const std::string& path,
+                                     std::size_t line) {
+  std::vector<std::size_t> index;
+  for (const std::string& name : names) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(path, line, "the header has no " + name + " column");
+    index.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  return index;
+}
+
+/// The named cells of a row as integer ids; an error names the column and the cell.
+void idsOf(const std::vector<std::string>& cells, const std::vector<std::size_t>& index,
+           const std::vector<std::string>& names, const std::string& path, std::size_t line,
+           std::vector<std::int64_t>& values) {
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::size_t i = index[k];
+    const std::string cell = i < cells.size() ? cells[i] : "";
+    const auto v = parseFiniteDouble(cell);
+    if (!v || *v != std::floor(*v)) {
+      throw InputError(path, line, "column " + names[k] + ": '" + cell + "' is not an integer id");
+    }
+    values[k] = static_cast<std::int64_t>(*v);
+  }
+}
 
 /// Reads a CSV with a header; calls `row` with the values of the named columns.
 void readColumns(
@@ -18,40 +48,22 @@ void readColumns(
   if (!in) throw InputError(path, 0, "cannot open the file");
   std::string line;
   std::vector<std::string> cells;
-  std::vector<int> index(names.size(), -1);
+  std::optional<std::vector<std::size_t>> index;  // from the header
   std::size_t n = 0;
-  bool header = false;
   std::vector<std::int64_t> values(names.size());
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (auto err = splitCsvLine(line, cells)) throw InputError(path, n, *err);
-    if (!header) {
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        for (std::size_t k = 0; k < names.size(); ++k) {
-          if (cells[i] == names[k]) index[k] = static_cast<int>(i);
-        }
-      }
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        if (index[k] < 0) throw InputError(path, n, "the header has no " + names[k] + " column");
-      }
-      header = true;
+    if (!index) {
+      index = columnIndex(cells, names, path, n);
       continue;
     }
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const auto i = static_cast<std::size_t>(index[k]);
-      const auto v = i < cells.size() ? parseFiniteDouble(cells[i]) : std::nullopt;
-      if (!v || *v != std::floor(*v)) {
-        throw InputError(path, n,
-                         "column " + names[k] + ": '" + (i < cells.size() ? cells[i] : "") +
-                             "' is not an integer id");
-      }
-      values[k] = static_cast<std::int64_t>(*v);
-    }
+    idsOf(cells, *index, names, path, n, values);
     row(n, values);
   }
-  if (!header) throw InputError(path, 0, "the file is empty");
+  if (!index) throw InputError(path, 0, "the file is empty");
 }
 
 }  // namespace

@@ -34,34 +34,63 @@ double parseIsoTime(const std::string& text) {
   return t;
 }
 
+namespace {
+
+/// The distance driven and the turn made between the fixes of a drive log: the odometer when
+/// the log has one, else the integrated speed; the integrated yaw rate.
+class MotionBetweenFixes {
+ public:
+  explicit MotionBetweenFixes(const DriveLogReader& reader)
+      : has_odometer_(reader.hasColumn(DriveColumn::kOdometer)),
+        has_speed_(reader.hasColumn(DriveColumn::kSpeed)),
+        has_gyro_(reader.hasColumn(DriveColumn::kYawRate)) {}
+
+  void add(const DriveLogRow& row) {
+    const double t = row.time_s();
+    const double dt = std::isfinite(last_t_) ? t - last_t_ : 0.0;
+    if (has_odometer_) {
+      if (auto o = row.get(DriveColumn::kOdometer)) {
+        if (std::isnan(first_odo_)) first_odo_ = *o;
+        distance_ = *o - first_odo_;
+      }
+    } else if (has_speed_) {
+      distance_ += speed_ * dt;
+      if (auto v = row.get(DriveColumn::kSpeed)) speed_ = *v;
+    }
+    if (has_gyro_) {
+      turn_ += rate_ * dt;
+      if (auto w = row.get(DriveColumn::kYawRate)) rate_ = *w;
+    }
+    last_t_ = t;
+  }
+
+  /// At a fix: the distance and turn since the previous fix (NaN when unknown), and restart.
+  std::pair<double, double> takeSinceLastFix() {
+    const double d = std::isfinite(distance_at_fix_) ? distance_ - distance_at_fix_ : kNaN;
+    if (has_odometer_ || has_speed_) distance_at_fix_ = distance_;
+    const double turn = has_gyro_ && turn_started_ ? turn_ : kNaN;
+    turn_ = 0.0;
+    turn_started_ = has_gyro_;
+    return {d, turn};
+  }
+
+ private:
+  bool has_odometer_, has_speed_, has_gyro_;
+  double distance_ = 0.0, distance_at_fix_ = kNaN, first_odo_ = kNaN, speed_ = 0.0;
+  double last_t_ = kNaN, turn_ = 0.0, rate_ = 0.0;
+  bool turn_started_ = false;
+};
+
+}  // namespace
+
 GpsTrace readDriveLogTrace(const std::string& path) {
   DriveLogReader reader(path);
   GpsTrace trace;
   trace.format = "drive-log";
   DriveLogRow row;
-  // Cumulative distance: the odometer when the log has one, else the integrated speed.
-  const bool has_odometer = reader.hasColumn(DriveColumn::kOdometer);
-  const bool has_speed = reader.hasColumn(DriveColumn::kSpeed);
-  double distance = 0.0, distance_at_fix = kNaN, first_odo = kNaN, speed = 0.0, last_t = kNaN;
-  const bool has_gyro = reader.hasColumn(DriveColumn::kYawRate);
-  double turn = 0.0, rate = 0.0;
-  bool turn_started = false;
+  MotionBetweenFixes motion(reader);
   while (reader.next(row)) {
-    const double t = row.time_s();
-    if (has_odometer) {
-      if (auto o = row.get(DriveColumn::kOdometer)) {
-        if (std::isnan(first_odo)) first_odo = *o;
-        distance = *o - first_odo;
-      }
-    } else if (has_speed) {
-      if (std::isfinite(last_t)) distance += speed * (t - last_t);
-      if (auto v = row.get(DriveColumn::kSpeed)) speed = *v;
-    }
-    if (has_gyro) {
-      if (std::isfinite(last_t)) turn += rate * (t - last_t);
-      if (auto w = row.get(DriveColumn::kYawRate)) rate = *w;
-    }
-    last_t = t;
+    motion.add(row);
     auto f = gpsFromRow(row);
     if (!f) continue;
     if (checkGpsFix(*f) != SampleCheck::kOk) {
@@ -69,12 +98,9 @@ GpsTrace readDriveLogTrace(const std::string& path) {
       continue;
     }
     trace.fixes.push_back(*f);
-    trace.odometer_step_m.push_back(std::isfinite(distance_at_fix) ? distance - distance_at_fix
-                                                                   : kNaN);
-    if (has_odometer || has_speed) distance_at_fix = distance;
-    trace.turn_step_deg.push_back(has_gyro && turn_started ? turn : kNaN);
-    turn = 0.0;
-    turn_started = has_gyro;
+    const auto [distance_m, turn_deg] = motion.takeSinceLastFix();
+    trace.odometer_step_m.push_back(distance_m);
+    trace.turn_step_deg.push_back(turn_deg);
     ++trace.counts.fixes;
   }
   return trace;

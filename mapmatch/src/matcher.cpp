@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "hmm.hpp"
 #include "nav/core/angles.hpp"
@@ -33,56 +34,10 @@ void deriveCourses(std::vector<Observation>& obs, const CourseFromFixes& cfg) {
   }
 }
 
-MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
-                       const MatchConfig& cfg) {
-  MatchResult res;
-  res.epochs.resize(obs.size());
-  std::vector<std::vector<Candidate>> cand(obs.size());
-  HmmStepper hmm(net, cfg);
+namespace {
 
-  // Decodes the piece that ends at epoch `last` and appends it to the result.
-  std::vector<std::size_t> piece_epochs;
-  auto closePiece = [&](std::size_t last) {
-    if (piece_epochs.empty()) return;
-    int best = -1;
-    double best_score = kNegInf;
-    for (std::size_t j = 0; j < cand[last].size(); ++j) {
-      if (cand[last][j].score > best_score) {
-        best_score = cand[last][j].score;
-        best = static_cast<int>(j);
-      }
-    }
-    const int piece = static_cast<int>(res.pieces.size());
-    for (std::size_t k = piece_epochs.size(); k-- > 0 && best >= 0;) {
-      const std::size_t t = piece_epochs[k];
-      const Candidate& c = cand[t][static_cast<std::size_t>(best)];
-      MatchedEpoch& m = res.epochs[t];
-      m.matched = true;
-      m.edge = c.proj.edge;
-      m.offset_m = c.proj.offset_m;
-      m.snapped = c.proj.snapped;
-      m.distance_m = c.proj.distance_m;
-      m.bearing_rad = c.proj.bearing_rad;
-      m.candidates = cand[t].size();
-      double norm = kNegInf;
-      for (const Candidate& o : cand[t]) norm = logSumExp(norm, o.forward);
-      m.confidence = std::exp(c.forward - norm);
-      m.piece = piece;
-      best = c.back;
-    }
-    // The route: shortest paths between consecutive matched epochs.
-    std::vector<RoutePoint> points;
-    for (std::size_t t : piece_epochs)
-      points.push_back({res.epochs[t].edge, res.epochs[t].offset_m, false});
-    const double jitter = std::max(cfg.backtrack_tolerance_m, 2.0 * cfg.min_search_radius_m / 5.0);
-    for (RoutePiece& rp :
-         routeThrough(net, points, jitter, cfg.route_factor * 1e4 + cfg.route_slack_m)) {
-      res.pieces.push_back(std::move(rp));
-    }
-    piece_epochs.clear();
-  };
-
-  // Multipath spikes: a fix far from both neighbours while they agree with each other.
+/// Multipath spikes: a fix far from both neighbours while they agree with each other.
+std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_sigmas) {
   std::vector<bool> spike(obs.size(), false);
   for (std::size_t t = 1; t + 1 < obs.size(); ++t) {
     const EastNorth& a = obs[t - 1].position;
@@ -91,59 +46,136 @@ MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observati
     const EastNorth mid{0.5 * (a.east_m + b.east_m), 0.5 * (a.north_m + b.north_m)};
     const double off = std::hypot(p.east_m - mid.east_m, p.north_m - mid.north_m);
     const double span = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
-    spike[t] = off > cfg.spike_sigmas * obs[t].sigma_m + 0.5 * span;
+    spike[t] = off > spike_sigmas * obs[t].sigma_m + 0.5 * span;
+  }
+  return spike;
+}
+
+/// The Viterbi decoder over a whole trace, piece by piece (a piece ends where no route links
+/// two epochs).
+class OfflineDecoder {
+ public:
+  OfflineDecoder(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
+                 const MatchConfig& cfg)
+      : net_(net), obs_(obs), cfg_(cfg), cand_(obs.size()), hmm_(net, cfg) {
+    res_.epochs.resize(obs.size());
   }
 
-  std::size_t prev_t = 0;
-  bool have_prev = false;
-  for (std::size_t t = 0; t < obs.size(); ++t) {
-    if (spike[t]) {
-      ++res.spikes;
-      ++res.unmatched;
-      continue;
-    }
-    hmm.findCandidates(obs[t], cand[t]);
-    if (cand[t].empty()) {
-      ++res.unmatched;  // far from every road: skipped, the piece goes on past it
-      continue;
-    }
-    Link link = Link::kNone;
-    if (have_prev) {
-      const Observation& a = obs[prev_t];
-      const Observation& b = obs[t];
-      // Distance the car moved: its odometer over the steps since the last matched epoch, else
-      // the straight line; its turn: the gyro's, when every step has one.
-      double moved = std::hypot(b.position.east_m - a.position.east_m,
-                                b.position.north_m - a.position.north_m);
-      bool odometer = true;
-      double odo = 0.0, turn = 0.0;
-      for (std::size_t k = prev_t + 1; k <= t; ++k) {
-        if (!std::isfinite(obs[k].distance_since_prev_m))
-          odometer = false;
-        else
-          odo += obs[k].distance_since_prev_m;
-        turn += obs[k].turn_since_prev_rad;  // NaN if any step has none
+  MatchResult run() {
+    const std::vector<bool> spike = findSpikes(obs_, cfg_.spike_sigmas);
+    std::optional<std::size_t> prev;
+    for (std::size_t t = 0; t < obs_.size(); ++t) {
+      if (spike[t]) {
+        ++res_.spikes;
+        ++res_.unmatched;
+        continue;
       }
-      if (odometer) moved = odo;
-      link = hmm.link(a, b, moved, odometer, turn, cand[prev_t], cand[t]);
-      if (link == Link::kBacktrack) ++res.backtracks;
-      if (link == Link::kUTurn) ++res.uturns;
+      hmm_.findCandidates(obs_[t], cand_[t]);
+      if (cand_[t].empty()) {
+        ++res_.unmatched;  // far from every road: skipped, the piece goes on past it
+        continue;
+      }
+      const Link link = prev ? linkEpochs(*prev, t) : Link::kNone;
       if (link == Link::kNone) {
-        ++res.breaks;
-        closePiece(prev_t);
+        HmmStepper::start(cand_[t]);
+      } else {
+        HmmStepper::normalise(cand_[t]);
+      }
+      piece_epochs_.push_back(t);
+      prev = t;
+    }
+    if (prev) closePiece(*prev);
+    return std::move(res_);
+  }
+
+ private:
+  /// Links epoch `t` to the last matched one, `prev`; closes the piece when nothing links.
+  Link linkEpochs(std::size_t prev, std::size_t t) {
+    const Observation& a = obs_[prev];
+    const Observation& b = obs_[t];
+    // Distance the car moved: its odometer over the steps since the last matched epoch, else
+    // the straight line; its turn: the gyro's, when every step has one.
+    double moved =
+        std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
+    bool odometer = true;
+    double odo = 0.0, turn = 0.0;
+    for (std::size_t k = prev + 1; k <= t; ++k) {
+      odometer = odometer && std::isfinite(obs_[k].distance_since_prev_m);
+      if (odometer) odo += obs_[k].distance_since_prev_m;
+      turn += obs_[k].turn_since_prev_rad;  // NaN if any step has none
+    }
+    if (odometer) moved = odo;
+    const Link link = hmm_.link(a, b, moved, odometer, turn, cand_[prev], cand_[t]);
+    if (link == Link::kBacktrack) ++res_.backtracks;
+    if (link == Link::kUTurn) ++res_.uturns;
+    if (link == Link::kNone) {
+      ++res_.breaks;
+      closePiece(prev);
+    }
+    return link;
+  }
+
+  /// Decodes the piece that ends at epoch `last` and appends it to the result.
+  void closePiece(std::size_t last) {
+    if (piece_epochs_.empty()) return;
+    int best = -1;
+    double best_score = kNegInf;
+    for (std::size_t j = 0; j < cand_[last].size(); ++j) {
+      if (cand_[last][j].score > best_score) {
+        best_score = cand_[last][j].score;
+        best = static_cast<int>(j);
       }
     }
-    if (link == Link::kNone) {
-      HmmStepper::start(cand[t]);
-    } else {
-      HmmStepper::normalise(cand[t]);
+    const int piece = static_cast<int>(res_.pieces.size());
+    for (std::size_t k = piece_epochs_.size(); k-- > 0 && best >= 0;) {
+      const std::size_t t = piece_epochs_[k];
+      const Candidate& c = cand_[t][static_cast<std::size_t>(best)];
+      matchEpoch(t, c, piece);
+      best = c.back;
     }
-    piece_epochs.push_back(t);
-    prev_t = t;
-    have_prev = true;
+    // The route: shortest paths between consecutive matched epochs.
+    std::vector<RoutePoint> points;
+    for (std::size_t t : piece_epochs_) {
+      points.push_back({res_.epochs[t].edge, res_.epochs[t].offset_m, false});
+    }
+    const double jitter =
+        std::max(cfg_.backtrack_tolerance_m, 2.0 * cfg_.min_search_radius_m / 5.0);
+    for (RoutePiece& rp :
+         routeThrough(net_, points, jitter, cfg_.route_factor * 1e4 + cfg_.route_slack_m)) {
+      res_.pieces.push_back(std::move(rp));
+    }
+    piece_epochs_.clear();
   }
-  if (have_prev) closePiece(prev_t);
-  return res;
+
+  void matchEpoch(std::size_t t, const Candidate& c, int piece) {
+    MatchedEpoch& m = res_.epochs[t];
+    m.matched = true;
+    m.edge = c.proj.edge;
+    m.offset_m = c.proj.offset_m;
+    m.snapped = c.proj.snapped;
+    m.distance_m = c.proj.distance_m;
+    m.bearing_rad = c.proj.bearing_rad;
+    m.candidates = cand_[t].size();
+    double norm = kNegInf;
+    for (const Candidate& o : cand_[t]) norm = logSumExp(norm, o.forward);
+    m.confidence = std::exp(c.forward - norm);
+    m.piece = piece;
+  }
+
+  const maps::RoadNetwork& net_;
+  const std::vector<Observation>& obs_;
+  const MatchConfig& cfg_;
+  std::vector<std::vector<Candidate>> cand_;
+  HmmStepper hmm_;
+  MatchResult res_;
+  std::vector<std::size_t> piece_epochs_;
+};
+
+}  // namespace
+
+MatchResult matchTrace(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
+                       const MatchConfig& cfg) {
+  return OfflineDecoder(net, obs, cfg).run();
 }
 
 }  // namespace nav::mapmatch

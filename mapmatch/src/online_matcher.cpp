@@ -34,6 +34,56 @@ class OnlineState {
   std::size_t breaks = 0;
   OnlineMatch current, delayed;
 
+  /// Sums the car's own motion since the last epoch with candidates.
+  void noteMotion(const Observation& o) {
+    if (std::isfinite(o.distance_since_prev_m)) {
+      odo_since += o.distance_since_prev_m;
+      travelled += o.distance_since_prev_m;
+    } else {
+      odo_ok = false;
+      // The very first epoch has no previous one; any later gap makes the total unknown.
+      if (filled > 0 || current.matched) travelled = kUnknown;
+    }
+    turn_since += o.turn_since_prev_rad;
+  }
+
+  /// Links the new slot to the newest one, or starts a new piece there.
+  void link(Slot& slot) {
+    Link l = Link::kNone;
+    if (filled > 0) {
+      const Slot& prev = ring[head];
+      double moved = std::hypot(slot.obs.position.east_m - prev.obs.position.east_m,
+                                slot.obs.position.north_m - prev.obs.position.north_m);
+      if (odo_ok) moved = odo_since;
+      l = hmm.link(prev.obs, slot.obs, moved, odo_ok, turn_since, prev.cand, slot.cand);
+    }
+    if (l == Link::kNone) {
+      if (filled > 0) ++breaks;
+      HmmStepper::start(slot.cand);
+      filled = 0;
+    } else {
+      HmmStepper::normalise(slot.cand);
+    }
+  }
+
+  /// Fixed lag: the back-pointers followed `lag` epochs back from candidate `best` now.
+  void followLag(std::size_t best) {
+    delayed = {};
+    if (lag == 0) {
+      delayed = current;
+      return;
+    }
+    if (filled <= lag) return;
+    std::size_t at = head, idx = best;
+    for (std::size_t k = 0; k < lag; ++k) {
+      const int back = ring[at].cand[idx].back;
+      if (back < 0) return;
+      at = (at + ring.size() - 1) % ring.size();
+      idx = static_cast<std::size_t>(back);
+    }
+    fill(delayed, ring[at], idx);
+  }
+
   void fill(OnlineMatch& m, const Slot& s, std::size_t i) const {
     const Candidate& c = s.cand[i];
     m.matched = true;
@@ -50,7 +100,8 @@ class OnlineState {
     for (std::size_t k = 0; k < s.cand.size(); ++k) {
       if (k != i) second = std::max(second, std::exp(s.cand[k].forward));
     }
-    m.ambiguous = m.confidence < 0.7 || second > 0.5 * m.confidence;
+    m.ambiguous = m.confidence < cfg.ambiguous_below_confidence ||
+                  second > cfg.ambiguous_second_ratio * m.confidence;
   }
 };
 
@@ -74,64 +125,27 @@ const OnlineMatch& OnlineMatcher::lagged() const { return s_->delayed; }
 
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   detail::OnlineState& s = *s_;
-  if (std::isfinite(o.distance_since_prev_m)) {
-    s.odo_since += o.distance_since_prev_m;
-    s.travelled += o.distance_since_prev_m;
-  } else {
-    s.odo_ok = false;
-    // The very first epoch has no previous one; any later gap makes the total unknown.
-    if (s.filled > 0 || s.current.matched) s.travelled = kUnknown;
-  }
-  s.turn_since += o.turn_since_prev_rad;
+  s.noteMotion(o);
   s.hmm.findCandidates(o, s.scratch);
   s.current = {};
   s.current.time_s = o.time_s;
   if (s.scratch.empty()) return s.current;  // far from every road: not forced onto one
-
   const std::size_t next = s.filled == 0 ? 0 : (s.head + 1) % s.ring.size();
   detail::Slot& slot = s.ring[next];
   slot.obs = o;
   slot.travelled_m = s.travelled;
   slot.cand.swap(s.scratch);  // both keep their capacity: no allocation
-  detail::Link link = detail::Link::kNone;
-  if (s.filled > 0) {
-    const detail::Slot& prev = s.ring[s.head];
-    double moved = std::hypot(o.position.east_m - prev.obs.position.east_m,
-                              o.position.north_m - prev.obs.position.north_m);
-    if (s.odo_ok) moved = s.odo_since;
-    link = s.hmm.link(prev.obs, o, moved, s.odo_ok, s.turn_since, prev.cand, slot.cand);
-  }
-  if (link == detail::Link::kNone) {
-    if (s.filled > 0) ++s.breaks;
-    detail::HmmStepper::start(slot.cand);
-    s.filled = 0;
-  } else {
-    detail::HmmStepper::normalise(slot.cand);
-  }
+  s.link(slot);
   s.head = next;
   s.filled = std::min(s.filled + 1, s.ring.size());
   s.odo_since = s.turn_since = 0.0;
   s.odo_ok = true;
-
   std::size_t best = 0;
   for (std::size_t i = 1; i < slot.cand.size(); ++i) {
     if (slot.cand[i].score > slot.cand[best].score) best = i;
   }
   s.fill(s.current, slot, best);
-  // Fixed lag: follow the back-pointers `lag` epochs back from the best candidate now.
-  s.delayed = {};
-  if (s.lag == 0) {
-    s.delayed = s.current;
-  } else if (s.filled > s.lag) {
-    std::size_t at = s.head, idx = best;
-    for (std::size_t k = 0; k < s.lag; ++k) {
-      const int back = s.ring[at].cand[idx].back;
-      if (back < 0) break;
-      at = (at + s.ring.size() - 1) % s.ring.size();
-      idx = static_cast<std::size_t>(back);
-      if (k + 1 == s.lag) s.fill(s.delayed, s.ring[at], idx);
-    }
-  }
+  s.followLag(best);
   return s.current;
 }
 

@@ -144,6 +144,127 @@ std::string joinIds(const std::vector<OsmNodeId>& ids) {
   return s;
 }
 
+/// The bounding box of the roads, degrees.
+struct Extent {
+  double min_lon = 180.0, max_lon = -180.0, min_lat = 90.0, max_lat = -90.0;
+  void add(const double env[4]) {
+    min_lon = std::min(min_lon, env[0]);
+    max_lon = std::max(max_lon, env[1]);
+    min_lat = std::min(min_lat, env[2]);
+    max_lat = std::max(max_lat, env[3]);
+  }
+};
+
+constexpr const char* kAttribution = "(c) OpenStreetMap contributors, ODbL 1.0";
+
+/// Writes the tables of a navigator map into an open, empty database (schema already made).
+class MapTables {
+ public:
+  explicit MapTables(Db& db)
+      : db_(db),
+        road_(db,
+              "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
+              "name, maxspeed_kph, from_node, to_node, tunnel) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)"),
+        rtree_(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)"),
+        edge_(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)"),
+        node_(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)") {}
+
+  /// One road: its feature, its R-tree entry, its directed edges and its end nodes.
+  void road(const RoadRecord& r) {
+    ++fid_;
+    double env[4];
+    const std::string blob = gpkgLineString(r.points, env);
+    extent_.add(env);
+    road_.bind(1, fid_).bindBlob(2, blob).bind(3, r.way_id.value()).bind(4, joinIds(r.node_ids));
+    road_.bind(5, r.length_m).bind(6, static_cast<std::int64_t>(r.oneway));
+    road_.bind(7, std::string(roadClassName(r.road_class))).bind(8, r.name);
+    if (r.maxspeed_kph > 0.0) {
+      road_.bind(9, r.maxspeed_kph);
+    } else {
+      road_.bindNull(9);
+    }
+    road_.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
+    road_.bind(12, static_cast<std::int64_t>(r.tunnel));
+    road_.step();
+    rtree_.bind(1, fid_).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
+    edges(r);
+    for (std::size_t end : {std::size_t{0}, r.points.size() - 1}) {
+      node_.bind(1, r.node_ids[end].value())
+          .bind(2, r.points[end].lat_deg)
+          .bind(3, r.points[end].lon_deg)
+          .step();
+    }
+  }
+
+  void restrictions(const std::vector<TurnRestriction>& list) {
+    Stmt rest(db_, "INSERT INTO turn_restrictions VALUES (?,?,?,?,?)");
+    std::int64_t rid = 0;
+    for (const TurnRestriction& t : list) {
+      rest.bind(1, ++rid).bind(2, t.from_way.value()).bind(3, t.via_node.value());
+      rest.bind(4, t.to_way.value()).bind(5, std::string(t.only ? "only" : "no")).step();
+    }
+  }
+
+  /// The GeoPackage's table of contents and geometry column.
+  void contents() {
+    const Extent e = fid_ > 0 ? extent_ : Extent{0.0, 0.0, 0.0, 0.0};
+    Stmt c(db_,
+           "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
+           "min_x, min_y, max_x, max_y, srs_id) VALUES (?,?,?,?,?,?,?,?,?)");
+    c.bind(1, std::string("roads")).bind(2, std::string("features")).bind(3, std::string("roads"));
+    c.bind(4, std::string("Drivable roads split at intersections. ") + kAttribution);
+    c.bind(5, e.min_lon).bind(6, e.min_lat).bind(7, e.max_lon).bind(8, e.max_lat);
+    c.bind(9, std::int64_t{4326}).step();
+    for (const char* t : {"nodes", "edges", "turn_restrictions", "navigator_metadata"}) {
+      c.bind(1, std::string(t)).bind(2, std::string("attributes")).bind(3, std::string(t));
+      c.bind(4, std::string("navigator road graph")).bindNull(5).bindNull(6).bindNull(7);
+      c.bindNull(8).bindNull(9).step();
+    }
+    db_.exec(
+        "INSERT INTO gpkg_geometry_columns VALUES ('roads', 'geom', 'LINESTRING', 4326, 0, 0)");
+  }
+
+  /// The navigator's own metadata: schema version, source, extent and counts.
+  void metadata(const std::string& source, const RoadNetworkData& data) {
+    const Extent e = fid_ > 0 ? extent_ : Extent{0.0, 0.0, 0.0, 0.0};
+    Stmt meta(db_, "INSERT INTO navigator_metadata VALUES (?,?)");
+    const auto kv = [&](const std::string& k, const std::string& v) {
+      meta.bind(1, k).bind(2, v).step();
+    };
+    kv("schema_version", std::to_string(kMapSchemaVersion));
+    kv("source", source);
+    kv("import_time", nowIso());
+    kv("attribution", kAttribution);
+    char extent[128];
+    std::snprintf(extent, sizeof(extent), "%.7f,%.7f,%.7f,%.7f", e.min_lat, e.min_lon, e.max_lat,
+                  e.max_lon);
+    kv("extent_lat_lon", extent);
+    kv("roads", std::to_string(data.roads.size()));
+    kv("edges", std::to_string(edge_id_));
+    kv("restrictions", std::to_string(data.restrictions.size()));
+  }
+
+ private:
+  /// The road's directed edges: both ways unless it is one-way.
+  void edges(const RoadRecord& r) {
+    for (int dir : {1, -1}) {
+      if ((dir == 1 && r.oneway == Oneway::kBackward) ||
+          (dir == -1 && r.oneway == Oneway::kForward)) {
+        continue;
+      }
+      const OsmNodeId a = dir == 1 ? r.node_ids.front() : r.node_ids.back();
+      const OsmNodeId b = dir == 1 ? r.node_ids.back() : r.node_ids.front();
+      edge_.bind(1, ++edge_id_).bind(2, fid_).bind(3, static_cast<std::int64_t>(dir == 1));
+      edge_.bind(4, a.value()).bind(5, b.value()).bind(6, r.length_m).step();
+    }
+  }
+
+  Db& db_;
+  Stmt road_, rtree_, edge_, node_;
+  Extent extent_;
+  std::int64_t fid_ = 0, edge_id_ = 0;
+};
+
 }  // namespace
 
 void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
@@ -156,90 +277,13 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     db.exec(kSchema);
     db.exec(kRtree);
     db.exec("BEGIN");
-    Stmt road(db,
-              "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
-              "name, maxspeed_kph, from_node, to_node, tunnel) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
-    Stmt rtree(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)");
-    Stmt edge(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)");
-    Stmt node(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)");
-    double ext[4] = {180, -180, 90, -90};
-    std::int64_t fid = 0, edge_id = 0;
-    for (const RoadRecord& r : data.roads) {
-      ++fid;
-      double env[4];
-      const std::string blob = gpkgLineString(r.points, env);
-      ext[0] = std::min(ext[0], env[0]);
-      ext[1] = std::max(ext[1], env[1]);
-      ext[2] = std::min(ext[2], env[2]);
-      ext[3] = std::max(ext[3], env[3]);
-      road.bind(1, fid).bindBlob(2, blob).bind(3, r.way_id.value()).bind(4, joinIds(r.node_ids));
-      road.bind(5, r.length_m).bind(6, static_cast<std::int64_t>(r.oneway));
-      road.bind(7, std::string(roadClassName(r.road_class))).bind(8, r.name);
-      if (r.maxspeed_kph > 0.0)
-        road.bind(9, r.maxspeed_kph);
-      else
-        road.bindNull(9);
-      road.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
-      road.bind(12, static_cast<std::int64_t>(r.tunnel));
-      road.step();
-      rtree.bind(1, fid).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
-      for (int dir : {1, -1}) {
-        if ((dir == 1 && r.oneway == Oneway::kBackward) ||
-            (dir == -1 && r.oneway == Oneway::kForward))
-          continue;
-        const OsmNodeId a = dir == 1 ? r.node_ids.front() : r.node_ids.back();
-        const OsmNodeId b = dir == 1 ? r.node_ids.back() : r.node_ids.front();
-        edge.bind(1, ++edge_id).bind(2, fid).bind(3, static_cast<std::int64_t>(dir == 1));
-        edge.bind(4, a.value()).bind(5, b.value()).bind(6, r.length_m).step();
-      }
-      for (std::size_t end : {std::size_t{0}, r.points.size() - 1}) {
-        node.bind(1, r.node_ids[end].value())
-            .bind(2, r.points[end].lat_deg)
-            .bind(3, r.points[end].lon_deg)
-            .step();
-      }
+    {
+      MapTables tables(db);
+      for (const RoadRecord& r : data.roads) tables.road(r);
+      tables.restrictions(data.restrictions);
+      tables.contents();
+      tables.metadata(source, data);
     }
-    Stmt rest(db, "INSERT INTO turn_restrictions VALUES (?,?,?,?,?)");
-    std::int64_t rid = 0;
-    for (const TurnRestriction& t : data.restrictions) {
-      rest.bind(1, ++rid).bind(2, t.from_way.value()).bind(3, t.via_node.value());
-      rest.bind(4, t.to_way.value()).bind(5, std::string(t.only ? "only" : "no")).step();
-    }
-    if (data.roads.empty()) ext[0] = ext[1] = ext[2] = ext[3] = 0.0;
-    const std::string attribution = "(c) OpenStreetMap contributors, ODbL 1.0";
-    Stmt contents(db,
-                  "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
-                  "min_x, min_y, max_x, max_y, srs_id) VALUES (?,?,?,?,?,?,?,?,?)");
-    contents.bind(1, std::string("roads"))
-        .bind(2, std::string("features"))
-        .bind(3, std::string("roads"));
-    contents.bind(4, "Drivable roads split at intersections. " + attribution);
-    contents.bind(5, ext[0])
-        .bind(6, ext[2])
-        .bind(7, ext[1])
-        .bind(8, ext[3])
-        .bind(9, std::int64_t{4326})
-        .step();
-    for (const char* t : {"nodes", "edges", "turn_restrictions", "navigator_metadata"}) {
-      contents.bind(1, std::string(t)).bind(2, std::string("attributes")).bind(3, std::string(t));
-      contents.bind(4, std::string("navigator road graph")).bindNull(5).bindNull(6).bindNull(7);
-      contents.bindNull(8).bindNull(9).step();
-    }
-    db.exec("INSERT INTO gpkg_geometry_columns VALUES ('roads', 'geom', 'LINESTRING', 4326, 0, 0)");
-    Stmt meta(db, "INSERT INTO navigator_metadata VALUES (?,?)");
-    auto kv = [&](const std::string& k, const std::string& v) {
-      meta.bind(1, k).bind(2, v).step();
-    };
-    kv("schema_version", std::to_string(kMapSchemaVersion));
-    kv("source", source);
-    kv("import_time", nowIso());
-    kv("attribution", attribution);
-    char extent[128];
-    std::snprintf(extent, sizeof(extent), "%.7f,%.7f,%.7f,%.7f", ext[2], ext[0], ext[3], ext[1]);
-    kv("extent_lat_lon", extent);
-    kv("roads", std::to_string(data.roads.size()));
-    kv("edges", std::to_string(edge_id));
-    kv("restrictions", std::to_string(data.restrictions.size()));
     db.exec("COMMIT");
     db.exec(kRtreeTriggers);
   } catch (const InputError& e) {

@@ -47,59 +47,19 @@ MemoryRoadNetwork::~MemoryRoadNetwork() = default;
 
 MemoryRoadNetwork::MemoryRoadNetwork(const RoadNetworkData& data)
     : frame_(extentCentre(data)), index_(std::make_unique<SpatialIndex>()) {
-  // Graph nodes: the ends of every road, by OSM id.
-  std::unordered_map<std::int64_t, std::uint32_t> node_of;
-  auto nodeIndex = [&](OsmNodeId id) {
-    auto [it, fresh] =
-        node_of.emplace(id.value(), static_cast<std::uint32_t>(node_osm_ids_.size()));
-    if (fresh) node_osm_ids_.push_back(id);
-    return NodeIndex(it->second);
-  };
+  std::unordered_map<std::int64_t, std::uint32_t> node_of;  // graph nodes by OSM id
   edge_point_begin_.push_back(0);
   std::vector<IndexValue> boxes;
+  std::vector<EastNorth> pts;
   for (std::size_t ri = 0; ri < data.roads.size(); ++ri) {
     const RoadRecord& r = data.roads[ri];
     if (r.points.size() < 2 || r.node_ids.size() != r.points.size()) {
       throw std::invalid_argument("road " + std::to_string(r.fid) + " of way " +
                                   std::to_string(r.way_id.value()) + " has fewer than 2 points");
     }
-    const NodeIndex a = nodeIndex(r.node_ids.front());
-    const NodeIndex b = nodeIndex(r.node_ids.back());
-    std::vector<EastNorth> pts;
-    pts.reserve(r.points.size());
+    pts.clear();
     for (const LatLon& p : r.points) pts.push_back(frame_.forward(p));
-    road_first_edge_.push_back(static_cast<std::uint32_t>(edges_.size()));
-    const bool fwd = r.oneway != Oneway::kBackward;
-    const bool bwd = r.oneway != Oneway::kForward;
-    const auto first = static_cast<std::uint32_t>(edges_.size());
-    auto addEdge = [&](bool forward) {
-      EdgeInfo e;
-      e.from = forward ? a : b;
-      e.to = forward ? b : a;
-      e.length_m = r.length_m > 0.0 ? r.length_m : polylineLength(pts);
-      e.way_id = r.way_id;
-      e.road_class = r.road_class;
-      e.road = static_cast<std::uint32_t>(ri);
-      e.forward = forward;
-      e.tunnel = r.tunnel;
-      e.reverse = EdgeIndex(static_cast<std::uint32_t>(edges_.size()));
-      edges_.push_back(e);
-      if (forward) {
-        points_.insert(points_.end(), pts.begin(), pts.end());
-        osm_nodes_.insert(osm_nodes_.end(), r.node_ids.begin(), r.node_ids.end());
-      } else {
-        points_.insert(points_.end(), pts.rbegin(), pts.rend());
-        osm_nodes_.insert(osm_nodes_.end(), r.node_ids.rbegin(), r.node_ids.rend());
-      }
-      edge_point_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
-    };
-    if (fwd) addEdge(true);
-    if (bwd) addEdge(false);
-    if (fwd && bwd) {
-      edges_[first].reverse = EdgeIndex(first + 1);
-      edges_[first + 1].reverse = EdgeIndex(first);
-      edges_[first].has_reverse = edges_[first + 1].has_reverse = true;
-    }
+    addRoad(r, static_cast<std::uint32_t>(ri), pts, node_of);
     for (std::size_t i = 1; i < pts.size(); ++i) {
       const BgBox box(BgPoint(std::min(pts[i - 1].east_m, pts[i].east_m),
                               std::min(pts[i - 1].north_m, pts[i].north_m)),
@@ -108,15 +68,7 @@ MemoryRoadNetwork::MemoryRoadNetwork(const RoadNetworkData& data)
       boxes.emplace_back(box, static_cast<std::uint32_t>(ri));
     }
   }
-  // CSR adjacency.
-  out_begin_.assign(node_osm_ids_.size() + 1, 0);
-  for (const EdgeInfo& e : edges_) ++out_begin_[e.from.value() + 1];
-  for (std::size_t i = 1; i < out_begin_.size(); ++i) out_begin_[i] += out_begin_[i - 1];
-  out_edges_.resize(edges_.size());
-  std::vector<std::uint32_t> fill(out_begin_.begin(), out_begin_.end() - 1);
-  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
-    out_edges_[fill[edges_[i].from.value()]++] = EdgeIndex(i);
-  }
+  buildAdjacency();
   // Turn restrictions at graph nodes (a via node inside a road cannot be turned at).
   for (const TurnRestriction& t : data.restrictions) {
     auto it = node_of.find(t.via_node.value());
@@ -125,6 +77,64 @@ MemoryRoadNetwork::MemoryRoadNetwork(const RoadNetworkData& data)
     ++restriction_count_;
   }
   index_->tree = bgi::rtree<IndexValue, bgi::rstar<16>>(boxes.begin(), boxes.end());
+}
+
+NodeIndex MemoryRoadNetwork::nodeIndex(OsmNodeId id,
+                                       std::unordered_map<std::int64_t, std::uint32_t>& node_of) {
+  auto [it, fresh] = node_of.emplace(id.value(), static_cast<std::uint32_t>(node_osm_ids_.size()));
+  if (fresh) node_osm_ids_.push_back(id);
+  return NodeIndex(it->second);
+}
+
+void MemoryRoadNetwork::addRoad(const RoadRecord& r, std::uint32_t road,
+                                const std::vector<EastNorth>& pts,
+                                std::unordered_map<std::int64_t, std::uint32_t>& node_of) {
+  const NodeIndex a = nodeIndex(r.node_ids.front(), node_of);
+  const NodeIndex b = nodeIndex(r.node_ids.back(), node_of);
+  road_first_edge_.push_back(static_cast<std::uint32_t>(edges_.size()));
+  const bool fwd = r.oneway != Oneway::kBackward;
+  const bool bwd = r.oneway != Oneway::kForward;
+  const auto first = static_cast<std::uint32_t>(edges_.size());
+  const auto addEdge = [&](bool forward) {
+    EdgeInfo e;
+    e.from = forward ? a : b;
+    e.to = forward ? b : a;
+    e.length_m = r.length_m > 0.0 ? r.length_m : polylineLength(pts);
+    e.way_id = r.way_id;
+    e.road_class = r.road_class;
+    e.road = road;
+    e.forward = forward;
+    e.tunnel = r.tunnel;
+    e.reverse = EdgeIndex(static_cast<std::uint32_t>(edges_.size()));
+    edges_.push_back(e);
+    if (forward) {
+      points_.insert(points_.end(), pts.begin(), pts.end());
+      osm_nodes_.insert(osm_nodes_.end(), r.node_ids.begin(), r.node_ids.end());
+    } else {
+      points_.insert(points_.end(), pts.rbegin(), pts.rend());
+      osm_nodes_.insert(osm_nodes_.end(), r.node_ids.rbegin(), r.node_ids.rend());
+    }
+    edge_point_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
+  };
+  if (fwd) addEdge(true);
+  if (bwd) addEdge(false);
+  if (fwd && bwd) {
+    edges_[first].reverse = EdgeIndex(first + 1);
+    edges_[first + 1].reverse = EdgeIndex(first);
+    edges_[first].has_reverse = edges_[first + 1].has_reverse = true;
+  }
+}
+
+void MemoryRoadNetwork::buildAdjacency() {
+  // CSR: the edges out of each node, contiguous.
+  out_begin_.assign(node_osm_ids_.size() + 1, 0);
+  for (const EdgeInfo& e : edges_) ++out_begin_[e.from.value() + 1];
+  for (std::size_t i = 1; i < out_begin_.size(); ++i) out_begin_[i] += out_begin_[i - 1];
+  out_edges_.resize(edges_.size());
+  std::vector<std::uint32_t> fill(out_begin_.begin(), out_begin_.end() - 1);
+  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
+    out_edges_[fill[edges_[i].from.value()]++] = EdgeIndex(i);
+  }
 }
 
 std::span<const EastNorth> MemoryRoadNetwork::geometry(EdgeIndex e) const {

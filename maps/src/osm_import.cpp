@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cstring>
+#include <optional>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
@@ -55,6 +56,29 @@ double maxspeedOf(const char* v) {
   return std::strstr(r.ptr, "mph") ? x * 1.609344 : x;
 }
 
+/// A restriction's from way, via node and to way; nullopt when one is missing or the via is a
+/// way (not supported).
+std::optional<TurnRestriction> restrictionMembers(const osmium::Relation& r) {
+  TurnRestriction t;
+  bool from = false, via = false, to = false;
+  for (const osmium::RelationMember& m : r.members()) {
+    const bool way = m.type() == osmium::item_type::way;
+    if (std::strcmp(m.role(), "from") == 0 && way) {
+      t.from_way = OsmWayId(m.ref());
+      from = true;
+    } else if (std::strcmp(m.role(), "to") == 0 && way) {
+      t.to_way = OsmWayId(m.ref());
+      to = true;
+    } else if (std::strcmp(m.role(), "via") == 0) {
+      if (m.type() != osmium::item_type::node) return std::nullopt;
+      t.via_node = OsmNodeId(m.ref());
+      via = true;
+    }
+  }
+  if (!from || !via || !to) return std::nullopt;
+  return t;
+}
+
 class RoadHandler : public osmium::handler::Handler {
  public:
   RoadHandler(const OsmImportOptions& opt, OsmImportStats& stats) : opt_(opt), stats_(stats) {}
@@ -103,30 +127,13 @@ class RoadHandler : public osmium::handler::Handler {
     if (!kind) return;
     const bool only = std::strncmp(kind, "only_", 5) == 0;
     const bool no = std::strncmp(kind, "no_", 3) == 0;
-    TurnRestriction t;
-    bool from = false, via = false, to = false, via_way = false;
-    for (const osmium::RelationMember& m : r.members()) {
-      if (std::strcmp(m.role(), "from") == 0 && m.type() == osmium::item_type::way) {
-        t.from_way = OsmWayId(m.ref());
-        from = true;
-      } else if (std::strcmp(m.role(), "to") == 0 && m.type() == osmium::item_type::way) {
-        t.to_way = OsmWayId(m.ref());
-        to = true;
-      } else if (std::strcmp(m.role(), "via") == 0) {
-        if (m.type() == osmium::item_type::node) {
-          t.via_node = OsmNodeId(m.ref());
-          via = true;
-        } else {
-          via_way = true;
-        }
-      }
-    }
-    if ((!only && !no) || !from || !via || !to || via_way) {
+    std::optional<TurnRestriction> t = restrictionMembers(r);
+    if ((!only && !no) || !t) {
       ++stats_.restrictions_skipped;
       return;
     }
-    t.only = only;
-    restrictions.push_back(t);
+    t->only = only;
+    restrictions.push_back(*t);
   }
 
   std::vector<RawWay> ways;

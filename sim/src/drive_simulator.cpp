@@ -11,14 +11,8 @@ namespace nav::sim {
 
 namespace {
 
-template <typename Drive>
-SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
-                                 const SimulatedDriveConfig& cfg, std::ostream& out,
-                                 const std::function<void(double)>& progress) {
-  GyroSimulator gyro(cfg.gyro, cfg.seed + 1);
-  CompassSimulator compass(cfg.compass, cfg.duration_s, cfg.seed + 2);
-  OdometerSimulator odo(cfg.odometer, cfg.seed + 3);
-  GpsSimulator gps(cfg.gps, cfg.seed + 4);
+/// The columns a simulated drive log has: every sensor the configuration writes, the truth.
+std::vector<DriveColumn> driveColumns(const SimulatedDriveConfig& cfg) {
   std::vector<DriveColumn> cols;
   for (std::size_t i = 0; i < kDriveColumnCount; ++i) {
     const auto c = static_cast<DriveColumn>(i);
@@ -31,8 +25,45 @@ SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
     if (unused || (compass_col && !cfg.write_compass) || (gps_col && !cfg.write_gps)) continue;
     cols.push_back(c);
   }
+  return cols;
+}
+
+/// A GPS fix's columns: position with its error, HDOP, speed and (moving) course.
+void setGpsColumns(const TruthState& s, const GpsSimulator::FixError& e, const LocalFrame& frame,
+                   const GpsErrorModel& gps, DriveLogRow& row) {
+  const LatLon fix = frame.reverse({s.east_m + e.east_m, s.north_m + e.north_m});
+  row.set(DriveColumn::kGpsLat, fix.lat_deg);
+  row.set(DriveColumn::kGpsLon, fix.lon_deg);
+  row.set(DriveColumn::kGpsHdop, gps.hdop);
+  row.set(DriveColumn::kGpsSpeed, std::max(0.0, s.speed_mps + e.speed_err_mps));
+  if (s.speed_mps > 1.0) {
+    // The course errs as the velocity's across-track error does.
+    const double course_noise = radToDeg(std::atan2(gps.speed_noise_mps, s.speed_mps));
+    const double unit_err = e.speed_err_mps / std::max(gps.speed_noise_mps, 1e-9);
+    row.set(DriveColumn::kGpsCourse, wrap360Deg(s.heading_deg + course_noise * unit_err));
+  }
+}
+
+/// The simulated sensors of one drive, each with its own random stream.
+struct Sensors {
+  explicit Sensors(const SimulatedDriveConfig& cfg)
+      : gyro(cfg.gyro, cfg.seed + 1),
+        compass(cfg.compass, cfg.duration_s, cfg.seed + 2),
+        odo(cfg.odometer, cfg.seed + 3),
+        gps(cfg.gps, cfg.seed + 4) {}
+  GyroSimulator gyro;
+  CompassSimulator compass;
+  OdometerSimulator odo;
+  GpsSimulator gps;
+};
+
+template <typename Drive>
+SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
+                                 const SimulatedDriveConfig& cfg, std::ostream& out,
+                                 const std::function<void(double)>& progress) {
+  Sensors sensors(cfg);
   out << "# simulated drive (navigator sim, seed " << cfg.seed << ")\n";
-  DriveLogWriter w(out, cols, DriveLogWriter::Precision::kCompact);
+  DriveLogWriter w(out, driveColumns(cfg), DriveLogWriter::Precision::kCompact);
   SimulatedDriveSummary sum;
   const double dt = 1.0 / cfg.rate_hz;
   const auto n = static_cast<std::size_t>(std::llround(cfg.duration_s * cfg.rate_hz));
@@ -41,35 +72,23 @@ SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
     const TruthState& s = drive.step(dt);
     row.clearAll();
     row.set(DriveColumn::kTime, s.time_s);
-    row.set(DriveColumn::kYawRate, gyro.measure(s.time_s, dt, s.yaw_rate_dps));
+    row.set(DriveColumn::kYawRate, sensors.gyro.measure(s.time_s, dt, s.yaw_rate_dps));
     if (cfg.write_compass) {
-      const CompassSample c = compass.measure(s.time_s, s.heading_deg);
+      const CompassSample c = sensors.compass.measure(s.time_s, s.heading_deg);
       row.set(DriveColumn::kMagX, c.mag_x);
       row.set(DriveColumn::kMagY, c.mag_y);
     }
-    row.set(DriveColumn::kSpeed, odo.measureSpeed(s.speed_mps));
-    row.set(DriveColumn::kOdometer, odo.advance(s.speed_mps * dt));
+    row.set(DriveColumn::kSpeed, sensors.odo.measureSpeed(s.speed_mps));
+    row.set(DriveColumn::kOdometer, sensors.odo.advance(s.speed_mps * dt));
     const LatLon truth = frame.reverse({s.east_m, s.north_m});
     row.set(DriveColumn::kTrueLat, truth.lat_deg);
     row.set(DriveColumn::kTrueLon, truth.lon_deg);
     row.set(DriveColumn::kTrueHeading, s.heading_deg);
     if (cfg.write_gps) {
-      auto e = gps.step(s.time_s);
+      auto e = sensors.gps.step(s.time_s);
       if (drive.inTunnel()) e.reset();  // no sky in a tunnel
       if (e) {
-        const LatLon fix = frame.reverse({s.east_m + e->east_m, s.north_m + e->north_m});
-        row.set(DriveColumn::kGpsLat, fix.lat_deg);
-        row.set(DriveColumn::kGpsLon, fix.lon_deg);
-        row.set(DriveColumn::kGpsHdop, cfg.gps.hdop);
-        const double v = std::max(0.0, s.speed_mps + e->speed_err_mps);
-        row.set(DriveColumn::kGpsSpeed, v);
-        if (s.speed_mps > 1.0) {
-          const double course_noise = radToDeg(std::atan2(cfg.gps.speed_noise_mps, s.speed_mps));
-          row.set(
-              DriveColumn::kGpsCourse,
-              wrap360Deg(s.heading_deg + course_noise * (e->speed_err_mps /
-                                                         std::max(cfg.gps.speed_noise_mps, 1e-9))));
-        }
+        setGpsColumns(s, *e, frame, cfg.gps, row);
         ++sum.gps_fixes;
         if (e->outlier) ++sum.gps_outliers;
       }

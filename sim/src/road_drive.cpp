@@ -112,18 +112,31 @@ EdgeIndex RoadDrive::chooseNext(EdgeIndex e) {
   return options[d(rng_)];
 }
 
-const TruthState& RoadDrive::step(double dt_s) {
-  s_.time_s += dt_s;
-  // Make sure the route reaches far enough ahead for the look-ahead and the braking distance.
+void RoadDrive::extendRoute() {
+  // The route reaches far enough ahead for the look-ahead and the braking distance.
   double ahead = net_.edge(route_[cursor_]).length_m - offset_m_;
   for (std::size_t k = cursor_ + 1; k < route_.size(); ++k) ahead += net_.edge(route_[k]).length_m;
-  while (ahead < 300.0 || route_.size() < cursor_ + 3) {
+  while (ahead < kRouteAheadM || route_.size() < cursor_ + 3) {
     route_.push_back(chooseNext(route_.back()));
     ahead += net_.edge(route_.back()).length_m;
   }
+}
+
+double RoadDrive::bearingAhead(double dist_m) const {
+  double off = offset_m_ + dist_m;
+  std::size_t k = cursor_;
+  while (off > net_.edge(route_[k]).length_m && k + 1 < route_.size()) {
+    off -= net_.edge(route_[k]).length_m;
+    ++k;
+  }
+  return maps::pointAlongEdge(net_, route_[k], std::min(off, net_.edge(route_[k]).length_m))
+      .bearing_rad;
+}
+
+double RoadDrive::targetSpeed() const {
   const EdgeIndex cur = route_[cursor_];
   const double left_on_edge = net_.edge(cur).length_m - offset_m_;
-  // Speed: the road's limit, slowing for a sharp turn or a stop at the next junction.
+  // The road's limit, slowing for a sharp turn or a stop at the next junction.
   double target = speedLimit(cur);
   const EdgeIndex next = route_[cursor_ + 1];
   const double turn = std::abs(turnAngleAtEnd(cur, next));
@@ -134,46 +147,33 @@ const TruthState& RoadDrive::step(double dt_s) {
                                       2.0 * cfg_.brake_mps2 * std::max(left_on_edge - 2.0, 0.0)));
   // Curves within and across edges: keep the lateral acceleration under a_lat on the tightest
   // bend of the next 60 m (radius = 15 m of path / its change of bearing).
-  {
-    auto bearingAhead = [&](double dist) {
-      double off = offset_m_ + dist;
-      std::size_t k = cursor_;
-      while (off > net_.edge(route_[k]).length_m && k + 1 < route_.size()) {
-        off -= net_.edge(route_[k]).length_m;
-        ++k;
-      }
-      return maps::pointAlongEdge(net_, route_[k], std::min(off, net_.edge(route_[k]).length_m))
-          .bearing_rad;
-    };
-    for (double d0 = 0.0; d0 < 60.0; d0 += 5.0) {
-      const double turn_rad = std::abs(wrapPi(bearingAhead(d0 + 15.0) - bearingAhead(d0)));
-      if (turn_rad < 1e-3) continue;
-      const double radius = 15.0 / turn_rad;
-      const double v_curve = std::sqrt(cfg_.lateral_accel_mps2 * radius);
-      // Reachable by braking from here over d0 metres.
-      target = std::min(target, std::sqrt(v_curve * v_curve + 2.0 * cfg_.brake_mps2 * d0));
-    }
+  for (double d0 = 0.0; d0 < 60.0; d0 += 5.0) {
+    const double turn_rad = std::abs(wrapPi(bearingAhead(d0 + 15.0) - bearingAhead(d0)));
+    if (turn_rad < 1e-3) continue;
+    const double v_curve = std::sqrt(cfg_.lateral_accel_mps2 * 15.0 / turn_rad);
+    // Reachable by braking from here over d0 metres.
+    target = std::min(target, std::sqrt(v_curve * v_curve + 2.0 * cfg_.brake_mps2 * d0));
   }
-  if (stop_left_s_ > 0.0) {
-    stop_left_s_ -= dt_s;
-    target = 0.0;
-  }
+  return target;
+}
+
+void RoadDrive::updateSpeed(double dt_s) {
+  const bool stopped = stop_left_s_ > 0.0;  // waiting at a stop
+  if (stopped) stop_left_s_ -= dt_s;
+  const double target = stopped ? 0.0 : targetSpeed();
   const double dv =
       std::clamp(target - s_.speed_mps, -cfg_.brake_mps2 * dt_s, cfg_.accel_mps2 * dt_s);
   s_.speed_mps = std::max(0.0, s_.speed_mps + dv);
+  const double left_on_edge = net_.edge(route_[cursor_]).length_m - offset_m_;
   if (stopping_ && left_on_edge < 3.0 && s_.speed_mps < 0.5) {
     s_.speed_mps = 0.0;
     stopping_ = false;
     stop_left_s_ = std::uniform_real_distribution<double>(cfg_.min_stop_s, cfg_.max_stop_s)(rng_);
   }
-  // Progress along the path, then steer towards a look-ahead point on the lane (pure pursuit).
-  double d = s_.speed_mps * dt_s;
-  offset_m_ += d;
-  while (offset_m_ >= net_.edge(route_[cursor_]).length_m) {
-    offset_m_ -= net_.edge(route_[cursor_]).length_m;
-    ++cursor_;
-    stopping_ = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < cfg_.stop_probability;
-  }
+}
+
+double RoadDrive::steerRateRad(double dt_s) const {
+  // Towards a look-ahead point on the lane (pure pursuit).
   double la = std::max(6.0, 0.9 * s_.speed_mps) + offset_m_;
   std::size_t k = cursor_;
   while (la > net_.edge(route_[k]).length_m && k + 1 < route_.size()) {
@@ -186,9 +186,24 @@ const TruthState& RoadDrive::step(double dt_s) {
   // A car turns no tighter than its minimum radius: no yawing on the spot.
   const double max_rate =
       std::min(degToRad(cfg_.max_yaw_rate_dps), s_.speed_mps / cfg_.min_turn_radius_m);
-  const double rate = s_.speed_mps > 0.05 ? std::clamp(wrapPi(desired - h) / std::max(dt_s, 0.2),
-                                                       -max_rate, max_rate)
-                                          : 0.0;
+  if (s_.speed_mps <= 0.05) return 0.0;
+  return std::clamp(wrapPi(desired - h) / std::max(dt_s, 0.2), -max_rate, max_rate);
+}
+
+const TruthState& RoadDrive::step(double dt_s) {
+  s_.time_s += dt_s;
+  extendRoute();
+  updateSpeed(dt_s);
+  // Progress along the path, then steer.
+  const double d = s_.speed_mps * dt_s;
+  offset_m_ += d;
+  while (offset_m_ >= net_.edge(route_[cursor_]).length_m) {
+    offset_m_ -= net_.edge(route_[cursor_]).length_m;
+    ++cursor_;
+    stopping_ = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < cfg_.stop_probability;
+  }
+  const double rate = steerRateRad(dt_s);
+  const double h = degToRad(s_.heading_deg);
   const double h_mid = h + 0.5 * rate * dt_s;
   s_.east_m += d * std::sin(h_mid);
   s_.north_m += d * std::cos(h_mid);

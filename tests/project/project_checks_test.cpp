@@ -21,4 +21,12 @@ TEST(ProjectChecks, GivenTheEngineConfigWhenItsFieldsAreListedThenEachHasTheKeyO
   EXPECT_NE(r.output.find(" fields, "), std::string::npos) << r.output;
 }
 
+TEST(ProjectChecks, GivenTheProductsCodeWhenMeasuredWithPmccabeThenWithinTheComplexityBudget) {
+  // At most three functions of 61-80 lines and none longer; at most three of cyclomatic
+  // complexity 16-25 and none higher (scripts/complexity.py; every file must be measured).
+  const auto r = runCommand(script("complexity.py"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("functions measured: "), std::string::npos) << r.output;
+}
+
 }  // namespace nav

@@ -62,6 +62,8 @@ class DriveLogSummary {
 
  private:
   void addSample(DriveSensor s, double t);
+  /// The gyro, speed, odometer and reverse columns of a row.
+  void addMotionSensors(const DriveLogRow& row, double t);
   double gap_threshold_s_;
   std::size_t rows_ = 0;
   double first_s_ = 0.0;

@@ -56,6 +56,10 @@ struct MatchConfig {
   /// A fix further than this many sigma (plus half their spacing) from the midpoint of its two
   /// neighbours is a multipath spike: left unmatched (offline matching).
   double spike_sigmas = 4.0;
+  /// An online match is ambiguous when its filtered posterior is below this, or when the
+  /// runner-up has more than `ambiguous_second_ratio` of it.
+  double ambiguous_below_confidence = 0.7;
+  double ambiguous_second_ratio = 0.5;
 };
 
 /// The match of one epoch.

@@ -39,6 +39,12 @@ class MemoryRoadNetwork final : public RoadNetwork {
 
  private:
   struct SpatialIndex;
+  /// The graph node of an OSM node, new ones numbered in order.
+  NodeIndex nodeIndex(OsmNodeId id, std::unordered_map<std::int64_t, std::uint32_t>& node_of);
+  /// One road's directed edges (both ways unless one-way) with their geometry.
+  void addRoad(const RoadRecord& r, std::uint32_t road, const std::vector<EastNorth>& pts,
+               std::unordered_map<std::int64_t, std::uint32_t>& node_of);
+  void buildAdjacency();
   LocalFrame frame_;
   std::vector<EdgeInfo> edges_;
   std::vector<std::uint32_t> edge_point_begin_;  ///< size edges + 1, into points_/osm_nodes_

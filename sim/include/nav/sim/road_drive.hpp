@@ -53,6 +53,17 @@ class RoadDrive {
   double speedLimit(EdgeIndex e) const;
   EastNorth lanePoint(EdgeIndex e, double offset) const;
   double turnAngleAtEnd(EdgeIndex e, EdgeIndex next) const;
+  /// Chooses edges on until the route reaches kRouteAheadM past the car.
+  void extendRoute();
+  /// The path's bearing `dist_m` ahead of the car, radians.
+  double bearingAhead(double dist_m) const;
+  /// The speed the driver aims at now: limits, the next junction, bends, stops.
+  double targetSpeed() const;
+  void updateSpeed(double dt_s);
+  /// Pure pursuit of a look-ahead point on the lane, within the car's yaw limits.
+  double steerRateRad(double dt_s) const;
+
+  static constexpr double kRouteAheadM = 300.0;
 
   const maps::RoadNetwork& net_;
   RoadDriveConfig cfg_;
