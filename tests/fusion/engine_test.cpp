@@ -310,7 +310,8 @@ TEST(EngineCovariance,
     }
     if (t == 3600.0 || i == 35999) off_at_stop = f.estimate().mag_off_x;
     if (standing) {
-      max_move_standing = std::max(max_move_standing, std::abs(f.estimate().mag_off_x - off_at_stop));
+      max_move_standing =
+          std::max(max_move_standing, std::abs(f.estimate().mag_off_x - off_at_stop));
     }
   }
   std::printf(

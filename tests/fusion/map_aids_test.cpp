@@ -1,0 +1,110 @@
+// The map's feedback aids on their own, on a hand-drawn road in metres: each proposes a
+// measurement from one matcher epoch, or nothing, and never applies it itself.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../maps/grid.hpp"
+#include "nav/core/angles.hpp"
+#include "nav/fusion/across_road_aid.hpp"
+#include "nav/fusion/curve_heading_aid.hpp"
+#include "nav/fusion/map_epoch.hpp"
+
+namespace nav::fusion {
+namespace {
+
+/// A two-way road due north, 500 m, and a quarter circle of radius 100 m turning east after it.
+maps::MemoryRoadNetwork roadAndBend() {
+  test::GridDrawer g;
+  g.node(1, 0.0, 0.0);
+  g.node(2, 0.0, 500.0);
+  for (int k = 1; k <= 18; ++k) {
+    const double a = degToRad(5.0 * k);
+    g.node(100 + k, 100.0 - 100.0 * std::cos(a), 500.0 + 100.0 * std::sin(a));
+  }
+  g.road(10, {1, 2});
+  std::vector<std::int64_t> bend{2};
+  for (int k = 1; k <= 18; ++k) bend.push_back(100 + k);
+  g.roadFromList(11, bend);
+  return g.build();
+}
+
+EdgeIndex edgeOf(const maps::RoadNetwork& net, std::int64_t way) {
+  for (std::uint32_t i = 0; i < net.edgeCount(); ++i) {
+    const maps::EdgeInfo& e = net.edge(EdgeIndex(i));
+    if (e.way_id.value() == way && e.forward) return EdgeIndex(i);
+  }
+  return EdgeIndex(0);
+}
+
+/// A confident epoch on `edge` at `offset_m`, GPS quiet.
+MapEpoch epochAt(const maps::RoadNetwork& net, EdgeIndex edge, double offset_m) {
+  MapEpoch ep;
+  ep.net = &net;
+  const maps::EdgeProjection p = maps::pointAlongEdge(net, edge, offset_m);
+  ep.match.matched = true;
+  ep.match.edge = edge;
+  ep.match.offset_m = offset_m;
+  ep.match.snapped = p.snapped;
+  ep.match.bearing_rad = p.bearing_rad;
+  ep.match.confidence = 0.99;
+  ep.match.ambiguous = false;
+  ep.gps_quiet = true;
+  return ep;
+}
+
+NavFilter filterAt(double east_m, double north_m, double heading_deg) {
+  NavFilter f;
+  f.startHeading(degToRad(heading_deg), std::pow(degToRad(2.0), 2));
+  f.startPosition(east_m, north_m, 5.0);
+  return f;
+}
+
+}  // namespace
+
+TEST(AcrossRoadAid, GivenACarThreeMetresRightOfItsLaneWhenProposedThenAnInnovationOfMinusThree) {
+  const auto net = roadAndBend();
+  const EdgeIndex north = edgeOf(net, 10);
+  const MapEpoch ep = epochAt(net, north, 200.0);
+  // The lane is 1.75 m right (east) of the centreline; the car is at 4.75 m east.
+  const EastNorth at = ep.match.snapped;
+  const NavFilter f = filterAt(at.east_m + 4.75, at.north_m, 0.0);
+  AcrossRoadAid aid({});
+  const auto p = aid.propose(ep, f);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->measurement.innovation(0), -3.0, 1e-6);
+  EXPECT_NEAR(p->measurement.H(0, kEast), 1.0, 1e-4);  // across a road running north: east
+  EXPECT_NEAR(p->measurement.H(0, kNorth), 0.0, 1e-4);
+  // With GPS fixes coming it stays quiet (GPS is the better reference), and a heading at odds
+  // with the road (the match is suspect) holds it back.
+  MapEpoch gps = ep;
+  gps.gps_quiet = false;
+  EXPECT_FALSE(aid.propose(gps, f).has_value());
+  EXPECT_FALSE(aid.propose(ep, filterAt(at.east_m, at.north_m, 40.0)).has_value());
+  EXPECT_EQ(aid.heldHeadingGap(), 1u);
+}
+
+TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBendsCurvature) {
+  const auto net = roadAndBend();
+  const EdgeIndex bend = edgeOf(net, 11);
+  MapEpoch ep = epochAt(net, bend, 80.0);
+  ep.epoch_distance_m = 10.0;
+  ep.epoch_turn_known = true;
+  ep.epoch_turn_rad = 10.0 / 100.0;  // the gyro turned as the bend does over 10 m
+  // On the circle, 80 m into the bend the tangent has turned 0.8 rad from north; the polyline's
+  // segment there is up to half a vertex's 5 deg off it.
+  const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, radToDeg(0.8));
+  const CurveHeadingAid aid({}, 2.0);
+  const auto p = aid.propose(ep, f);
+  ASSERT_TRUE(p.has_value());
+  // The heading and the along-road position together: dh/dp = -kappa along the road.
+  const double kappa = p->measurement.H.block<1, 2>(0, kEast).norm();
+  EXPECT_NEAR(kappa, 0.01, 0.001);  // 1 / 100 m
+  EXPECT_NEAR(p->measurement.H(0, kTheta), 1.0, 1e-12);
+  EXPECT_LT(std::abs(radToDeg(p->measurement.innovation(0))), 0.5);
+  // A gyro that did not turn with the road: the car is not on the bend; nothing proposed.
+  ep.epoch_turn_rad = 0.0;
+  EXPECT_FALSE(aid.propose(ep, f).has_value());
+}
+
+}  // namespace nav::fusion
