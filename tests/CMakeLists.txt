@@ -45,7 +45,6 @@ nav_add_test(test_mapmatch
   SOURCES mapmatch/matcher_test.cpp mapmatch/online_matcher_test.cpp mapmatch/hmm_model_test.cpp
           gps/trace_test.cpp
   LIBS nav::mapmatch nav::gps nav::maps)
-add_dependencies(test_mapmatch navigator)
 
 # Its own binary: it replaces the global operator new to count allocations.
 nav_add_test(test_engine_realtime SOURCES fusion/no_allocation_test.cpp

@@ -1,7 +1,5 @@
 // navigator eval: route mismatch and accuracy of a matched route against ground truth, and the
 // heading, position and outage-drift scores of a track against a drive log's truth columns.
-#include <GeographicLib/Geodesic.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +13,7 @@
 #include "nav/core/route_score.hpp"
 #include "nav/core/track_reader.hpp"
 #include "nav/core/track_score.hpp"
+#include "nav/mapmatch/route_eval.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "score_print.hpp"
 
@@ -136,21 +135,7 @@ nlohmann::json evalRoute(const Args& args, bool json) {
   const auto matched = readRouteCsv(args.required("route"));
   const auto truth = readTruthRouteCsv(args.required("gt-route"));
   const maps::RoadNetworkData map = maps::readGeoPackage(args.required("map"));
-  std::map<Segment, double> lengths;
-  const auto& geod = GeographicLib::Geodesic::WGS84();
-  for (const auto& r : map.roads) {
-    for (std::size_t i = 1; i < r.points.size(); ++i) {
-      double s12 = 0.0;
-      geod.Inverse(r.points[i - 1].lat_deg, r.points[i - 1].lon_deg, r.points[i].lat_deg,
-                   r.points[i].lon_deg, s12);
-      lengths[{r.node_ids[i - 1].value(), r.node_ids[i].value()}] = s12;
-      lengths[{r.node_ids[i].value(), r.node_ids[i - 1].value()}] = s12;
-    }
-  }
-  const RouteScore s = scoreRoute(truth, matched, [&](const Segment& seg) {
-    auto it = lengths.find(seg);
-    return it == lengths.end() ? std::nan("") : it->second;
-  });
+  const RouteScore s = mapmatch::scoreRouteOnMap(map, truth, matched);
   if (json) {
     return {{"route_accuracy", s.accuracy()},
             {"route_mismatch", s.mismatch()},

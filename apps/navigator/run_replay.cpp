@@ -190,7 +190,7 @@ void TrackSink::add(const ReplayRow& r) {
   if (r.gyro) {
     writer_.write(e);
     ++track_rows_;
-    if (exporting_ && std::isfinite(e.lat_deg) && t - last_export_s_ >= 1.0) {
+    if (exporting_ && std::isfinite(e.lat_deg) && (!last_export_s_ || t - *last_export_s_ >= 1.0)) {
       exported_.track.push_back({e.lat_deg, e.lon_deg});
       last_export_s_ = t;
     }

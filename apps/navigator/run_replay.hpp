@@ -2,6 +2,7 @@
 // navigator run, the replay: every row of the drive log pushed through the engine, the track
 // rows written (or, with --smooth, smoothed first), scored against the log's truth and kept for
 // the exports.
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -21,13 +22,13 @@ bool gpsWithheld(const RunOptions& o, double time_s);
 /// One row of the replay as the sink sees it.
 struct ReplayRow {
   Estimate estimate;
-  double time_s = 0.0;           ///< the log row's time
-  bool gyro = false;             ///< a gyro sample: a TRACK row
-  std::size_t step = 0;          ///< engine steps recorded so far (the smoother's)
-  LatLon frame_origin;           ///< the engine's frame then (positions are relative to it)
+  double time_s = 0.0;   ///< the log row's time
+  bool gyro = false;     ///< a gyro sample: a TRACK row
+  std::size_t step = 0;  ///< engine steps recorded so far (the smoother's)
+  LatLon frame_origin;   ///< the engine's frame then (positions are relative to it)
   double true_heading_deg = kNaN;
   LatLon true_position{kNaN, kNaN};
-  double speed_mps = kNaN;       ///< the speed sensor's reading in this row
+  double speed_mps = kNaN;  ///< the speed sensor's reading in this row
 };
 
 /// Where the rows go: the track file, the scores and the exports.
@@ -44,7 +45,7 @@ class TrackSink {
   TrackScorer scorer_;
   TrackExport exported_;
   bool exporting_ = false;
-  double last_export_s_ = -1e300;
+  std::optional<double> last_export_s_;  ///< of the last GeoJSON/GPX point
   std::size_t track_rows_ = 0;
 };
 

@@ -53,7 +53,7 @@ bool TrackCsvReader::next(TrackRow& row) {
     return *v;
   };
   row.time_s = number(time_col_, true);
-  if (row.time_s < last_time_s_) fail("time_s goes back in time");
+  if (last_time_s_ && row.time_s < *last_time_s_) fail("time_s goes back in time");
   last_time_s_ = row.time_s;
   row.lat_deg = number(lat_col_, false);
   row.lon_deg = number(lon_col_, false);

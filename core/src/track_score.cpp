@@ -64,8 +64,7 @@ void TrackScorer::addHeading(double time_s, double est_deg, double sd_deg, doubl
   if (t >= options_.consistency_after_s) heading_consistency_.add(err, sd_deg);
 }
 
-void TrackScorer::addPosition(double time_s, const LatLon& est, double sd_m,
-                              const LatLon& truth) {
+void TrackScorer::addPosition(double time_s, const LatLon& est, double sd_m, const LatLon& truth) {
   const double t = since(time_s);
   ++position_truths_;
   const auto& geod = GeographicLib::Geodesic::WGS84();

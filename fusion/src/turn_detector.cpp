@@ -10,7 +10,7 @@ void TurnDetector::reset() {
   size_ = 0;
   head_ = 0;
   have_heading_ = false;
-  last_event_end_m_ = -1e300;
+  last_event_end_m_.reset();
 }
 
 std::optional<TurnEvent> TurnDetector::add(double distance_m, double heading_rad,
@@ -46,7 +46,7 @@ std::optional<TurnEvent> TurnDetector::check() const {
   for (std::size_t start = end + 1; start < size_; ++start) {
     const Sample& s = back(start);
     if (back(end).distance_m - s.distance_m > cfg_.max_turn_length_m) break;
-    if (s.distance_m <= last_event_end_m_) break;  // that turn was reported
+    if (last_event_end_m_ && s.distance_m <= *last_event_end_m_) break;  // reported already
     if (std::abs(back(end).turn_rad - s.turn_rad) < min_turn) continue;
     std::size_t before = start;
     while (before + 1 < size_ && s.distance_m - back(before).distance_m < cfg_.straight_length_m)

@@ -74,12 +74,13 @@ namespace {
 
 /// Joins the matched points one by one (routeThrough). A point that no route reaches, or only
 /// a detour, is held back: a momentary wrong decision of the matcher is skipped; when the
-/// disagreement lasts (kMaxHeld points), the reference was the wrong one: a new piece starts at
-/// the first point held back.
+/// disagreement lasts (DetourRule::max_held_points), the reference was the wrong one: a new piece
+/// starts at the first point held back.
 class PieceBuilder {
  public:
-  PieceBuilder(const maps::RoadNetwork& net, double jitter_m, double max_gap_m)
-      : net_(net), router_(net), jitter_m_(jitter_m), max_gap_m_(max_gap_m) {}
+  PieceBuilder(const maps::RoadNetwork& net, double jitter_m, double max_gap_m,
+               const DetourRule& detour)
+      : net_(net), router_(net), jitter_m_(jitter_m), max_gap_m_(max_gap_m), detour_(detour) {}
 
   void add(const RoutePoint& m) {
     if (!ref_ || m.break_before) {
@@ -93,7 +94,7 @@ class PieceBuilder {
         extend(m);
         return;
       case Link::kHeld:
-        if (held_count_ < kMaxHeld) {
+        if (held_count_ < std::min(detour_.max_held_points, kHeldCapacity)) {
           held_[held_count_++] = &m;
           return;
         }
@@ -104,7 +105,7 @@ class PieceBuilder {
   std::vector<RoutePiece> take() { return std::move(pieces_); }
 
  private:
-  static constexpr std::size_t kMaxHeld = 3;
+  static constexpr std::size_t kHeldCapacity = 8;  ///< the most max_held_points may be
   enum class Link { kBehind, kJoined, kHeld };
 
   /// How `m` follows `ref`; on kJoined route_ holds the route.
@@ -131,8 +132,10 @@ class PieceBuilder {
     const double straight = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
     const double driven = m.travelled_m - ref.travelled_m;  // NaN without an odometer
     const bool too_far_for_odometer =
-        std::isfinite(driven) && route_.distance_m > 2.0 * driven + 30.0;
-    return route_.distance_m > 3.0 * straight + 60.0 || too_far_for_odometer;
+        std::isfinite(driven) &&
+        route_.distance_m > detour_.odometer_factor * driven + detour_.odometer_slack_m;
+    return route_.distance_m > detour_.straight_factor * straight + detour_.straight_slack_m ||
+           too_far_for_odometer;
   }
 
   void startPiece(const RoutePoint& m) {
@@ -157,7 +160,7 @@ class PieceBuilder {
   /// extension was the wrong decision: it is undone. Else a new piece starts at the first point
   /// held back. Then the others are added again.
   void restartAtHeld(const RoutePoint& m) {
-    std::array<const RoutePoint*, kMaxHeld> held = held_;
+    std::array<const RoutePoint*, kHeldCapacity> held = held_;
     const std::size_t n = held_count_;
     held_count_ = 0;
     if (undo_.ref && link(*undo_.ref, *held[0]) == Link::kJoined) {
@@ -178,9 +181,10 @@ class PieceBuilder {
   maps::Router router_;
   maps::RouteResult route_;
   double jitter_m_, max_gap_m_;
+  DetourRule detour_;
   std::vector<RoutePiece> pieces_;
   const RoutePoint* ref_ = nullptr;
-  std::array<const RoutePoint*, kMaxHeld> held_{};
+  std::array<const RoutePoint*, kHeldCapacity> held_{};
   std::size_t held_count_ = 0;
   struct Undo {  ///< the piece before its last extension
     const RoutePoint* ref = nullptr;
@@ -193,8 +197,8 @@ class PieceBuilder {
 
 std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
                                      const std::vector<RoutePoint>& points, double jitter_m,
-                                     double max_gap_m) {
-  PieceBuilder b(net, jitter_m, max_gap_m);
+                                     double max_gap_m, const DetourRule& detour) {
+  PieceBuilder b(net, jitter_m, max_gap_m, detour);
   for (const RoutePoint& m : points) b.add(m);
   return b.take();
 }

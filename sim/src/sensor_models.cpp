@@ -30,7 +30,7 @@ CompassSimulator::CompassSimulator(const CompassErrorModel& m, double duration_s
     : m_(m), rng_(seed) {
   if (m_.burst_mean_interval_s > 0.0) {
     std::exponential_distribution<double> gap(1.0 / m_.burst_mean_interval_s);
-    double t = m_.burst_first_s >= 0.0 ? m_.burst_first_s : 0.5 * m_.burst_mean_interval_s;
+    double t = m_.burst_first_s.value_or(0.5 * m_.burst_mean_interval_s);
     while (t < duration_s) {
       const double len = uniform(rng_, m_.burst_min_s, m_.burst_max_s);
       const double amp = uniform(rng_, m_.burst_min_ut, m_.burst_max_ut);

@@ -6,27 +6,22 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "../maps/grid.hpp"
 #include "nav/core/angles.hpp"
+#include "nav/gps/fix_quality.hpp"
+#include "nav/gps/trace.hpp"
+#include "nav/mapmatch/route_eval.hpp"
 #include "nav/mapmatch/route_output.hpp"
+#include "nav/maps/osm_import.hpp"
 #include "run_command.hpp"
 
 namespace nav::mapmatch {
 namespace {
 using test::dataPath;
 using test::GridDrawer;
-using test::navigator;
-using test::runCommand;
-using test::TempDir;
 
-double routeAccuracy(const std::string& out) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex("route accuracy: ([0-9.]+)"))) return -1.0;
-  return std::stod(m[1]);
-}
 }  // namespace
 
 // Two parallel one-way carriageways 12 m apart, eastbound north, westbound south, joined at
@@ -141,65 +136,64 @@ TEST(Matcher, GivenATimeGapWhenTheCarDroveOnThenTheGapIsBridgedByRouting) {
   EXPECT_EQ(nodes.back().node.value(), 3);
 }
 
+namespace {
+
+/// A real extract imported as the importer does it.
+maps::RoadNetworkData importExtract(const std::string& name) {
+  maps::OsmImportStats stats;
+  return maps::importOsm(dataPath(name), {}, stats);
+}
+
+/// The fixes of a trace, every `every`-th, as observations (course from neighbouring fixes).
+std::vector<Observation> observationsOf(const gps::GpsTrace& trace, const maps::RoadNetwork& net,
+                                        std::size_t every = 1) {
+  std::vector<Observation> obs;
+  for (std::size_t i = 0; i < trace.fixes.size(); i += every) {
+    const GpsFix& f = trace.fixes[i];
+    Observation o;
+    o.time_s = f.time_s;
+    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
+    o.sigma_m = gps::horizontalSigmaM(f, {});
+    obs.push_back(o);
+  }
+  deriveCourses(obs, {});
+  return obs;
+}
+
+}  // namespace
+
 TEST(MatcherKubicka,
      GivenTheRealKubickaDriveWhenMatchedAt1sEvery10thAndEvery30thThenRouteAccuracyMeetsTheBars) {
-  TempDir dir;
-  const std::string map = dir.file("kubicka.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
-                .exit_code,
-            0);
+  const maps::RoadNetworkData data = importExtract("kubicka/derived_00000000.osm.pbf");
+  const maps::MemoryRoadNetwork net(data);
+  const gps::GpsTrace trace = gps::readGpsTrace(dataPath("kubicka/00000000.gpx"));
+  const auto truth = readTruthRouteCsv(dataPath("kubicka/gt_route_nodes.csv"));
   const struct {
-    int every;
+    std::size_t every;
     double bar;
   } cases[] = {{1, 0.998}, {10, 0.998}, {30, 0.96}};
   for (const auto& c : cases) {
-    const std::string route = dir.file("route" + std::to_string(c.every) + ".csv");
-    const auto m = runCommand(navigator() + " match --map " + map + " --gps " +
-                              dataPath("kubicka/00000000.gpx") + " --route-out " + route +
-                              " --every " + std::to_string(c.every));
-    ASSERT_EQ(m.exit_code, 0) << m.output;
-    const auto e = runCommand(navigator() + " eval --route " + route + " --gt-route " +
-                              dataPath("kubicka/gt_route_nodes.csv") + " --map " + map);
-    ASSERT_EQ(e.exit_code, 0) << e.output;
-    const double acc = routeAccuracy(e.output);
-    std::printf("[kubicka every %d] route accuracy %.4f (bar %.3f)\n", c.every, acc, c.bar);
-    EXPECT_GE(acc, c.bar) << e.output;
+    const MatchResult res = matchTrace(net, observationsOf(trace, net, c.every));
+    const RouteScore score =
+        scoreRouteOnMap(data, truth, routeSegments(routeNodes(net, res.pieces)));
+    std::printf("[kubicka every %zu] route accuracy %.4f (bar %.3f), mismatch %.4f\n", c.every,
+                score.accuracy(), c.bar, score.mismatch());
+    EXPECT_GE(score.accuracy(), c.bar) << "every " << c.every;
   }
 }
 
 TEST(MatcherGraphHopper, GivenTheNoviSadTraceWhenMatchedThenItsThreeStreetsComeInOrder) {
-  TempDir dir;
-  const std::string map = dir.file("ns.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("graphhopper/issue-70.osm.gz") + " --out " + map)
-                .exit_code,
-            0);
-  const std::string points = dir.file("p.csv");
-  ASSERT_EQ(runCommand(navigator() + " match --map " + map + " --gps " +
-                       dataPath("graphhopper/issue-70.gpx") + " --route-out " + dir.file("r.csv") +
-                       " --out " + points)
-                .exit_code,
-            0);
-  // Street names of the matched ways, in order, from the map itself.
-  const auto names =
-      runCommand("sqlite3 -separator , " + map + " 'SELECT way_id, name FROM roads'").output;
-  std::map<std::string, std::string> name_of;
-  std::istringstream in(names);
-  for (std::string line; std::getline(in, line);) {
-    const auto comma = line.find(',');
-    name_of[line.substr(0, comma)] = line.substr(comma + 1);
-  }
-  std::ifstream p(points);
-  std::string line;
-  std::getline(p, line);
+  const maps::RoadNetworkData data = importExtract("graphhopper/issue-70.osm.gz");
+  const maps::MemoryRoadNetwork net(data);
+  const gps::GpsTrace trace = gps::readGpsTrace(dataPath("graphhopper/issue-70.gpx"));
+  const MatchResult res = matchTrace(net, observationsOf(trace, net));
+  // Street names of the matched ways, in order.
+  std::map<std::int64_t, std::string> name_of;
+  for (const auto& r : data.roads) name_of[r.way_id.value()] = r.name;
   std::vector<std::string> seq;
-  while (std::getline(p, line)) {
-    std::vector<std::string> cells;
-    std::istringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    if (cells.size() < 6 || cells[5].empty()) continue;
-    const std::string n = name_of[cells[5]];
+  for (const MatchedEpoch& m : res.epochs) {
+    if (!m.matched) continue;
+    const std::string& n = name_of[net.edge(m.edge).way_id.value()];
     if (seq.empty() || seq.back() != n) seq.push_back(n);
   }
   const std::vector<std::string> want = {"Милана Видака", "Бранка Радичевића", "Здравка Челара"};
@@ -207,23 +201,20 @@ TEST(MatcherGraphHopper, GivenTheNoviSadTraceWhenMatchedThenItsThreeStreetsComeI
 }
 
 TEST(MatcherGraphHopper, GivenTheIssue147TraceWhenMatchedThenEveryFixIsOnInterstate90) {
-  TempDir dir;
-  const std::string map = dir.file("bel.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("graphhopper/bellevue.osm.gz") + " --out " + map)
-                .exit_code,
-            0);
-  const std::string route = dir.file("r.csv");
-  const auto r = runCommand(navigator() + " match --map " + map + " --gps " +
-                            dataPath("graphhopper/issue-147.gpx") + " --route-out " + route);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("matched 4 of 4 fixes in 1 pieces"), std::string::npos) << r.output;
-  // Every matched segment lies on a road named I 90.
-  const auto off =
-      runCommand("tail -n +2 " + route + " | cut -d, -f1 | while read n; do sqlite3 " + map +
-                 " \"SELECT count(*) FROM roads WHERE name='I 90' AND (','||node_ids||',') LIKE "
-                 "'%,'||$n||',%'\"; done | grep -c '^0$'");
-  EXPECT_EQ(off.output, "0\n");
+  const maps::RoadNetworkData data = importExtract("graphhopper/bellevue.osm.gz");
+  const maps::MemoryRoadNetwork net(data);
+  const gps::GpsTrace trace = gps::readGpsTrace(dataPath("graphhopper/issue-147.gpx"));
+  const MatchResult res = matchTrace(net, observationsOf(trace, net));
+  ASSERT_EQ(res.epochs.size(), 4u);
+  EXPECT_EQ(res.pieces.size(), 1u);
+  for (const MatchedEpoch& m : res.epochs) {
+    ASSERT_TRUE(m.matched);
+    EXPECT_EQ(data.roads[net.edge(m.edge).road].name, "I 90");
+  }
+  // Every edge of the route too.
+  for (const RoutePiece& p : res.pieces) {
+    for (EdgeIndex e : p.edges) EXPECT_EQ(data.roads[net.edge(e).road].name, "I 90");
+  }
 }
 
 }  // namespace nav::mapmatch

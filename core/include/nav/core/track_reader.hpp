@@ -4,6 +4,7 @@
 /// heading of each row (empty cells are NaN). Plain or gzip. Throws InputError naming the file,
 /// the line and the problem.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ class TrackCsvReader {
   std::size_t columns_ = 0;
   int time_col_ = -1, lat_col_ = -1, lon_col_ = -1, heading_col_ = -1;
   int heading_sd_col_ = -1, pos_sd_col_ = -1;  ///< optional
-  double last_time_s_ = -1e300;
+  std::optional<double> last_time_s_;          ///< of the last row read
 };
 
 }  // namespace nav

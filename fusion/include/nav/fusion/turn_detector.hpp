@@ -71,7 +71,7 @@ class TurnDetector {
   double turn_rad_ = 0.0;
   double last_heading_rad_ = 0.0;
   bool have_heading_ = false;
-  double last_event_end_m_ = -1e300;  ///< where the last reported turn ended
+  std::optional<double> last_event_end_m_;  ///< where the last reported turn ended
 };
 
 }  // namespace nav::fusion

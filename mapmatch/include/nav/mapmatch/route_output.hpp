@@ -26,11 +26,24 @@ struct RoutePoint {
   double travelled_m = kUnknown;
 };
 
+/// When a point only a detour reaches is an outlier of the decisions, not a loop the car drove,
+/// and how long such points are held back before the reference is taken to be the wrong one.
+struct DetourRule {
+  /// A route longer than straight_factor x the straight line + straight_slack_m is a detour...
+  double straight_factor = 3.0;
+  double straight_slack_m = 60.0;
+  /// ... and, with an odometer, one longer than odometer_factor x the distance driven +
+  /// odometer_slack_m.
+  double odometer_factor = 2.0;
+  double odometer_slack_m = 30.0;
+  std::size_t max_held_points = 3;  ///< held back at most this many points, then a new piece
+};
+
 /// Joins matched positions into route pieces by shortest paths. A point a little behind the
 /// previous one (within `jitter_m`, standstill jitter) adds nothing: the car drove no loop.
 std::vector<RoutePiece> routeThrough(const maps::RoadNetwork& net,
                                      const std::vector<RoutePoint>& points, double jitter_m,
-                                     double max_gap_m);
+                                     double max_gap_m, const DetourRule& detour = {});
 
 /// The node rows of the matched pieces.
 std::vector<RouteNode> routeNodes(const maps::RoadNetwork& net,

@@ -59,8 +59,8 @@ struct CompassErrorModel {
   double noise_ut = 0.3;
   // Disturbance bursts (traffic, buildings, railways): a field added for a while.
   double burst_mean_interval_s = 0.0;  ///< 0: no bursts
-  /// Start of the first burst; negative: half the mean interval (a quieter start).
-  double burst_first_s = -1.0;
+  /// Start of the first burst; none: half the mean interval (a quieter start).
+  std::optional<double> burst_first_s;
   double burst_min_s = 2.0;
   double burst_max_s = 10.0;
   double burst_min_ut = 5.0;
