@@ -257,7 +257,9 @@ TEST(KalmanUpdate, GivenAMaskWhenUpdatedThenOnlyTheMaskedStatesMoveAndPStaysPosi
   const StateMask calibration = StateMask::of({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY});
   ASSERT_TRUE(kalmanUpdate(x, P, m, kNoGate, calibration).fused());
   for (int i = 0; i < kNavStateSize; ++i) {
-    if (!calibration.contains(i)) EXPECT_EQ(x(i), x0(i)) << "state " << i;
+    if (!calibration.contains(i)) {
+      EXPECT_EQ(x(i), x0(i)) << "state " << i;
+    }
   }
   EXPECT_NE(x(kMagOffX), x0(kMagOffX));
   const Eigen::SelfAdjointEigenSolver<NavMatrix> eig(P);
