@@ -189,6 +189,7 @@ std::vector<ConfigKey> mapFeedbackKeys() {
       NAV_CONFIG_KEY(map.curve_heading.tangent_half_window_m),
       NAV_CONFIG_KEY(map.curve_heading.curvature_window_m),
       NAV_CONFIG_KEY(map.curve_heading.path_along_sd_m),
+      NAV_CONFIG_KEY(map.curve_heading.moves_position),
       NAV_CONFIG_KEY(map.curve_heading.gate_chi2),
       NAV_CONFIG_KEY(map.across_road.enabled),
       NAV_CONFIG_KEY(map.across_road.sd_m),

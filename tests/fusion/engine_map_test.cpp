@@ -208,21 +208,29 @@ TEST(EngineWithMap, GivenAGyroOnlyCarOnARingRoadWhenRoadHeadingOnBendsIsFedThenT
   GridDrive d;
   d.odo_error = 0.0;
   d.duration_s = 600.0;
-  EngineConfig bends;
+  // A hand-drawn ring is exact: a bend may then move the position along it too.
+  EngineConfig exact;
+  exact.map.curve_heading.moves_position = true;
+  EngineConfig defaults;  // bends move the heading only (real maps' bends are metres off)
   EngineConfig straights_only;
   straights_only.map.curve_heading.enabled = false;
-  const GridRun on = drive(net, bends, d);
+  const GridRun on = drive(net, exact, d);
+  const GridRun heading = drive(net, defaults, d);
   const GridRun off = drive(net, straights_only, d);
   std::printf(
-      "[simulated ring road, gyro only, no GPS] heading fed on bends %zu times: heading RMS "
-      "%.2f deg, position RMS %.1f m, worst %.1f m | straights only: heading RMS %.2f deg, "
-      "position RMS %.1f m, worst %.1f m\n",
+      "[simulated ring road, gyro only, no GPS] bends fed %zu times, moving the position too: "
+      "heading RMS %.2f deg, position RMS %.1f m, worst %.1f m | bends fed, heading only "
+      "(default): %.2f deg, %.1f m, worst %.1f m | straights only: %.2f deg, %.1f m, worst "
+      "%.1f m\n",
       on.map.curve_heading_fused, on.heading_rms_deg, on.rms_error_m, on.worst_error_m,
-      off.heading_rms_deg, off.rms_error_m, off.worst_error_m);
+      heading.heading_rms_deg, heading.rms_error_m, heading.worst_error_m, off.heading_rms_deg,
+      off.rms_error_m, off.worst_error_m);
   EXPECT_GT(on.map.curve_heading_fused, 100u);
   EXPECT_EQ(off.map.curve_heading_fused, 0u);
   EXPECT_LT(on.heading_rms_deg, 0.5 * off.heading_rms_deg);
   EXPECT_LT(on.worst_error_m, 0.5 * off.worst_error_m);
+  EXPECT_LT(heading.heading_rms_deg, off.heading_rms_deg);
+  EXPECT_LT(heading.worst_error_m, off.worst_error_m);
 }
 
 }  // namespace nav::fusion

@@ -25,6 +25,9 @@ struct CurveHeadingConfig {
   double curvature_window_m = 30.0;
   /// How far along a bend the car's path and the drawn road may part (1 sigma).
   double path_along_sd_m = 8.0;
+  /// Whether a bend may move the position (and the odometer scale) along the road, or only the
+  /// heading and the calibrations, the position being a consider state of the update.
+  bool moves_position = false;
   double gate_chi2 = 10.8;  ///< 1 dof, 99.9 %
 };
 
