@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One command for the main job on data bundled in the repo: installs the packages, builds,
-# replays the real RAV4 drive (tests/data/rav4_i280.csv) and the bundled simulated drive on the
-# Monaco map (data/sample) through the engine, and prints the figures.
+# replays the real RAV4 drive (tests/data/rav4_i280.csv), the real Berlin city drive
+# (tests/data/berlin) and the bundled simulated drive on the Monaco map (data/sample) through
+# the engine, and prints the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,6 +17,18 @@ echo
   --gps-outage 20:50 --score-after 2 --geojson out/rav4_track.json
 echo
 echo "track: out/rav4_track.csv, GeoJSON: out/rav4_track.json"
+
+# The real Berlin drive around Potsdamer Platz: yaw rate and speed, city GPS 28 m off (median),
+# no compass and no GPS course. The heading starts from the GPS motion; the forward filter, then
+# the smoothed replay, against the reference trajectory (heading scored above 2 m/s).
+echo
+berlin=tests/data/berlin/berlin_potsdamer_platz.csv
+"$nav" run --drive "$berlin" --out out/berlin_track.csv --min-speed-mps 2 --score-after 60 \
+  --geojson out/berlin_track.json --quiet
+echo
+"$nav" run --drive "$berlin" --out out/berlin_smoothed.csv --min-speed-mps 2 --score-after 30 \
+  --smooth --quiet
+echo "tracks: out/berlin_track.csv (forward), out/berlin_smoothed.csv (smoothed)"
 
 # The road map: the real OSM extract of Monaco (tests/data/osm) and the bundled simulated
 # 30-minute drive on it (data/sample, made by scripts/make_sample.sh), with GPS withheld for ten

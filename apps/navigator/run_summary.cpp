@@ -49,6 +49,10 @@ void printHeadingAndCompass(const RunReport& r) {
     std::snprintf(started, sizeof(started), "started at %.2f s from the %s",
                   *d.heading_started_at_s - t0, fusion::headingOriginName(d.heading_origin));
   }
+  if (d.samples.compass == 0) {
+    std::printf("heading: %s; no compass in the log\n", started);
+    return;
+  }
   char calibrated[64] = "never (not enough turning)";
   if (d.compass_calibrated_at_s) {
     std::snprintf(calibrated, sizeof(calibrated), "at %.1f s", *d.compass_calibrated_at_s - t0);
@@ -88,10 +92,12 @@ void printCalibration(const RunReport& r) {
         e.gyro_bias_dps, e.gyro_scale, e.mag_off_x, e.mag_off_y, e.mag_amp_x, e.mag_amp_y,
         e.odo_scale);
   } else {
-    std::printf(
-        "calibration: gyro bias %.4f deg/s, gyro scale error %.4f, odometer scale %.5f; compass "
-        "not calibrated (its offsets and semi-axes are not observable yet)\n",
-        e.gyro_bias_dps, e.gyro_scale, e.odo_scale);
+    std::printf("calibration: gyro bias %.4f deg/s, gyro scale error %.4f, odometer scale %.5f%s\n",
+                e.gyro_bias_dps, e.gyro_scale, e.odo_scale,
+                r.diagnostics.samples.compass == 0
+                    ? ""
+                    : "; compass not calibrated (its offsets and semi-axes are not observable "
+                      "yet)");
   }
 }
 
