@@ -37,17 +37,6 @@ constexpr const char* kHelp =
     "Both pairs may be given at once.\n"
     "\n";
 
-nlohmann::json statsJson(const ErrorStats& s) {
-  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
-}
-
-nlohmann::json consistencyJson(const Consistency& c) {
-  return {{"within_1sd", c.fraction(1)},
-          {"within_2sd", c.fraction(2)},
-          {"within_3sd", c.fraction(3)},
-          {"count", c.count}};
-}
-
 ScoringOptions scoringOptions(const Args& args) {
   ScoringOptions o;
   for (const auto& r : args.values("outage")) o.outages.push_back(parseRange("outage", r));
@@ -91,12 +80,6 @@ std::size_t scoreTrack(const Args& args, TrackScorer& scorer) {
   return truth_rows;
 }
 
-void printConsistency(const char* what, const Consistency& c) {
-  if (c.count == 0) return;
-  std::printf("%s within 1/2/3 sd: %.1f / %.1f / %.1f %% (%zu samples)\n", what,
-              100.0 * c.fraction(1), 100.0 * c.fraction(2), 100.0 * c.fraction(3), c.count);
-}
-
 /// Track scores: the drive's truth instants against the track row in force at each.
 nlohmann::json evalTrack(const Args& args, bool json) {
   TrackScorer scorer(scoringOptions(args));
@@ -110,24 +93,11 @@ nlohmann::json evalTrack(const Args& args, bool json) {
     printErrorStats("", "heading error", h, "deg");
     printErrorStats("", "position error", p, "m");
     for (const OutageDrift& d : scorer.outages()) printOutageDrift("", d);
-    printConsistency("heading error", scorer.headingConsistency());
-    printConsistency("position error", scorer.positionConsistency());
+    printConsistency("", "heading error", scorer.headingConsistency());
+    printConsistency("", "position error", scorer.positionConsistency());
     return nlohmann::json::object();
   }
-  nlohmann::json outages = nlohmann::json::array();
-  for (const OutageDrift& d : scorer.outages()) {
-    outages.push_back({{"start_s", d.start_s},
-                       {"end_s", d.end_s},
-                       {"distance_m", d.distance_m},
-                       {"end_error_m", d.end_error_m},
-                       {"drift_fraction", d.driftFraction()},
-                       {"worst_error_m", d.worst_error_m}});
-  }
-  return {{"heading_error_deg", statsJson(h)},
-          {"position_error_m", statsJson(p)},
-          {"heading_consistency", consistencyJson(scorer.headingConsistency())},
-          {"position_consistency", consistencyJson(scorer.positionConsistency())},
-          {"outages", outages}};
+  return trackScoresJson(scorer);
 }
 
 /// Route scores as text, or as JSON members.

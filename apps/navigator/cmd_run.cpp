@@ -84,8 +84,8 @@ int runRun(const Argv& argv) {
   out.commit();
   writeOutputs(opt, setup, replay, engine, sink.exported());
 
-  const RunReport report{opt,       setup, replay, sink.scorer(), sink.trackRows(),
-                         engine.diagnostics(), engine.estimate()};
+  const RunReport report{
+      opt, setup, replay, sink.scorer(), sink.trackRows(), engine.diagnostics(), engine.estimate()};
   if (opt.json) {
     printRunSummaryJson(report);
   } else {

@@ -13,13 +13,6 @@
 namespace nav::cli {
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return {};
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
 void parseStart(const std::string& text, RunOptions& o) {
   std::vector<std::string> parts;
   splitCsvLine(text, parts);
@@ -89,7 +82,7 @@ std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
   if (parts.size() != 2) return std::nullopt;
   CompassAxes a;
   auto one = [](std::string p, int& src, double& sign) {
-    p = trim(p);
+    p = trimSpaces(p);
     sign = 1.0;
     if (!p.empty() && (p[0] == '-' || p[0] == '+')) {
       sign = p[0] == '-' ? -1.0 : 1.0;

@@ -16,7 +16,7 @@ struct RunSetup {
   std::optional<fusion::EngineState> state;  ///< the state file's, when it could be read
   std::optional<LatLon> where;               ///< where the drive starts, when known
   double declination_deg = 0.0;
-  std::string declination_note;              ///< where the declination came from
+  std::string declination_note;  ///< where the declination came from
 };
 
 /// Loads the map and the state into `s`, finds the start and the declination (also into

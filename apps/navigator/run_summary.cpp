@@ -132,12 +132,6 @@ void printMap(const RunReport& r) {
       m.turns_detected);
 }
 
-void printConsistency(const char* what, const Consistency& c) {
-  if (c.count == 0) return;
-  std::printf("  %s within 1/2/3 sd: %.1f / %.1f / %.1f %% (%zu samples)\n", what,
-              100.0 * c.fraction(1), 100.0 * c.fraction(2), 100.0 * c.fraction(3), c.count);
-}
-
 void printTruth(const RunReport& r) {
   const TrackScorer& s = r.scores;
   const ErrorStats hs = s.heading(), ps = s.position();
@@ -156,39 +150,11 @@ void printTruth(const RunReport& r) {
   }
   for (const OutageDrift& d : s.outages()) printOutageDrift("  ", d);
   std::printf("  consistency (from %.0f s on):\n", r.options.consistency_after_s);
-  printConsistency("heading error", s.headingConsistency());
-  printConsistency("position error", s.positionConsistency());
+  printConsistency("  ", "heading error", s.headingConsistency());
+  printConsistency("  ", "position error", s.positionConsistency());
 }
 
-nlohmann::json statsJson(const ErrorStats& s) {
-  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
-}
-
-nlohmann::json consistencyJson(const Consistency& c) {
-  return {{"within_1sd", c.fraction(1)},
-          {"within_2sd", c.fraction(2)},
-          {"within_3sd", c.fraction(3)},
-          {"count", c.count}};
-}
-
-nlohmann::json truthJson(const RunReport& r) {
-  const TrackScorer& s = r.scores;
-  nlohmann::json outages = nlohmann::json::array();
-  for (const OutageDrift& d : s.outages()) {
-    outages.push_back({{"start_s", d.start_s},
-                       {"end_s", d.end_s},
-                       {"distance_m", d.distance_m},
-                       {"end_error_m", d.end_error_m},
-                       {"drift_fraction", d.driftFraction()},
-                       {"worst_error_m", d.worst_error_m}});
-  }
-  return {{"heading_error_deg", statsJson(s.heading())},
-          {"position_error_m", statsJson(s.position())},
-          {"position_truth_rows", s.positionTruths()},
-          {"heading_consistency", consistencyJson(s.headingConsistency())},
-          {"position_consistency", consistencyJson(s.positionConsistency())},
-          {"outages", outages}};
-}
+nlohmann::json truthJson(const RunReport& r) { return trackScoresJson(r.scores); }
 
 nlohmann::json engineJson(const RunReport& r) {
   const fusion::Diagnostics& d = r.diagnostics;

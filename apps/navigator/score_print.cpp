@@ -17,4 +17,41 @@ void printOutageDrift(const char* indent, const OutageDrift& d) {
       d.worst_error_m);
 }
 
+void printConsistency(const char* indent, const char* what, const Consistency& c) {
+  if (c.count == 0) return;
+  std::printf("%s%s within 1/2/3 sd: %.1f / %.1f / %.1f %% (%zu samples)\n", indent, what,
+              100.0 * c.fraction(1), 100.0 * c.fraction(2), 100.0 * c.fraction(3), c.count);
+}
+
+namespace {
+nlohmann::json statsJson(const ErrorStats& s) {
+  return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
+}
+
+nlohmann::json consistencyJson(const Consistency& c) {
+  return {{"within_1sd", c.fraction(1)},
+          {"within_2sd", c.fraction(2)},
+          {"within_3sd", c.fraction(3)},
+          {"count", c.count}};
+}
+}  // namespace
+
+nlohmann::json trackScoresJson(const TrackScorer& s) {
+  nlohmann::json outages = nlohmann::json::array();
+  for (const OutageDrift& d : s.outages()) {
+    outages.push_back({{"start_s", d.start_s},
+                       {"end_s", d.end_s},
+                       {"distance_m", d.distance_m},
+                       {"end_error_m", d.end_error_m},
+                       {"drift_fraction", d.driftFraction()},
+                       {"worst_error_m", d.worst_error_m}});
+  }
+  return {{"heading_error_deg", statsJson(s.heading())},
+          {"position_error_m", statsJson(s.position())},
+          {"position_truth_rows", s.positionTruths()},
+          {"heading_consistency", consistencyJson(s.headingConsistency())},
+          {"position_consistency", consistencyJson(s.positionConsistency())},
+          {"outages", outages}};
+}
+
 }  // namespace nav::cli

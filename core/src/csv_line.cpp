@@ -69,4 +69,11 @@ std::optional<double> parseFiniteDouble(std::string_view text) {
   return v;
 }
 
+std::string trimSpaces(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
 }  // namespace nav

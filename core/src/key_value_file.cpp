@@ -3,17 +3,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
 
 namespace nav {
-namespace {
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return {};
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-}  // namespace
 
 KeyValueFile readKeyValueFile(const std::string& path) {
   std::error_code ec;
@@ -25,11 +18,11 @@ KeyValueFile readKeyValueFile(const std::string& path) {
   std::size_t n = 0;
   while (std::getline(in, line)) {
     if (++n == 1) f.first_line = line;
-    const std::string text = trim(line.substr(0, line.find('#')));
+    const std::string text = trimSpaces(line.substr(0, line.find('#')));
     if (text.empty()) continue;
     const auto eq = text.find('=');
     if (eq == std::string::npos) throw InputError(path, n, "expected 'key = value'");
-    f.entries.push_back({trim(text.substr(0, eq)), trim(text.substr(eq + 1)), n});
+    f.entries.push_back({trimSpaces(text.substr(0, eq)), trimSpaces(text.substr(eq + 1)), n});
   }
   return f;
 }

@@ -21,6 +21,12 @@ NavVector calibratedState(double theta_deg) {
   return x;
 }
 
+/// What the disturbance detector knows of a calibrated filter at `x`.
+CompassDisturbanceContext contextAt(const NavVector& x) {
+  const CompassDisturbanceContext c = contextAt(x);
+  return c;
+}
+
 }  // namespace
 
 TEST(CompassCalibration, GivenANewCompassWhenReadingsComeFromSevenSectorsThenCoverageIsComplete) {
@@ -78,11 +84,7 @@ TEST(CompassCalibration, GivenEveryReadingRejectedForAMinuteWhenCalibratedThenIt
 TEST(CompassDisturbance, GivenA15uTBurstWhenReadThenDisturbedUntilItEndsAndCleanAfter) {
   CompassDisturbanceDetector d;
   const NavVector x = calibratedState(60.0);
-  CompassDisturbanceContext c;
-  c.state = &x;
-  c.noise_sd = 0.3;
-  c.amp_sd = 0.1;
-  c.heading_sd_rad = degToRad(0.5);
+  const CompassDisturbanceContext c = contextAt(x);
   const Eigen::Vector2d clean = models::compassPrediction(x, 0.0);
   using V = CompassDisturbanceDetector::Verdict;
   double t = 0.0;
@@ -100,11 +102,7 @@ TEST(CompassDisturbance, GivenA15uTBurstWhenReadThenDisturbedUntilItEndsAndClean
 TEST(CompassDisturbance, GivenASteadyShiftForLongerThanPersistWhenReadThenAMagnetizationChange) {
   CompassDisturbanceDetector d;
   const NavVector x = calibratedState(60.0);
-  CompassDisturbanceContext c;
-  c.state = &x;
-  c.noise_sd = 0.3;
-  c.amp_sd = 0.1;
-  c.heading_sd_rad = degToRad(0.5);
+  const CompassDisturbanceContext c = contextAt(x);
   const Eigen::Vector2d clean = models::compassPrediction(x, 0.0);
   using V = CompassDisturbanceDetector::Verdict;
   double t = 0.0;

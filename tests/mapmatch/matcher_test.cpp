@@ -16,11 +16,13 @@
 #include "nav/mapmatch/route_output.hpp"
 #include "nav/maps/osm_import.hpp"
 #include "run_command.hpp"
+#include "trace_observations.hpp"
 
 namespace nav::mapmatch {
 namespace {
 using test::dataPath;
 using test::GridDrawer;
+using test::observationsOf;
 
 }  // namespace
 
@@ -142,22 +144,6 @@ namespace {
 maps::RoadNetworkData importExtract(const std::string& name) {
   maps::OsmImportStats stats;
   return maps::importOsm(dataPath(name), {}, stats);
-}
-
-/// The fixes of a trace, every `every`-th, as observations (course from neighbouring fixes).
-std::vector<Observation> observationsOf(const gps::GpsTrace& trace, const maps::RoadNetwork& net,
-                                        std::size_t every = 1) {
-  std::vector<Observation> obs;
-  for (std::size_t i = 0; i < trace.fixes.size(); i += every) {
-    const GpsFix& f = trace.fixes[i];
-    Observation o;
-    o.time_s = f.time_s;
-    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
-    o.sigma_m = gps::horizontalSigmaM(f, {});
-    obs.push_back(o);
-  }
-  deriveCourses(obs, {});
-  return obs;
 }
 
 }  // namespace

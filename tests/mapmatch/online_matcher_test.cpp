@@ -12,23 +12,14 @@
 #include "nav/maps/geopackage.hpp"
 #include "nav/maps/osm_import.hpp"
 #include "run_command.hpp"
+#include "trace_observations.hpp"
 
 namespace nav::mapmatch {
 namespace {
 using test::dataPath;
 
 std::vector<Observation> kubickaObservations(const maps::RoadNetwork& net) {
-  const gps::GpsTrace trace = gps::readGpsTrace(dataPath("kubicka/00000000.gpx"));
-  std::vector<Observation> obs;
-  for (const GpsFix& f : trace.fixes) {
-    Observation o;
-    o.time_s = f.time_s;
-    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
-    o.sigma_m = gps::horizontalSigmaM(f, {});
-    obs.push_back(o);
-  }
-  deriveCourses(obs, {});
-  return obs;
+  return test::observationsOf(gps::readGpsTrace(dataPath("kubicka/00000000.gpx")), net);
 }
 
 const maps::MemoryRoadNetwork& kubicka() {

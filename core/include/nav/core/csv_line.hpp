@@ -17,4 +17,7 @@ std::optional<std::string> splitCsvLine(std::string_view line, std::vector<std::
 /// garbage, `nan` and `inf`.
 std::optional<double> parseFiniteDouble(std::string_view text);
 
+/// `s` without leading and trailing spaces, tabs and carriage returns.
+std::string trimSpaces(const std::string& s);
+
 }  // namespace nav
