@@ -23,7 +23,11 @@ NavVector calibratedState(double theta_deg) {
 
 /// What the disturbance detector knows of a calibrated filter at `x`.
 CompassDisturbanceContext contextAt(const NavVector& x) {
-  const CompassDisturbanceContext c = contextAt(x);
+  CompassDisturbanceContext c;
+  c.state = &x;
+  c.noise_sd = 0.3;
+  c.amp_sd = 0.1;
+  c.heading_sd_rad = degToRad(0.5);
   return c;
 }
 
