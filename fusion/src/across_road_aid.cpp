@@ -18,14 +18,13 @@ Eigen::Vector2d lanePoint(const maps::RoadNetwork& net, EdgeIndex e, double offs
   return v;
 }
 
-std::optional<Proposal<1>> AcrossRoadAid::propose(const MapEpoch& epoch,
-                                                  const NavFilter& filter) {
+std::optional<Proposal<1>> AcrossRoadAid::propose(const MapEpoch& epoch, const NavFilter& filter) {
   if (!cfg_.enabled || !epoch.gps_quiet) return std::nullopt;
   const mapmatch::OnlineMatch& m = epoch.match;
-  const double gap_deg = std::abs(radToDeg(
-      wrapPi(m.bearing_rad + (epoch.reverse ? kPi : 0.0) - filter.state()(kTheta))));
-  const double limit_deg = std::max(cfg_.max_heading_gap_deg,
-                                    cfg_.heading_gap_sigmas * radToDeg(filter.headingSdRad()));
+  const double gap_deg = std::abs(
+      radToDeg(wrapPi(m.bearing_rad + (epoch.reverse ? kPi : 0.0) - filter.state()(kTheta))));
+  const double limit_deg =
+      std::max(cfg_.max_heading_gap_deg, cfg_.heading_gap_sigmas * radToDeg(filter.headingSdRad()));
   if (gap_deg > limit_deg) {
     ++held_heading_gap_;
     return std::nullopt;

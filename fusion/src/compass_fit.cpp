@@ -74,8 +74,7 @@ CompassFitVector gridSearch(const Problem& p, const CompassFitConfig& cfg) {
   for (int k = -cfg.bias_steps; k <= cfg.bias_steps; ++k) {
     const double bias = p.bias_prior + k * bias_sd;
     for (int h = 0; h < steps; ++h) {
-      const double theta =
-          p.heading_prior ? p.theta_prior : degToRad(h * cfg.heading_step_deg);
+      const double theta = p.heading_prior ? p.theta_prior : degToRad(h * cfg.heading_step_deg);
       Eigen::Vector4d cal;
       const double cost = calibrationFor(p, theta, bias, cal);
       if (cost < best_cost) {
@@ -88,8 +87,7 @@ CompassFitVector gridSearch(const Problem& p, const CompassFitConfig& cfg) {
 }
 
 /// Gauss-Newton steps on all six; returns the normal matrix at the end and the cost.
-CompassFitMatrix gaussNewton(const Problem& p, CompassFitVector& x, int iterations,
-                             double& chi2) {
+CompassFitMatrix gaussNewton(const Problem& p, CompassFitVector& x, int iterations, double& chi2) {
   CompassFitMatrix N;
   for (int it = 0; it <= iterations; ++it) {
     N.setZero();
@@ -144,9 +142,8 @@ std::size_t markOutliers(Problem& p, const CompassFitVector& x, double chi2_gate
   return changed;
 }
 
-Problem makeProblem(const CompassCalibration& cal, const NavFilter& filter,
-                    double declination_rad, double noise_sd, bool heading_prior,
-                    std::array<std::size_t, kSlots>& slot_of) {
+Problem makeProblem(const CompassCalibration& cal, const NavFilter& filter, double declination_rad,
+                    double noise_sd, bool heading_prior, std::array<std::size_t, kSlots>& slot_of) {
   Problem p;
   const NavFilter::RotationMark now = filter.rotationMark();
   for (std::size_t i = 0; i < cal.kept().size(); ++i) {

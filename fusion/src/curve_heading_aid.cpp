@@ -72,7 +72,8 @@ std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
   // The along-road position is in H so that S counts what it does to the bearing, but a bend
   // does not move it (consider): the drawn bend's geometry and the car's path differ by
   // metres, and on a smooth map error that bias would pile up bend after bend.
-  if (!cfg_.moves_position) p.movable = StateMask::all().without(StateMask::of({kEast, kNorth, kOdoScale}));
+  if (!cfg_.moves_position)
+    p.movable = StateMask::all().without(StateMask::of({kEast, kNorth, kOdoScale}));
   p.gate_chi2 = cfg_.gate_chi2;
   return p;
 }

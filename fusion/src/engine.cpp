@@ -138,8 +138,8 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
   // Held only while the rate is that of a still car: the first sample of a turn from a stop
   // comes before the speed that says the car moves.
   const double noise = degToRad(cfg_.gyro.noise_dps) * cfg_.standstill.max_spread_sigmas;
-  step.still = standstill_.still(time_s) &&
-               std::abs(rate_rad_s - filter_.state()(kGyroBias)) <= noise;
+  step.still =
+      standstill_.still(time_s) && std::abs(rate_rad_s - filter_.state()(kGyroBias)) <= noise;
   step.distance_m = takeDistance(time_s, dt_s);
   if (dt_s > cfg_.gyro.max_step_s) {
     // A gap: the turn during it is unknown. Widen the heading by what the last rate implies.
@@ -160,8 +160,7 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
       // Still windows agree on a bias the filter is too sure is wrong: it moved, and turned the
       // heading since it was last checked. Widen both, fuse.
       filter_.widenBiasHistory(widen->var, widen->span_s);
-      standstill_.record(time_s,
-                         filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable),
+      standstill_.record(time_s, filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable),
                          filter_);
     }
   }

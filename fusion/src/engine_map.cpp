@@ -39,7 +39,7 @@ void Engine::applyMapEpoch(const MapEpoch& epoch) {
     }
   } else if (auto c = aid.curveHeading().propose(epoch, filter_)) {
     const UpdateResult rr = applyMapProposal(*c);
-      aid.curveHeading().record(rr);
+    aid.curveHeading().record(rr);
   }
   if (!epoch.gps_quiet) return;
   bool moved = false;

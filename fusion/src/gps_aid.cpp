@@ -23,7 +23,8 @@ GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix
   // The correlated part's stationary level follows the fixes' sigma.
   const double level = std::pow(bias_frac * sigma_m, 2);
   const double since = last_fix_s_ ? std::max(time_s - *last_fix_s_, 0.0) : 0.0;
-  const double gain = have_bias_level_ ? 1.0 - std::exp(-since / e.bias_level_time_constant_s) : 1.0;
+  const double gain =
+      have_bias_level_ ? 1.0 - std::exp(-since / e.bias_level_time_constant_s) : 1.0;
   filter.setGpsBiasVariance(filter.gpsBiasVariance() + gain * (level - filter.gpsBiasVariance()));
   have_bias_level_ = true;
   // Fixes closer together than the white part's correlation time are not independent.

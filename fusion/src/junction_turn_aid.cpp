@@ -10,15 +10,13 @@ namespace nav::fusion {
 
 void JunctionTurnAid::addMotion(double distance_m, double heading_rad, const EastNorth& p) {
   if (auto ev = detector_.add(distance_m, heading_rad, {p.east_m, p.north_m}, corrections_)) {
-    pending_ = ev;
-    corrections_at_event_ = corrections_;
-    pending_epochs_ = 0;
+    pending_ = {ev, corrections_, 0};
     ++turns_detected_;
   }
 }
 
 void JunctionTurnAid::onEpoch() {
-  if (pending_ && ++pending_epochs_ > cfg_.wait_epochs) pending_.reset();
+  if (pending_.turn && ++pending_.epochs > cfg_.wait_epochs) pending_ = {};
 }
 
 std::optional<EdgeIndex> JunctionTurnAid::wayIn(const MapEpoch& epoch) const {
@@ -36,7 +34,7 @@ std::optional<EdgeIndex> JunctionTurnAid::wayIn(const MapEpoch& epoch) const {
 std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
                                                     const NavFilter& filter) const {
   (void)filter;
-  if (!active_ || !pending_ || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
+  if (!active_ || !pending_.turn || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
     return std::nullopt;
   }
   const std::optional<EdgeIndex> in = wayIn(epoch);
@@ -46,7 +44,7 @@ std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
   const double in_bearing = maps::pointAlongEdge(net, *in, net.edge(*in).length_m).bearing_rad;
   const double out_bearing = maps::pointAlongEdge(net, out, 0.0).bearing_rad;
   const double road_turn = wrapPi(out_bearing - in_bearing);
-  if (std::abs(wrapPi(road_turn - pending_->turn_rad)) > degToRad(cfg_.match_max_deg)) {
+  if (std::abs(wrapPi(road_turn - pending_.turn->turn_rad)) > degToRad(cfg_.match_max_deg)) {
     return std::nullopt;
   }
   // The car passed the junction where its turn was half done: in the corner of the two lanes.
@@ -54,8 +52,8 @@ std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
   const Eigen::Vector2d corner = lanePoint(net, *in, net.edge(*in).length_m, lane_offset_m_) +
                                  lanePoint(net, out, 0.0, lane_offset_m_) -
                                  Eigen::Vector2d(node.east_m, node.north_m);
-  const Eigen::Vector2d was = pending_->position_at_half + pending_->correction_since +
-                              (corrections_ - corrections_at_event_);
+  const Eigen::Vector2d was = pending_.turn->position_at_half + pending_.turn->correction_since +
+                              (corrections_ - pending_.corrections_at_event);
   Proposal<2> p;
   p.measurement = models::positionOffsetMeasurement(corner - was, cfg_.point_sd_m);
   p.gate_chi2 = cfg_.gate_chi2;
@@ -64,13 +62,12 @@ std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
 
 void JunctionTurnAid::record(const UpdateResult& r) {
   record_.note(r);
-  if (r.fused()) pending_.reset();
+  if (r.fused()) pending_ = {};
 }
 
 void JunctionTurnAid::reset() {
   detector_.reset();
-  pending_.reset();
-  pending_epochs_ = 0;
+  pending_ = {};
 }
 
 }  // namespace nav::fusion

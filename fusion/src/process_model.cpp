@@ -30,7 +30,8 @@ void propagateHeading(NavVector& x, const MotionStep& step, const ActiveStates& 
     p.F.add(kTheta, kGyroScale, -w_minus_b / (one_e * one_e) * dt);
     p.Q.diagonal(kGyroScale) = sq(g.scale_walk_sqrt_s) * dt;
   }
-  p.Q.diagonal(kTheta) = sq(degToRad(g.noise_dps) * dt) + sq(degToRad(g.heading_walk_dps_sqrt_hz)) * dt;
+  p.Q.diagonal(kTheta) =
+      sq(degToRad(g.noise_dps) * dt) + sq(degToRad(g.heading_walk_dps_sqrt_hz)) * dt;
 }
 
 /// Dead reckoning along the mid-step course: p += s d (sin c, cos c), c = theta_mid + delta.
@@ -65,8 +66,8 @@ void propagatePosition(NavVector& x, const MotionStep& step, const ActiveStates&
     p.F.add(kNorth, p.F.col[k], -0.5 * s * d * se * p.F.value[k]);
   }
   const Eigen::Vector2d u(se, ce);
-  p.Q.position += sq(o.distance_noise_frac * s * d) * u * u.transpose() +
-                  walk * Eigen::Matrix2d::Identity();
+  p.Q.position +=
+      sq(o.distance_noise_frac * s * d) * u * u.transpose() + walk * Eigen::Matrix2d::Identity();
 }
 
 void propagateGpsBias(NavVector& x, double dt, double tau_s, double var_m2, Propagation& p) {

@@ -36,17 +36,16 @@ std::optional<double> RoadHeadingAid::record(const UpdateResult& r, const MapEpo
                                              const NavFilter& filter) {
   record_.note(r);
   if (r.fused()) {
-    rejections_in_row_ = 0;
-    last_rejection_sign_ = 0.0;
+    run_ = {};
     return std::nullopt;
   }
   if (r.outcome != UpdateOutcome::kRejectedGate) return std::nullopt;
   const double road = epoch.match.bearing_rad + (epoch.reverse ? kPi : 0.0);
   const double disagreement = wrapPi(road - filter.state()(kTheta));
   const double sign = disagreement > 0.0 ? 1.0 : -1.0;
-  rejections_in_row_ = sign == last_rejection_sign_ ? rejections_in_row_ + 1 : 1;
-  last_rejection_sign_ = sign;
-  if (epoch.heading_vouched || rejections_in_row_ < cfg_.overconfidence_after ||
+  run_.in_row = sign == run_.sign ? run_.in_row + 1 : 1;
+  run_.sign = sign;
+  if (epoch.heading_vouched || run_.in_row < cfg_.overconfidence_after ||
       std::abs(disagreement) >= degToRad(cfg_.overconfidence_max_deg)) {
     return std::nullopt;
   }
@@ -54,9 +53,6 @@ std::optional<double> RoadHeadingAid::record(const UpdateResult& r, const MapEpo
   return disagreement * disagreement;
 }
 
-void RoadHeadingAid::reset() {
-  rejections_in_row_ = 0;
-  last_rejection_sign_ = 0.0;
-}
+void RoadHeadingAid::reset() { run_ = {}; }
 
 }  // namespace nav::fusion

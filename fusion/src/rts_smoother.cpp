@@ -83,7 +83,7 @@ void RtsSmoother::backwardStep(std::size_t k, NavVector& xs, NavMatrix& Ps) cons
   // of Pf are zero, so they get no gain.
   for (int i = 0; i < kNavStateSize; ++i) Pp(i, i) += 1e-12 * Pp(i, i) + 1e-300;
   NavMatrix CT = Pp.ldlt().solve(F * Pf);  // C^T = Pp^-1 F Pf
-  CT.col(kCourseOffset).setZero();  // a consider state: the backward pass does not move it
+  CT.col(kCourseOffset).setZero();         // a consider state: the backward pass does not move it
   NavVector dx = xs - next.x_pred;
   dx(kTheta) = wrapPi(dx(kTheta));
   xs = now.x_filt + CT.transpose() * dx;
@@ -124,7 +124,8 @@ std::vector<SmoothedState> RtsSmoother::smooth() const {
   return out;
 }
 
-void RtsSmoother::carryBack(std::size_t first, std::size_t k0, std::vector<SmoothedState>& out) const {
+void RtsSmoother::carryBack(std::size_t first, std::size_t k0,
+                            std::vector<SmoothedState>& out) const {
   const NavVector& ref = out[k0].x;
   const double bias_sd = std::sqrt(std::max(unpack(nodes_[k0].P_filt)(kGyroBias, kGyroBias), 0.0));
   double var_theta = out[k0].heading_sd_rad * out[k0].heading_sd_rad;
@@ -142,8 +143,8 @@ void RtsSmoother::carryBack(std::size_t first, std::size_t k0, std::vector<Smoot
     before.x(kTheta) = wrapPi(after(kTheta) - turn);
     before.x(kEast) -= d * std::sin(mid);
     before.x(kNorth) -= d * std::cos(mid);
-    var_theta += std::pow(bias_sd * s.dt_s, 2) +
-                 std::pow(degToRad(process_.gyro.noise_dps) * s.dt_s, 2);
+    var_theta +=
+        std::pow(bias_sd * s.dt_s, 2) + std::pow(degToRad(process_.gyro.noise_dps) * s.dt_s, 2);
     var_pos += var_theta * d * d + std::pow(process_.odometer.distance_noise_frac * d, 2);
     before.heading_sd_rad = std::sqrt(var_theta);
     before.position_sd_m = std::sqrt(var_pos);

@@ -21,24 +21,20 @@ SignCheck::SignCheck(const SignCheckConfig& cfg)
 void SignCheck::reset() {
   as_given_.reset();
   negated_.reset();
-  gyro_turn_rad_ = compass_turn_rad_ = 0.0;
-  last_compass_heading_rad_.reset();
-  window_start_s_.reset();
-  given_better_since_s_.reset();
-  negated_better_since_s_.reset();
+  window_ = {};
 }
 
 void SignCheck::addMotion(double time_s, double turn_rad, double distance_m) {
   if (!cfg_.enabled) return;
-  if (!window_start_s_) window_start_s_ = time_s;
+  if (!window_.start_s) window_.start_s = time_s;
   last_time_s_ = time_s;
   driven_m_ += std::abs(distance_m);
-  gyro_turn_rad_ += turn_rad;
+  window_.gyro_turn_rad += turn_rad;
   if (gyro_ == SignVerdict::kUnknown) {
     as_given_.addMotion(time_s, turn_rad, distance_m);
     negated_.addMotion(time_s, -turn_rad, distance_m);
   }
-  if (time_s - *window_start_s_ > cfg_.max_window_s) reset();
+  if (time_s - *window_.start_s > cfg_.max_window_s) reset();
 }
 
 void SignCheck::addFix(double time_s, const EastNorth& fix, double sigma_m, double bias_sd_rad_s) {
@@ -64,8 +60,9 @@ void SignCheck::decideGyro(double time_s) {
     return time_s - *since >= cfg_.sustained_s;
   };
   const bool negated_held =
-      held(negated_better_since_s_, given > cfg_.sustained_chi2_ratio * other);
-  const bool given_held = held(given_better_since_s_, other > cfg_.sustained_chi2_ratio * given);
+      held(window_.negated_better_since_s, given > cfg_.sustained_chi2_ratio * other);
+  const bool given_held =
+      held(window_.given_better_since_s, other > cfg_.sustained_chi2_ratio * given);
   if (given > cfg_.min_chi2_ratio * other || negated_held) {
     gyro_ = SignVerdict::kFlipped;
   } else if (other > cfg_.min_chi2_ratio * given || given_held) {
@@ -80,18 +77,19 @@ void SignCheck::decideGyro(double time_s) {
 void SignCheck::addCompass(const Eigen::Vector2d& reading) {
   if (!cfg_.enabled || compass_vs_gyro_ != SignVerdict::kUnknown || reading.isZero()) return;
   const double h = std::atan2(reading.y(), reading.x());
-  if (last_compass_heading_rad_) compass_turn_rad_ += wrapPi(h - *last_compass_heading_rad_);
-  last_compass_heading_rad_ = h;
+  if (window_.last_compass_heading_rad)
+    window_.compass_turn_rad += wrapPi(h - *window_.last_compass_heading_rad);
+  window_.last_compass_heading_rad = h;
   decideCompass(last_time_s_);
 }
 
 void SignCheck::decideCompass(double time_s) {
-  if (std::abs(gyro_turn_rad_) < degToRad(cfg_.min_turn_deg)) return;
+  if (std::abs(window_.gyro_turn_rad) < degToRad(cfg_.min_turn_deg)) return;
   // psi_m = atan2(Vy, Vx) turns with the heading: the same sign as the gyro's turn.
-  const bool opposite = compass_turn_rad_ * gyro_turn_rad_ < 0.0 &&
-                        std::abs(compass_turn_rad_) >= degToRad(cfg_.compass_min_turn_deg);
-  const bool same = compass_turn_rad_ * gyro_turn_rad_ > 0.0 &&
-                    std::abs(compass_turn_rad_) >= degToRad(cfg_.compass_min_turn_deg);
+  const bool opposite = window_.compass_turn_rad * window_.gyro_turn_rad < 0.0 &&
+                        std::abs(window_.compass_turn_rad) >= degToRad(cfg_.compass_min_turn_deg);
+  const bool same = window_.compass_turn_rad * window_.gyro_turn_rad > 0.0 &&
+                    std::abs(window_.compass_turn_rad) >= degToRad(cfg_.compass_min_turn_deg);
   if (!opposite && !same) return;
   compass_vs_gyro_ = opposite ? SignVerdict::kFlipped : SignVerdict::kConfirmed;
   compass_at_s_ = time_s;

@@ -62,7 +62,8 @@ std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rat
   ++n_;
   sum_ += rate_rad_s;
   sum2_ += rate_rad_s * rate_rad_s;
-  if (time_s - *window_start_s_ < cfg_.window_s || n_ < static_cast<std::size_t>(cfg_.min_window_samples)) {
+  if (time_s - *window_start_s_ < cfg_.window_s ||
+      n_ < static_cast<std::size_t>(cfg_.min_window_samples)) {
     return std::nullopt;
   }
   const double n = static_cast<double>(n_);

@@ -25,42 +25,45 @@ class OnlineState {
   std::size_t lag;
   HmmStepper hmm;
   std::vector<Slot> ring;  ///< the last lag + 2 epochs that had candidates (lag back + prev)
-  std::size_t head = 0;    ///< slot of the newest
-  std::size_t filled = 0;
   std::vector<Candidate> scratch;
-  double odo_since = 0.0, turn_since = 0.0;
-  bool odo_ok = true;
-  double travelled = 0.0;  ///< odometer total since the start (NaN once a step was unknown)
   std::size_t breaks = 0;
-  OnlineMatch current, delayed;
+  /// Everything reset() forgets (the ring's candidates keep their capacity): assigned {}.
+  struct Progress {
+    std::size_t head = 0;  ///< slot of the newest
+    std::size_t filled = 0;
+    double odo_since = 0.0, turn_since = 0.0;
+    bool odo_ok = true;
+    double travelled = 0.0;  ///< odometer total since the start (NaN once a step was unknown)
+    OnlineMatch current, delayed;
+  } p;
 
   /// Sums the car's own motion since the last epoch with candidates.
   void noteMotion(const Observation& o) {
     if (std::isfinite(o.distance_since_prev_m)) {
-      odo_since += o.distance_since_prev_m;
-      travelled += o.distance_since_prev_m;
+      p.odo_since += o.distance_since_prev_m;
+      p.travelled += o.distance_since_prev_m;
     } else {
-      odo_ok = false;
+      p.odo_ok = false;
       // The very first epoch has no previous one; any later gap makes the total unknown.
-      if (filled > 0 || current.matched) travelled = kUnknown;
+      if (p.filled > 0 || p.current.matched) p.travelled = kUnknown;
     }
-    turn_since += o.turn_since_prev_rad;
+    p.turn_since += o.turn_since_prev_rad;
   }
 
   /// Links the new slot to the newest one, or starts a new piece there.
   void link(Slot& slot) {
     Link l = Link::kNone;
-    if (filled > 0) {
-      const Slot& prev = ring[head];
+    if (p.filled > 0) {
+      const Slot& prev = ring[p.head];
       double moved = std::hypot(slot.obs.position.east_m - prev.obs.position.east_m,
                                 slot.obs.position.north_m - prev.obs.position.north_m);
-      if (odo_ok) moved = odo_since;
-      l = hmm.link(prev.obs, slot.obs, moved, odo_ok, turn_since, prev.cand, slot.cand);
+      if (p.odo_ok) moved = p.odo_since;
+      l = hmm.link(prev.obs, slot.obs, moved, p.odo_ok, p.turn_since, prev.cand, slot.cand);
     }
     if (l == Link::kNone) {
-      if (filled > 0) ++breaks;
+      if (p.filled > 0) ++breaks;
       HmmStepper::start(slot.cand);
-      filled = 0;
+      p.filled = 0;
     } else {
       HmmStepper::normalise(slot.cand);
     }
@@ -68,20 +71,20 @@ class OnlineState {
 
   /// Fixed lag: the back-pointers followed `lag` epochs back from candidate `best` now.
   void followLag(std::size_t best) {
-    delayed = {};
+    p.delayed = {};
     if (lag == 0) {
-      delayed = current;
+      p.delayed = p.current;
       return;
     }
-    if (filled <= lag) return;
-    std::size_t at = head, idx = best;
+    if (p.filled <= lag) return;
+    std::size_t at = p.head, idx = best;
     for (std::size_t k = 0; k < lag; ++k) {
       const int back = ring[at].cand[idx].back;
       if (back < 0) return;
       at = (at + ring.size() - 1) % ring.size();
       idx = static_cast<std::size_t>(back);
     }
-    fill(delayed, ring[at], idx);
+    fill(p.delayed, ring[at], idx);
   }
 
   void fill(OnlineMatch& m, const Slot& s, std::size_t i) const {
@@ -111,42 +114,35 @@ OnlineMatcher::OnlineMatcher(const maps::RoadNetwork& net, const MatchConfig& cf
     : s_(std::make_unique<detail::OnlineState>(net, cfg, lag)) {}
 OnlineMatcher::~OnlineMatcher() = default;
 
-void OnlineMatcher::reset() {
-  s_->filled = 0;
-  s_->odo_since = s_->turn_since = 0.0;
-  s_->odo_ok = true;
-  s_->travelled = 0.0;
-  s_->current = {};
-  s_->delayed = {};
-}
+void OnlineMatcher::reset() { s_->p = {}; }
 
 std::size_t OnlineMatcher::breaks() const { return s_->breaks; }
-const OnlineMatch& OnlineMatcher::lagged() const { return s_->delayed; }
+const OnlineMatch& OnlineMatcher::lagged() const { return s_->p.delayed; }
 
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   detail::OnlineState& s = *s_;
   s.noteMotion(o);
   s.hmm.findCandidates(o, s.scratch);
-  s.current = {};
-  s.current.time_s = o.time_s;
-  if (s.scratch.empty()) return s.current;  // far from every road: not forced onto one
-  const std::size_t next = s.filled == 0 ? 0 : (s.head + 1) % s.ring.size();
+  s.p.current = {};
+  s.p.current.time_s = o.time_s;
+  if (s.scratch.empty()) return s.p.current;  // far from every road: not forced onto one
+  const std::size_t next = s.p.filled == 0 ? 0 : (s.p.head + 1) % s.ring.size();
   detail::Slot& slot = s.ring[next];
   slot.obs = o;
-  slot.travelled_m = s.travelled;
+  slot.travelled_m = s.p.travelled;
   slot.cand.swap(s.scratch);  // both keep their capacity: no allocation
   s.link(slot);
-  s.head = next;
-  s.filled = std::min(s.filled + 1, s.ring.size());
-  s.odo_since = s.turn_since = 0.0;
-  s.odo_ok = true;
+  s.p.head = next;
+  s.p.filled = std::min(s.p.filled + 1, s.ring.size());
+  s.p.odo_since = s.p.turn_since = 0.0;
+  s.p.odo_ok = true;
   std::size_t best = 0;
   for (std::size_t i = 1; i < slot.cand.size(); ++i) {
     if (slot.cand[i].score > slot.cand[best].score) best = i;
   }
-  s.fill(s.current, slot, best);
+  s.fill(s.p.current, slot, best);
   s.followLag(best);
-  return s.current;
+  return s.p.current;
 }
 
 }  // namespace nav::mapmatch

@@ -64,8 +64,8 @@ struct EngineConfig {
   StartConfig start;
   FrameConfig frame;
   PlausibilityLimits limits;
-  MapAidConfig map;  ///< with a map: matching and feedback
-  double gyro_sign = 1.0;  ///< -1 flips a gyro that is positive turning left
+  MapAidConfig map;              ///< with a map: matching and feedback
+  double gyro_sign = 1.0;        ///< -1 flips a gyro that is positive turning left
   double declination_deg = 0.0;  ///< true = magnetic + declination (the paper's variance)
 
   /// The filter's process model from the groups above.

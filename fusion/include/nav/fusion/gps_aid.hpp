@@ -38,10 +38,10 @@ struct GpsConfig {
   /// From acc / hdop to a sigma; its speed_sigma_mps is the one GPS speed noise (course sd
   /// and speed measurement).
   gps::FixQualityConfig quality;
-  GpsErrorConfig error;        ///< white and correlated parts of the receiver's error
-  double gate_chi2 = 13.8;     ///< position, 2 dof, 99.9 %: a fix outside is a multipath jump
+  GpsErrorConfig error;             ///< white and correlated parts of the receiver's error
+  double gate_chi2 = 13.8;          ///< position, 2 dof, 99.9 %: a fix outside is a multipath jump
   int reset_after_rejections = 10;  ///< this many in a row: dead reckoning was wrong; reset
-  double max_age_s = 1.5;      ///< an older fix is stale; a younger late one is moved to now
+  double max_age_s = 1.5;           ///< an older fix is stale; a younger late one is moved to now
   GpsCourseConfig course;
   GpsSpeedConfig speed;
 };
@@ -74,8 +74,7 @@ class GpsAid {
   PositionStep proposePosition(double time_s, const EastNorth& fix, const gps::FixSigma& sigma,
                                NavFilter& filter);
   /// The filter's verdict; resets the position after too many rejections in a row.
-  MeasurementStatus recordPosition(const EastNorth& fix, const UpdateResult& r,
-                                   NavFilter& filter);
+  MeasurementStatus recordPosition(const EastNorth& fix, const UpdateResult& r, NavFilter& filter);
 
   struct CourseStep {
     MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
@@ -99,7 +98,6 @@ class GpsAid {
   const GpsConfig& config() const { return cfg_; }
   /// The white noise variance the last fix was given, m^2.
   double lastWhiteVarianceM2() const { return last_white_var_m2_; }
-
 
  private:
   double courseSdRad(double speed_mps) const;

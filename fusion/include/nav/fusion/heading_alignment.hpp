@@ -22,24 +22,24 @@
 namespace nav::fusion {
 
 struct AlignmentConfig {
-  double min_distance_m = 30.0;       ///< driven since the window started
+  double min_distance_m = 30.0;  ///< driven since the window started
   int min_fixes = 5;
-  double max_heading_sd_deg = 15.0;   ///< known once the heading's sd is below this
+  double max_heading_sd_deg = 15.0;  ///< known once the heading's sd is below this
   /// The fit takes fixes as independent; they are not (the receiver's correlated error): its
   /// covariance is multiplied by this squared.
   double sd_inflation = 2.0;
-  double max_window_s = 180.0;        ///< a window that has not aligned by then starts again
+  double max_window_s = 180.0;               ///< a window that has not aligned by then starts again
   double min_scale = 0.8, max_scale = 1.25;  ///< |(c, s)| is the odometer scale: else no fit
 };
 
 /// The solution: the state at the time of the last fix, and its covariance over
 /// (theta, bias correction db, east, north).
 struct AlignmentSolution {
-  double heading_rad = 0.0;         ///< now (at the last motion step)
+  double heading_rad = 0.0;            ///< now (at the last motion step)
   double bias_correction_rad_s = 0.0;  ///< db: add to the bias the motion was integrated with
-  EastNorth position;               ///< now
+  EastNorth position;                  ///< now
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
-  double scale = 1.0;               ///< |(c, s)|: the odometer scale the fit implies
+  double scale = 1.0;                 ///< |(c, s)|: the odometer scale the fit implies
   double residual_sigma_ratio = 1.0;  ///< a-posteriori sd / a-priori sd of the fixes
   double distance_m = 0.0;
   int fixes = 0;
@@ -82,7 +82,7 @@ class HeadingAlignment {
   AlignmentConfig cfg_;
   std::optional<double> t0_s_;
   double time_s_ = 0.0;
-  double phi_rad_ = 0.0;           ///< start-frame heading
+  double phi_rad_ = 0.0;                         ///< start-frame heading
   Eigen::Vector2d d_ = Eigen::Vector2d::Zero();  ///< start-frame displacement
   Eigen::Vector2d g_ = Eigen::Vector2d::Zero();  ///< d(displacement) / d(db)
   double distance_m_ = 0.0;

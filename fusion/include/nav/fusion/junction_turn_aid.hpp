@@ -63,9 +63,12 @@ class JunctionTurnAid {
   double lane_offset_m_;
   bool active_;  ///< enabled, and not redundant with the across-road aid
   TurnDetector detector_;
-  std::optional<TurnEvent> pending_;
-  Eigen::Vector2d corrections_at_event_ = Eigen::Vector2d::Zero();
-  int pending_epochs_ = 0;
+  /// A detected turn waiting for a confident match; reset() assigns {}.
+  struct Pending {
+    std::optional<TurnEvent> turn;
+    Eigen::Vector2d corrections_at_event = Eigen::Vector2d::Zero();
+    int epochs = 0;
+  } pending_;
   Eigen::Vector2d corrections_ = Eigen::Vector2d::Zero();  ///< sum of map corrections
   AidRecord record_;
   std::size_t turns_detected_ = 0;

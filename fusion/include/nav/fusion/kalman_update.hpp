@@ -29,8 +29,8 @@ struct Measurement {
 inline constexpr double kNoGate = std::numeric_limits<double>::infinity();
 
 enum class UpdateOutcome : std::uint8_t {
-  kFused,          ///< applied
-  kRejectedGate,   ///< the innovation's Mahalanobis distance squared exceeded the gate
+  kFused,             ///< applied
+  kRejectedGate,      ///< the innovation's Mahalanobis distance squared exceeded the gate
   kRejectedSingular,  ///< S not positive definite, or a non-finite number: nothing applied
 };
 
@@ -121,8 +121,8 @@ UpdateResult kalmanUpdate(NavVector& x, NavMatrix& P, const Measurement<M>& m, d
   if (!detail::invertSymmetric<M>(S, S_inv)) return r;
   r.nis = m.innovation.dot(S_inv * m.innovation);
   if (!(r.nis <= gate_chi2)) {
-    r.outcome = std::isfinite(r.nis) ? UpdateOutcome::kRejectedGate
-                                     : UpdateOutcome::kRejectedSingular;
+    r.outcome =
+        std::isfinite(r.nis) ? UpdateOutcome::kRejectedGate : UpdateOutcome::kRejectedSingular;
     return r;
   }
   // K = P H^T S^-1 (S symmetric: K^T = S^-1 H P).

@@ -23,14 +23,14 @@
 namespace nav::fusion {
 
 struct MapAidConfig {
-  double epoch_interval_s = 1.0;  ///< one matcher epoch per this much time
-  std::size_t lag_epochs = 5;     ///< the route output's fixed-lag decision trails this many
-  double min_confidence = 0.9;    ///< posterior needed to feed back
-  double min_speed_mps = 2.0;     ///< no feedback when crawling (the bearing means little)
-  double min_match_sigma_m = 3.0;  ///< the matcher's position sigma: the filter's sd, at least
+  double epoch_interval_s = 1.0;       ///< one matcher epoch per this much time
+  std::size_t lag_epochs = 5;          ///< the route output's fixed-lag decision trails this many
+  double min_confidence = 0.9;         ///< posterior needed to feed back
+  double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
+  double min_match_sigma_m = 3.0;      ///< the matcher's position sigma: the filter's sd, at least
   double heading_match_sd_deg = 20.0;  ///< added to the heading sd in the matcher's emission
-  double gps_quiet_s = 2.0;       ///< position feedback only after this long without GPS
-  double compass_recent_s = 30.0;  ///< a compass fused this recently vouches for the heading
+  double gps_quiet_s = 2.0;            ///< position feedback only after this long without GPS
+  double compass_recent_s = 30.0;      ///< a compass fused this recently vouches for the heading
   /// The car drove straight: its gyro turn over the last kStraightEpochs epochs below this.
   double car_straight_max_turn_deg = 3.0;
   RoadHeadingConfig road_heading;

@@ -31,14 +31,14 @@ struct MapEpoch {
   bool reverse = false;
   /// The car's own gyro turned less than the straight limit over the last epochs.
   bool car_straight = false;
-  double epoch_turn_rad = 0.0;     ///< the gyro's turn over the last epoch
+  double epoch_turn_rad = 0.0;  ///< the gyro's turn over the last epoch
   bool epoch_turn_known = false;
-  double epoch_distance_m = 0.0;   ///< the distance driven over it
-  bool gps_quiet = false;          ///< no GPS fix for MapAidConfig::gps_quiet_s
+  double epoch_distance_m = 0.0;  ///< the distance driven over it
+  bool gps_quiet = false;         ///< no GPS fix for MapAidConfig::gps_quiet_s
   /// Another reference vouches for the heading (a calibrated compass fused lately, or GPS):
   /// the road, not the heading, is the suspect when they disagree.
   bool heading_vouched = false;
-  EdgeHistory history;             ///< confident matches' edges, the newest being match.edge
+  EdgeHistory history;  ///< confident matches' edges, the newest being match.edge
 };
 
 }  // namespace nav::fusion

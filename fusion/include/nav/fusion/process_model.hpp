@@ -18,7 +18,7 @@ namespace nav::fusion {
 
 /// The rate gyro (process noise of the heading states). Defaults: an automotive MEMS gyro.
 struct GyroConfig {
-  double noise_dps = 0.05;                ///< white rate noise per sample, 1-sigma
+  double noise_dps = 0.05;                 ///< white rate noise per sample, 1-sigma
   double heading_walk_dps_sqrt_hz = 0.02;  ///< unmodelled heading noise (tilt, vibration)
   /// Random walk of the bias: 1e-3 deg/s/sqrt(s) is an automotive MEMS gyro's temperature
   /// drift (about 0.05 deg/s over a drive); a fibre-optic gyro would say 1e-5.
@@ -61,7 +61,7 @@ struct GpsErrorConfig {
   /// Fixes closer together than this are not independent (receiver filtering, multipath that
   /// changes slowly): the white variance is multiplied by this / the spacing.
   double white_correlation_s = 1.0;
-  double bias_frac = 1.5;  ///< correlated part's stationary sd / a receiver-reported sigma
+  double bias_frac = 1.5;       ///< correlated part's stationary sd / a receiver-reported sigma
   double dop_white_frac = 0.6;  ///< the same two for a sigma from HDOP or the default
   double dop_bias_frac = 0.8;
   double bias_time_constant_s = 120.0;  ///< correlation time of the correlated part

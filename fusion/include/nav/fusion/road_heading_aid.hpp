@@ -49,8 +49,11 @@ class RoadHeadingAid {
   RoadHeadingConfig cfg_;
   AidRecord record_;
   std::size_t widenings_ = 0;
-  int rejections_in_row_ = 0;  ///< rejected in a row, all on the same side
-  double last_rejection_sign_ = 0.0;
+  /// The run of rejections, all on the same side; reset() assigns {}.
+  struct RejectionRun {
+    int in_row = 0;
+    double sign = 0.0;
+  } run_;
 };
 
 }  // namespace nav::fusion

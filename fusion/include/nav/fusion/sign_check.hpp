@@ -68,15 +68,17 @@ class SignCheck {
   SignVerdict gyro_ = SignVerdict::kUnknown;
   SignVerdict compass_vs_gyro_ = SignVerdict::kUnknown;  ///< flipped: opposite ways
   std::optional<double> gyro_at_s_, compass_at_s_;
-  /// Since when each sign has fitted sustained_chi2_ratio better, without a break.
-  std::optional<double> given_better_since_s_, negated_better_since_s_;
   double driven_m_ = 0.0;
   double gyro_after_m_ = 0.0;
-  // Compass window: gyro turn and raw compass heading change since the window began.
-  double gyro_turn_rad_ = 0.0;
-  double compass_turn_rad_ = 0.0;
-  std::optional<double> last_compass_heading_rad_;
-  std::optional<double> window_start_s_;
+  /// The window since it began: gyro turn and raw compass heading change; reset() assigns {}.
+  struct Window {
+    double gyro_turn_rad = 0.0;
+    double compass_turn_rad = 0.0;
+    std::optional<double> last_compass_heading_rad;
+    std::optional<double> start_s;
+    /// Since when each sign has fitted sustained_chi2_ratio better, without a break.
+    std::optional<double> given_better_since_s, negated_better_since_s;
+  } window_;
   double last_time_s_ = 0.0;
 };
 

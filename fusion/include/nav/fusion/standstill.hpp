@@ -19,10 +19,10 @@
 namespace nav::fusion {
 
 struct StandstillConfig {
-  double max_speed_mps = 0.05;  ///< a speed below this reads "stopped"
-  double min_stopped_s = 1.0;   ///< stopped this long before a window may count
+  double max_speed_mps = 0.05;   ///< a speed below this reads "stopped"
+  double min_stopped_s = 1.0;    ///< stopped this long before a window may count
   double speed_timeout_s = 1.0;  ///< a speed older than this says nothing
-  double window_s = 1.0;        ///< one zero-rate measurement per window of this length
+  double window_s = 1.0;         ///< one zero-rate measurement per window of this length
   int min_window_samples = 5;
   /// The window's sample sd must be within this many times the gyro's noise per sample.
   double max_spread_sigmas = 3.0;
@@ -37,9 +37,9 @@ struct StandstillConfig {
 };
 
 struct StandstillCounters {
-  std::size_t windows = 0;          ///< windows evaluated while stopped
-  std::size_t still_windows = 0;    ///< consistent with a still car
-  std::size_t moving_windows = 0;   ///< speed zero but the gyro says the car moves (rocks, turns)
+  std::size_t windows = 0;         ///< windows evaluated while stopped
+  std::size_t still_windows = 0;   ///< consistent with a still car
+  std::size_t moving_windows = 0;  ///< speed zero but the gyro says the car moves (rocks, turns)
   std::size_t zero_rate_fused = 0;
   std::size_t zero_rate_rejected = 0;
   std::size_t bias_widened = 0;  ///< the filter's bias was found overconfident and widened
@@ -61,8 +61,7 @@ class StandstillDetector {
   };
   /// The filter's verdict on the last proposal. Returns the widening to apply before offering
   /// the same window once more, when the filter's bias looks overconfident.
-  std::optional<BiasWidening> record(double time_s, const UpdateResult& r,
-                                     const NavFilter& filter);
+  std::optional<BiasWidening> record(double time_s, const UpdateResult& r, const NavFilter& filter);
   /// The car stands: the last window was still and the speed still reads zero.
   bool still(double time_s) const;
   /// The speed reads zero (for at least min_stopped_s or not).
@@ -85,7 +84,7 @@ class StandstillDetector {
   std::optional<double> window_start_s_;
   std::size_t n_ = 0;
   double sum_ = 0.0, sum2_ = 0.0;
-  double window_mean_ = 0.0, window_sd_ = 0.0;  ///< of the last proposal
+  double window_mean_ = 0.0, window_sd_ = 0.0;         ///< of the last proposal
   std::optional<std::pair<double, double>> rejected_;  ///< mean and sd of a rejected window
   std::optional<double> last_fused_s_;                 ///< the last fused zero-rate window
   StandstillCounters counters_;
