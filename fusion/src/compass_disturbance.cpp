@@ -8,29 +8,22 @@
 namespace nav::fusion {
 
 void CompassDisturbanceDetector::reset() {
-  size_ = 0;
-  head_ = 0;
+  ring_.clear();
   disturbed_ = false;
 }
 
 void CompassDisturbanceDetector::endDisturbance(double time_s, const Eigen::Vector2d& reading,
                                                 double rotation_rad) {
   disturbed_ = false;
-  push({time_s, reading, rotation_rad});
-}
-
-void CompassDisturbanceDetector::push(const Entry& e) {
-  ring_[head_] = e;
-  head_ = (head_ + 1) % kRing;
-  if (size_ < kRing) ++size_;
+  ring_.push({time_s, reading, rotation_rad});
 }
 
 const CompassDisturbanceDetector::Entry* CompassDisturbanceDetector::entryBefore(
     double time_s) const {
   // Newest clean entry at least window_s old; the oldest kept one if none is that old.
   const Entry* found = nullptr;
-  for (std::size_t k = 1; k <= size_; ++k) {
-    const Entry& e = ring_[(head_ + kRing - k) % kRing];
+  for (std::size_t k = 0; k < ring_.size(); ++k) {
+    const Entry& e = ring_.back(k);
     found = &e;
     if (time_s - e.time_s >= cfg_.window_s) break;
   }
@@ -53,7 +46,7 @@ Eigen::Vector2d CompassDisturbanceDetector::residual(const Entry& e, const Eigen
 CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
     double time_s, const Eigen::Vector2d& reading, double rotation_rad,
     const CompassDisturbanceContext& c) {
-  const double dt = size_ > 0 || disturbed_ ? std::max(0.0, time_s - last_time_s_) : 0.0;
+  const double dt = !ring_.empty() || disturbed_ ? std::max(0.0, time_s - last_time_s_) : 0.0;
   last_time_s_ = time_s;
   if (disturbed_) return whileDisturbed(time_s, dt, reading, rotation_rad, c);
   if (const Entry* e = entryBefore(time_s)) {
@@ -67,7 +60,7 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::update(
       return Verdict::kDisturbed;
     }
   }
-  push({time_s, reading, rotation_rad});
+  ring_.push({time_s, reading, rotation_rad});
   return Verdict::kClean;
 }
 
@@ -79,7 +72,7 @@ CompassDisturbanceDetector::Verdict CompassDisturbanceDetector::whileDisturbed(
   const double noise_only = std::sqrt(2.0) * c.noise_sd;
   if (r.norm() < cfg_.end_sigmas * sigma && sigma <= cfg_.end_max_sigma_ratio * noise_only) {
     disturbed_ = false;
-    push({time_s, reading, rotation_rad});
+    ring_.push({time_s, reading, rotation_rad});
     return Verdict::kClean;
   }
   // Exponential mean and spread of the displacement over the last seconds.

@@ -7,8 +7,7 @@
 namespace nav::fusion {
 
 void TurnDetector::reset() {
-  size_ = 0;
-  head_ = 0;
+  ring_.clear();
   have_heading_ = false;
   last_event_end_m_.reset();
 }
@@ -20,10 +19,10 @@ std::optional<TurnEvent> TurnDetector::add(double distance_m, double heading_rad
   last_heading_rad_ = heading_rad;
   have_heading_ = true;
   distance_m_ += std::abs(distance_m);
-  if (size_ > 0 && distance_m_ - back(0).distance_m < cfg_.sample_spacing_m) return std::nullopt;
-  head_ = (head_ + 1) % kRing;
-  ring_[head_] = {distance_m_, turn_rad_, heading_rad, position, corrections_total};
-  if (size_ < kRing) ++size_;
+  if (!ring_.empty() && distance_m_ - back(0).distance_m < cfg_.sample_spacing_m) {
+    return std::nullopt;
+  }
+  ring_.push({distance_m_, turn_rad_, heading_rad, position, corrections_total});
   auto ev = check();
   if (ev) last_event_end_m_ = ev->end_distance_m;
   return ev;
@@ -37,19 +36,20 @@ std::optional<TurnEvent> TurnDetector::check() const {
   const double still = degToRad(cfg_.arc_min_turn_deg_per_m) * cfg_.sample_spacing_m;
   // End of the turn: straight_length_m back, with the heading steady since.
   std::size_t end = 0;
-  while (end + 1 < size_ && now - back(end).distance_m < cfg_.straight_length_m) ++end;
+  while (end + 1 < ring_.size() && now - back(end).distance_m < cfg_.straight_length_m) ++end;
   if (now - back(end).distance_m < cfg_.straight_length_m) return std::nullopt;
   if (std::abs(back(0).turn_rad - back(end).turn_rad) > straight_after) return std::nullopt;
   // Start: the latest sample within max_turn_length_m before the end from which the car has
   // turned at least min_turn_deg, with a straight before it.
   const double min_turn = degToRad(cfg_.min_turn_deg);
-  for (std::size_t start = end + 1; start < size_; ++start) {
+  for (std::size_t start = end + 1; start < ring_.size(); ++start) {
     const Sample& s = back(start);
     if (back(end).distance_m - s.distance_m > cfg_.max_turn_length_m) break;
     if (last_event_end_m_ && s.distance_m <= *last_event_end_m_) break;  // reported already
     if (std::abs(back(end).turn_rad - s.turn_rad) < min_turn) continue;
     std::size_t before = start;
-    while (before + 1 < size_ && s.distance_m - back(before).distance_m < cfg_.straight_length_m)
+    while (before + 1 < ring_.size() &&
+           s.distance_m - back(before).distance_m < cfg_.straight_length_m)
       ++before;
     if (s.distance_m - back(before).distance_m < cfg_.straight_length_m) return std::nullopt;
     if (std::abs(s.turn_rad - back(before).turn_rad) > straight_before) continue;

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "nav/core/fixed_ring.hpp"
 #include "nav/fusion/nav_state.hpp"
 
 namespace nav::fusion {
@@ -75,9 +76,7 @@ class CompassDisturbanceDetector {
     Eigen::Vector2d reading;
     double rotation_rad;
   };
-  static constexpr std::size_t kRing = 64;
   const Entry* entryBefore(double time_s) const;
-  void push(const Entry& e);
   /// The reading's change since `e` less what the rotation since explains; its sigma.
   Eigen::Vector2d residual(const Entry& e, const Eigen::Vector2d& reading, double rotation_rad,
                            const CompassDisturbanceContext& c, double& sigma) const;
@@ -85,9 +84,7 @@ class CompassDisturbanceDetector {
                          double rotation_rad, const CompassDisturbanceContext& c);
 
   CompassDisturbanceConfig cfg_;
-  std::array<Entry, kRing> ring_{};
-  std::size_t head_ = 0;  ///< next slot to write
-  std::size_t size_ = 0;
+  FixedRing<Entry, 64> ring_;  ///< clean readings, newest first
   bool disturbed_ = false;
   Entry ref_{};
   double last_time_s_ = 0.0;

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "nav/core/fixed_ring.hpp"
+
 namespace nav::fusion {
 
 class MotionHistory {
@@ -25,17 +27,13 @@ class MotionHistory {
   /// The state at `time_s`, interpolated; nullopt if it is older than the ring reaches or
   /// newer than its last entry.
   std::optional<Entry> at(double time_s) const;
-  void clear() { size_ = 0; }
+  void clear() { ring_.clear(); }
   /// Moves every kept position by (de, dn) metres (the frame was re-centred).
   void shift(double de_m, double dn_m);
 
  private:
-  static constexpr std::size_t kRing = 512;
   static constexpr double kMinSpacingS = 0.01;
-  const Entry& back(std::size_t k) const { return ring_[(head_ + kRing - k) % kRing]; }
-  std::array<Entry, kRing> ring_{};
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
+  FixedRing<Entry, 512> ring_;  ///< newest first
 };
 
 }  // namespace nav::fusion

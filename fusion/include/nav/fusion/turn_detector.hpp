@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "nav/core/fixed_ring.hpp"
+
 namespace nav::fusion {
 
 struct TurnDetectorConfig {
@@ -59,14 +61,11 @@ class TurnDetector {
     Eigen::Vector2d position;
     Eigen::Vector2d corrections;
   };
-  static constexpr std::size_t kRing = 64;
-  const Sample& back(std::size_t k) const { return ring_[(head_ + kRing - k) % kRing]; }
+  const Sample& back(std::size_t k) const { return ring_.back(k); }
   std::optional<TurnEvent> check() const;
 
   TurnDetectorConfig cfg_;
-  std::array<Sample, kRing> ring_{};
-  std::size_t head_ = 0;  ///< newest sample
-  std::size_t size_ = 0;
+  FixedRing<Sample, 64> ring_;  ///< one sample per sample_spacing_m driven, newest first
   double distance_m_ = 0.0;
   double turn_rad_ = 0.0;
   double last_heading_rad_ = 0.0;
