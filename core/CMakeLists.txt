@@ -11,7 +11,7 @@ add_library(nav_core
   src/track_score.cpp
   src/track_writer.cpp
   src/route_score.cpp
-  src/atomic_file.cpp
+  src/output_file.cpp
   src/line_input.cpp
   src/track_reader.cpp
   src/key_value_file.cpp)

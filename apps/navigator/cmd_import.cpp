@@ -5,6 +5,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "nav/maps/osm_import.hpp"
 #include "progress.hpp"
@@ -20,7 +21,7 @@ constexpr const char* kHelp =
     "--include-service), split at intersections, every OSM node id kept, one-way rules, road\n"
     "class, name, maxspeed and turn restrictions. Writes an OGC GeoPackage that QGIS and GDAL\n"
     "open as is (layer `roads`, EPSG:4326, R-tree index), atomically: a failed or interrupted\n"
-    "import leaves no file.\n"
+    "import, or an extract without a drivable road (exit 1), leaves no file.\n"
     "\n";
 
 struct Interrupted {};
@@ -40,6 +41,7 @@ int runImport(const Argv& argv) {
   }
   const std::string in = args.required("osm");
   const std::string out = args.required("out");
+  refuseOutputOverInput({in}, {out});
   maps::OsmImportOptions opt;
   opt.include_service = args.has("include-service");
   const auto t0 = std::chrono::steady_clock::now();
@@ -53,11 +55,15 @@ int runImport(const Argv& argv) {
         progress.update(f);
       });
     } catch (const Interrupted&) {
-      return kExitInterrupted;
+      return interruptedExitStatus();
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
-  if (interrupted()) return kExitInterrupted;
+  if (interrupted()) return interruptedExitStatus();
+  if (stats.roads == 0) {
+    std::cerr << "navigator import: no drivable road in " << in << ": no map written\n";
+    return 1;
+  }
   maps::writeGeoPackage(out, data, in);
   const auto t2 = std::chrono::steady_clock::now();
   const double read_s = std::chrono::duration<double>(t1 - t0).count();
@@ -73,10 +79,6 @@ int runImport(const Argv& argv) {
       "kinds), way nodes outside the extract: %zu\n",
       stats.roads, length_km, stats.restrictions, stats.restrictions_skipped, stats.missing_nodes);
   std::printf("written in %.2f s\n", write_s);
-  if (stats.roads == 0) {
-    std::cerr << "navigator import: no drivable road in " << in << '\n';
-    return 1;
-  }
   return 0;
 }
 

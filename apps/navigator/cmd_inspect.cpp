@@ -79,8 +79,9 @@ void printMap(const std::string& path) {
   std::printf("map: %s\n", path.c_str());
   std::printf("schema version: %d, source: %s, imported %s\n", m.schema_version, m.source.c_str(),
               m.import_time.c_str());
-  std::printf("roads: %zu, directed edges: %zu, graph nodes: %zu, turn restrictions: %zu\n",
-              m.roads, m.edges, m.nodes, m.restrictions);
+  std::printf(
+      "roads: %zu, directed edges: %zu, graph nodes: %zu, turn restrictions: %zu, tunnels: %zu\n",
+      m.roads, m.edges, m.nodes, m.restrictions, m.tunnels);
   std::printf("extent: lat %.6f..%.6f, lon %.6f..%.6f\n", m.min_lat, m.max_lat, m.min_lon,
               m.max_lon);
   double total = 0.0;
@@ -209,7 +210,7 @@ int runInspect(const Argv& argv) {
   DriveLogRow row;
   while (reader.next(row)) {
     summary.add(row);
-    if (interrupted()) return kExitInterrupted;
+    if (interrupted()) return interruptedExitStatus();
   }
   printSummary(path, reader, summary);
   return 0;

@@ -11,7 +11,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "nav/core/angles.hpp"
-#include "nav/core/atomic_file.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/gps/fix_quality.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/mapmatch/matcher.hpp"
@@ -89,10 +89,8 @@ std::vector<mapmatch::Observation> observations(const gps::GpsTrace& trace,
 }
 
 /// POINTS.csv: one row per kept fix with its match.
-void writePoints(const std::string& path, const gps::GpsTrace& trace, const maps::RoadNetwork& net,
+void writePoints(std::ostream& o, const gps::GpsTrace& trace, const maps::RoadNetwork& net,
                  const mapmatch::MatchResult& res, const std::vector<std::size_t>& fix_index) {
-  AtomicOutputFile out(path);
-  auto& o = out.stream();
   o << "time_s,lat_deg,lon_deg,matched_lat_deg,matched_lon_deg,way_id,distance_m,confidence,"
        "candidates,piece\n";
   char buf[256];
@@ -110,7 +108,6 @@ void writePoints(const std::string& path, const gps::GpsTrace& trace, const maps
     }
     o << buf;
   }
-  out.commit();
 }
 
 void printSummary(const MatchOptions& opt, const gps::GpsTrace& trace,
@@ -150,6 +147,9 @@ int runMatch(const Argv& argv) {
     return 0;
   }
   const MatchOptions opt = readOptions(args);
+  std::vector<std::string> outputs{opt.route_path};
+  if (opt.points_path) outputs.push_back(*opt.points_path);
+  refuseOutputOverInput({opt.map_path, opt.gps_path}, outputs);
   const auto t0 = std::chrono::steady_clock::now();
   const maps::MemoryRoadNetwork net(maps::readGeoPackage(opt.map_path));
   const auto t1 = std::chrono::steady_clock::now();
@@ -158,21 +158,21 @@ int runMatch(const Argv& argv) {
   const std::vector<mapmatch::Observation> obs = observations(trace, net, opt, fix_index);
   const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, opt.cfg);
   const auto t2 = std::chrono::steady_clock::now();
-  if (interrupted()) return kExitInterrupted;
-  {
-    AtomicOutputFile out(opt.route_path);
-    mapmatch::writeRouteCsv(out.stream(), mapmatch::routeNodes(net, res.pieces));
-    out.commit();
-  }
-  if (opt.points_path) writePoints(*opt.points_path, trace, net, res, fix_index);
+  if (interrupted()) return interruptedExitStatus();
   printSummary(opt, trace, res, obs.size(), std::chrono::duration<double>(t1 - t0).count(),
                std::chrono::duration<double>(t2 - t1).count());
   const bool any = std::any_of(res.epochs.begin(), res.epochs.end(),
                                [](const mapmatch::MatchedEpoch& e) { return e.matched; });
   if (!any) {
-    std::cerr << "navigator match: nothing matched\n";
+    std::cerr << "navigator match: nothing matched: no output written\n";
     return 1;
   }
+  OutputSet files;
+  mapmatch::writeRouteCsv(files.add(opt.route_path).stream(),
+                          mapmatch::routeNodes(net, res.pieces));
+  if (opt.points_path)
+    writePoints(files.add(*opt.points_path).stream(), trace, net, res, fix_index);
+  files.commitAll();
   return 0;
 }
 

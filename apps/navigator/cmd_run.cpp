@@ -5,7 +5,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "nav/core/atomic_file.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "run_options.hpp"
 #include "run_replay.hpp"
@@ -34,28 +34,39 @@ constexpr const char* kHelp =
     "Without GPS and without --start, heading still runs and the position columns stay empty.\n"
     "\n";
 
-void writeRoute(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
-                TrackExport& exported) {
-  if (!setup.map || (!opt.route_out && !opt.geojson_path)) return;
-  const auto pieces = mapmatch::routeThrough(*setup.map, replay.route_points, 10.0, 20000.0);
-  if (opt.route_out) {
-    AtomicOutputFile route(*opt.route_out);
-    mapmatch::writeRouteCsv(route.stream(), mapmatch::routeNodes(*setup.map, pieces));
-    route.commit();
+/// Every output but the track, staged in `outputs` (committed with the track, or not at all).
+void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
+                  const fusion::Engine& engine, TrackExport& exported, OutputSet& outputs) {
+  if (setup.map && (opt.route_out || opt.geojson_path)) {
+    const auto pieces = mapmatch::routeThrough(*setup.map, replay.route_points, 10.0, 20000.0);
+    if (opt.route_out) {
+      mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
+                              mapmatch::routeNodes(*setup.map, pieces));
+    }
+    for (const auto& line : mapmatch::routeGeometry(*setup.map, pieces)) {
+      auto& ll = exported.route.emplace_back();
+      ll.reserve(line.size());
+      for (const EastNorth& p : line) ll.push_back(setup.map->frame().reverse(p));
+    }
   }
-  for (const auto& line : mapmatch::routeGeometry(*setup.map, pieces)) {
-    auto& ll = exported.route.emplace_back();
-    ll.reserve(line.size());
-    for (const EastNorth& p : line) ll.push_back(setup.map->frame().reverse(p));
+  if (opt.geojson_path) writeGeoJson(outputs.add(*opt.geojson_path).stream(), exported);
+  if (opt.gpx_path) writeGpx(outputs.add(*opt.gpx_path).stream(), exported);
+  if (opt.state_path) {
+    fusion::writeEngineState(outputs.add(*opt.state_path, FileAccess::kPrivate).stream(),
+                             engine.saveState());
   }
 }
 
-void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
-                  const fusion::Engine& engine, TrackExport& exported) {
-  writeRoute(opt, setup, replay, exported);
-  if (opt.geojson_path) writeGeoJson(*opt.geojson_path, exported);
-  if (opt.state_path) fusion::writeEngineState(*opt.state_path, engine.saveState());
-  if (opt.gpx_path) writeGpx(*opt.gpx_path, exported);
+/// No output may be an input (or another output): refused before anything is read.
+void refuseClobbering(const RunOptions& opt) {
+  std::vector<std::string> inputs{opt.drive_path};
+  if (opt.map_path) inputs.push_back(*opt.map_path);
+  if (opt.config_path) inputs.push_back(*opt.config_path);
+  std::vector<std::string> outputs{opt.out_path};
+  for (const auto& o : {opt.route_out, opt.geojson_path, opt.gpx_path, opt.state_path}) {
+    if (o) outputs.push_back(*o);
+  }
+  refuseOutputOverInput(inputs, outputs);
 }
 
 }  // namespace
@@ -71,18 +82,19 @@ int runRun(const Argv& argv) {
     std::cout << printConfig(opt.engine);
     return 0;
   }
+  refuseClobbering(opt);
   RunSetup setup;
   prepareRun(opt, setup);
   fusion::Engine engine(opt.engine, setup.map ? &*setup.map : nullptr);
   if (setup.state) engine.restoreState(*setup.state);
   if (opt.start_lat) engine.setStart({*opt.start_lat, *opt.start_lon}, opt.start_heading_deg);
 
-  AtomicOutputFile out(opt.out_path);
-  TrackSink sink(opt, out.stream());
+  OutputSet outputs;  // destroyed uncommitted (error, interruption): every target untouched
+  TrackSink sink(opt, outputs.add(opt.out_path).stream());
   const ReplayResult replay = replayDrive(opt, engine, sink);
-  if (replay.interrupted) return kExitInterrupted;  // `out` removes its temporary file
-  out.commit();
-  writeOutputs(opt, setup, replay, engine, sink.exported());
+  if (replay.interrupted) return interruptedExitStatus();
+  writeOutputs(opt, setup, replay, engine, sink.exported(), outputs);
+  outputs.commitAll();
 
   const RunReport report{
       opt, setup, replay, sink.scorer(), sink.trackRows(), engine.diagnostics(), engine.estimate()};

@@ -5,8 +5,8 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "nav/core/atomic_file.hpp"
 #include "nav/core/magnetic_declination.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "nav/maps/memory_road_network.hpp"
@@ -38,7 +38,10 @@ sim::SimulatedDriveConfig sensorConfig(const Args& args, const std::string& name
     throw UsageError(std::string("option --scenario: ") + e.what());
   }
   cfg.duration_s = args.number("duration").value_or(1800.0);
-  if (!(cfg.duration_s > 0.0)) throw UsageError("option --duration must be positive");
+  constexpr double kMaxDurationS = 30.0 * 86400.0;  // a month of driving: the limit of a log
+  if (!(cfg.duration_s > 0.0) || cfg.duration_s > kMaxDurationS) {
+    throw UsageError("option --duration must be positive and at most 2592000 s (30 days)");
+  }
   cfg.seed = static_cast<std::uint64_t>(args.number("seed").value_or(1.0));
   for (const auto& r : args.values("gps-outage")) {
     const auto [a, b] = parseRange("gps-outage", r);
@@ -60,21 +63,18 @@ Declination fieldAt(const maps::RoadNetwork& net, const Args& args) {
 }
 
 /// GT.csv: the driven route as consecutive node pairs.
-void writeTruthRoute(const std::string& path, const maps::RoadNetwork& net,
-                     const sim::RoadDrive& drive) {
+void writeTruthRoute(std::ostream& out, const maps::RoadNetwork& net, const sim::RoadDrive& drive) {
   mapmatch::RoutePiece piece;
   piece.edges = drive.drivenEdges();
   piece.start_offset_m = drive.startOffsetM();
   piece.end_offset_m = drive.offsetM();
   const auto nodes = mapmatch::routeNodes(net, {piece});
-  AtomicOutputFile out(path);
-  out.stream() << "from_node_id,to_node_id\n";
+  out << "from_node_id,to_node_id\n";
   for (std::size_t i = 1; i < nodes.size(); ++i) {
     if (nodes[i].node != nodes[i - 1].node) {
-      out.stream() << nodes[i - 1].node.value() << ',' << nodes[i].node.value() << '\n';
+      out << nodes[i - 1].node.value() << ',' << nodes[i].node.value() << '\n';
     }
   }
-  out.commit();
 }
 
 }  // namespace
@@ -83,7 +83,7 @@ int runSimulate(const Argv& argv) {
   Args args("simulate",
             {{"map", "MAP.gpkg", "road map made by navigator import; required"},
              {"out", "DRIVE.csv", "drive log to write; required"},
-             {"duration", "S", "seconds to drive (default 1800)"},
+             {"duration", "S", "seconds to drive (default 1800, at most 30 days)"},
              {"seed", "N", "random seed (default 1)"},
              {"scenario", "NAME",
               "urban (default), paper, body-effect, urban-canyon, highway or gyro-only"},
@@ -98,6 +98,10 @@ int runSimulate(const Argv& argv) {
   }
   const std::string map_path = args.required("map");
   const std::string out_path = args.required("out");
+  const std::optional<std::string> truth_path = args.value("truth-route");
+  std::vector<std::string> outputs{out_path};
+  if (truth_path) outputs.push_back(*truth_path);
+  refuseOutputOverInput({map_path}, outputs);
   const std::string name = args.value("scenario").value_or("urban");
   sim::SimulatedDriveConfig cfg = sensorConfig(args, name);
   const maps::MemoryRoadNetwork net(maps::readGeoPackage(map_path));
@@ -109,15 +113,16 @@ int runSimulate(const Argv& argv) {
   if (road.prefer_highways) road.stop_probability = 0.02;
   sim::RoadDrive drive(net, road, cfg.seed);
   sim::SimulatedDriveSummary sum;
+  OutputSet files;  // both outputs, or neither
   {
-    AtomicOutputFile out(out_path);
     Progress progress("navigator simulate", args.has("quiet"));
-    sum = sim::writeRoadDrive(drive, net, cfg, out.stream(), [&](double f) { progress.update(f); });
+    sum = sim::writeRoadDrive(drive, net, cfg, files.add(out_path).stream(),
+                              [&](double f) { progress.update(f); });
     progress.done();
-    if (interrupted()) return kExitInterrupted;
-    out.commit();
+    if (interrupted()) return interruptedExitStatus();
   }
-  if (auto gt = args.value("truth-route")) writeTruthRoute(*gt, net, drive);
+  if (truth_path) writeTruthRoute(files.add(*truth_path).stream(), net, drive);
+  files.commitAll();
   std::printf("navigator simulate: %s on %s, scenario %s, seed %llu (simulated data)\n",
               out_path.c_str(), map_path.c_str(), name.c_str(),
               static_cast<unsigned long long>(cfg.seed));

@@ -17,11 +17,13 @@ int runMatch(const Argv& args);
 int runEval(const Argv& args);
 int runSimulate(const Argv& args);
 
-/// Exit status for an interrupted command (Ctrl-C).
-inline constexpr int kExitInterrupted = 130;
-
-/// Installs a SIGINT/SIGTERM handler that sets interrupted(); long loops poll it.
+/// Installs the handler of SIGINT, SIGTERM and SIGHUP: the first one sets interrupted(), which
+/// long loops poll (they stop at the next sample, and the uncommitted outputs remove their
+/// temporary files as the command returns); a second one removes every temporary file at once
+/// and ends the process with interruptedExitStatus().
 void installInterruptHandler();
 bool interrupted();
+/// 128 + the signal's number: 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP.
+int interruptedExitStatus();
 
 }  // namespace nav::cli

@@ -26,6 +26,7 @@ std::vector<ConfigKey> sensorKeys() {
       NAV_CONFIG_KEY(gyro.initial_bias_sd_dps),
       NAV_CONFIG_KEY(gyro.bias_rate_walk_dps2_sqrt_s),
       NAV_CONFIG_KEY(gyro.initial_bias_rate_sd_dps2),
+      NAV_CONFIG_KEY(gyro.bias_rate_time_constant_s),
       NAV_CONFIG_KEY(gyro.estimate_scale),
       NAV_CONFIG_KEY(gyro.initial_scale_sd),
       NAV_CONFIG_KEY(gyro.scale_walk_sqrt_s),

@@ -1,4 +1,6 @@
 // navigator: command-line front end of the positioning engine.
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstring>
@@ -8,14 +10,21 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/output_file.hpp"
 #include "version.hpp"
 
 namespace nav::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};
 
-extern "C" void onSignal(int) { g_interrupted.store(true); }
+extern "C" void onSignal(int signo) {
+  int none = 0;
+  if (g_signal.compare_exchange_strong(none, signo)) return;  // first: stop at the next sample
+  // Second: the user insists. Only async-signal-safe calls from here.
+  nav::removeTemporaryFiles();
+  ::_exit(128 + signo);
+}
 
 constexpr const char* kMainHelp =
     "navigator - car positioning engine: heading Kalman filter (gyro + compass), dead\n"
@@ -33,16 +42,25 @@ constexpr const char* kMainHelp =
     "\n"
     "Run 'navigator COMMAND --help' for a command's options.\n"
     "Options: --help, --version\n"
-    "Exit status: 0 success, 1 failure, 2 bad usage or invalid input, 130 interrupted.\n";
+    "Exit status: 0 success, 1 failure, 2 bad usage or invalid input, 130 / 143 / 129\n"
+    "interrupted by SIGINT (Ctrl-C) / SIGTERM / SIGHUP (no output is left half-written).\n";
 
 }  // namespace
 
 void installInterruptHandler() {
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking read returns, and the loop sees interrupted()
+  for (int signo : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signo, &sa, nullptr);
 }
 
-bool interrupted() { return g_interrupted.load(std::memory_order_relaxed); }
+bool interrupted() { return g_signal.load(std::memory_order_relaxed) != 0; }
+
+int interruptedExitStatus() {
+  const int signo = g_signal.load();
+  return 128 + (signo ? signo : SIGINT);
+}
 
 }  // namespace nav::cli
 
@@ -62,6 +80,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const Argv rest(argv + 2, argv + argc);
+  installInterruptHandler();
   try {
     if (cmd == "inspect") return runInspect(rest);
     if (cmd == "run") return runRun(rest);

@@ -197,7 +197,8 @@ void readScoring(const Args& args, RunOptions& o) {
 
 RunOptions buildRunOptions(const Args& args) {
   RunOptions o;
-  if (auto c = args.value("config")) readConfigFile(*c, o);
+  o.config_path = args.value("config");
+  if (o.config_path) readConfigFile(*o.config_path, o);
   readPaths(args, o);
   readGps(args, o);
   readSensors(args, o);

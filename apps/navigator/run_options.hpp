@@ -28,6 +28,7 @@ struct RunOptions {
   std::string drive_path;
   std::string out_path;
   std::optional<std::string> map_path;
+  std::optional<std::string> config_path;
   std::optional<std::string> route_out;
   std::optional<std::string> state_path;
   std::optional<std::string> geojson_path;

@@ -2,8 +2,6 @@
 
 #include <cstdio>
 
-#include "nav/core/atomic_file.hpp"
-
 namespace nav::cli {
 namespace {
 std::string coord(const LatLon& p) {
@@ -21,9 +19,7 @@ std::string coords(const std::vector<LatLon>& pts) {
 }
 }  // namespace
 
-void writeGeoJson(const std::string& path, const TrackExport& t) {
-  AtomicOutputFile f(path);
-  auto& o = f.stream();
+void writeGeoJson(std::ostream& o, const TrackExport& t) {
   const auto feature = [&o](const char* layer, const char* type, const std::string& coordinates,
                             std::size_t count) {
     o << "{\"type\":\"Feature\",\"properties\":{\"layer\":\"" << layer << "\",\"count\":" << count
@@ -46,12 +42,9 @@ void writeGeoJson(const std::string& path, const TrackExport& t) {
     feature("matched route", "MultiLineString", lines + "]", t.route.size());
   }
   o << "]}\n";
-  f.commit();
 }
 
-void writeGpx(const std::string& path, const TrackExport& t) {
-  AtomicOutputFile f(path);
-  auto& o = f.stream();
+void writeGpx(std::ostream& o, const TrackExport& t) {
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
        "<gpx version=\"1.1\" creator=\"navigator\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
        "<trk><name>estimated track</name><trkseg>\n";
@@ -61,7 +54,6 @@ void writeGpx(const std::string& path, const TrackExport& t) {
     o << buf;
   }
   o << "</trkseg></trk>\n</gpx>\n";
-  f.commit();
 }
 
 }  // namespace nav::cli

@@ -1,6 +1,7 @@
 #pragma once
 // GeoJSON (RFC 7946) and GPX 1.1 exports of an estimated track, the GPS fixes and the matched
 // route.
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,10 @@ struct TrackExport {
   std::vector<std::vector<LatLon>> route;
 };
 
-/// Writes atomically; throws InputError on failure. GeoJSON: one feature each for the track
+/// GeoJSON: one feature each for the track
 /// (LineString), the fixes (MultiPoint) and, with a map, the matched route (MultiLineString),
 /// told apart by the property "layer".
-void writeGeoJson(const std::string& path, const TrackExport& t);
-void writeGpx(const std::string& path, const TrackExport& t);
+void writeGeoJson(std::ostream& out, const TrackExport& t);
+void writeGpx(std::ostream& out, const TrackExport& t);
 
 }  // namespace nav::cli

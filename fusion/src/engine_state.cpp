@@ -1,15 +1,18 @@
 #include "nav/fusion/engine_state.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
+#include <stdexcept>
 
-#include "nav/core/atomic_file.hpp"
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
 #include "nav/core/key_value_file.hpp"
+#include "nav/core/output_file.hpp"
 
 namespace nav::fusion {
 namespace {
@@ -43,12 +46,47 @@ std::optional<Values> numbersOf(const KeyValueFile& f, const std::string& path, 
   return v;
 }
 
+struct KeyRange {
+  const char* key;
+  double lo, hi;
+};
+
+/// What each key may hold: a state past these would not describe a car's sensors (and values
+/// like 1e300 would make the filter non-finite). The compass's units are the log's own, so its
+/// offsets and semi-axes are bounded loosely; their ratio is checked in readCompass.
+constexpr KeyRange kRanges[] = {
+    {"gyro_bias_dps", -10.0, 10.0},   {"odo_scale", 0.5, 1.5},
+    {"compass_calibrated", 0.0, 1.0}, {"mag_off_x", -1e6, 1e6},
+    {"mag_off_y", -1e6, 1e6},         {"mag_amp_x", 0.0, 1e6},
+    {"mag_amp_y", 0.0, 1e6},          {"gyro_scale_error", -0.2, 0.2},
+    {"lat_deg", -90.0, 90.0},         {"lon_deg", -180.0, 180.0},
+    {"heading_deg", -360.0, 360.0},
+};
+
+/// The first value out of its range, as a message; empty when all are in range.
+std::string outOfRange(const Values& v) {
+  for (const KeyRange& r : kRanges) {
+    const auto x = valueOf(v, r.key);
+    if (!x || (*x >= r.lo && *x <= r.hi)) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "%s = %g is outside [%g, %g]", r.key, *x, r.lo, r.hi);
+    return buf;
+  }
+  return {};
+}
+
 /// The calibrated compass, when the file says so and every value is there and plausible.
 void readCompass(const Values& v, EngineState& s) {
   const auto flag = valueOf(v, "compass_calibrated");
   const auto ox = valueOf(v, "mag_off_x"), oy = valueOf(v, "mag_off_y");
   const auto ax = valueOf(v, "mag_amp_x"), ay = valueOf(v, "mag_amp_y");
   if (!flag || *flag == 0.0 || !ox || !oy || !ax || !ay || !(*ax > 0.0) || !(*ay > 0.0)) return;
+  // A hard-iron offset a hundred times the field would leave no heading to read.
+  const double amp = std::max(*ax, *ay);
+  if (std::abs(*ox) > 100.0 * amp || std::abs(*oy) > 100.0 * amp || *ax < 0.01 * *ay ||
+      *ay < 0.01 * *ax) {
+    return;
+  }
   s.compass_calibrated = true;
   s.mag_off_x = *ox;
   s.mag_off_y = *oy;
@@ -96,6 +134,10 @@ std::optional<EngineState> readEngineState(const std::string& path, std::string&
   }
   const auto v = numbersOf(f, path, why);
   if (!v) return std::nullopt;
+  if (const std::string bad = outOfRange(*v); !bad.empty()) {
+    why = path + ": " + bad;
+    return std::nullopt;
+  }
   EngineState s;
   const auto bias = valueOf(*v, "gyro_bias_dps"), odo = valueOf(*v, "odo_scale");
   if (!bias || !odo || !(*odo > 0.5 && *odo < 1.5) || std::abs(*bias) > 10.0) {
@@ -110,9 +152,27 @@ std::optional<EngineState> readEngineState(const std::string& path, std::string&
   return s;
 }
 
-void writeEngineState(const std::string& path, const EngineState& s) {
-  AtomicOutputFile f(path);
-  auto& o = f.stream();
+std::string nonFiniteField(const EngineState& s) {
+  const std::pair<const char*, double> fields[] = {{"gyro_bias_dps", s.gyro_bias_dps},
+                                                   {"odo_scale", s.odo_scale},
+                                                   {"mag_off_x", s.mag_off_x},
+                                                   {"mag_off_y", s.mag_off_y},
+                                                   {"mag_amp_x", s.mag_amp_x},
+                                                   {"mag_amp_y", s.mag_amp_y},
+                                                   {"gyro_scale_error", s.gyro_scale_error},
+                                                   {"lat_deg", s.lat_deg},
+                                                   {"lon_deg", s.lon_deg},
+                                                   {"heading_deg", s.heading_deg}};
+  for (const auto& [name, value] : fields) {
+    if (!std::isfinite(value)) return name;
+  }
+  return {};
+}
+
+void writeEngineState(std::ostream& o, const EngineState& s) {
+  if (const std::string bad = nonFiniteField(s); !bad.empty()) {
+    throw std::runtime_error("the engine's state is not finite (" + bad + "): not saved");
+  }
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "%s\ngyro_bias_dps = %.6f\nodo_scale = %.6f\ncompass_calibrated = %d\n"
@@ -130,6 +190,11 @@ void writeEngineState(const std::string& path, const EngineState& s) {
     std::snprintf(buf, sizeof(buf), "heading_deg = %.4f\n", s.heading_deg);
     o << buf;
   }
+}
+
+void writeEngineState(const std::string& path, const EngineState& s) {
+  OutputFile f(path, FileAccess::kPrivate);
+  writeEngineState(f.stream(), s);
   f.commit();
 }
 

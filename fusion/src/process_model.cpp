@@ -20,6 +20,11 @@ void propagateHeading(NavVector& x, const MotionStep& step, const ActiveStates& 
   if (active.bias_rate) {
     x(kGyroBias) += x(kGyroBiasRate) * dt;
     p.F.add(kGyroBias, kGyroBiasRate, dt);
+    if (g.bias_rate_time_constant_s > 0.0) {
+      const double keep = std::exp(-dt / g.bias_rate_time_constant_s);
+      x(kGyroBiasRate) *= keep;
+      p.F.add(kGyroBiasRate, kGyroBiasRate, keep - 1.0);
+    }
     p.Q.diagonal(kGyroBiasRate) = sq(degToRad(g.bias_rate_walk_dps2_sqrt_s)) * dt;
   }
   p.Q.diagonal(kGyroBias) = sq(degToRad(g.bias_walk_dps_sqrt_s)) * dt;

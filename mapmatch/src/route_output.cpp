@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "nav/core/fixed_ring.hpp"
 #include "nav/maps/router.hpp"
 
 namespace nav::mapmatch {
@@ -106,6 +107,7 @@ class PieceBuilder {
 
  private:
   static constexpr std::size_t kHeldCapacity = 8;  ///< the most max_held_points may be
+  static constexpr std::size_t kHistory = 6;       ///< extensions that can be undone
   enum class Link { kBehind, kJoined, kHeld };
 
   /// How `m` follows `ref`; on kJoined route_ holds the route.
@@ -140,7 +142,8 @@ class PieceBuilder {
 
   void startPiece(const RoutePoint& m) {
     held_count_ = 0;
-    undo_ = {};
+    history_.clear();
+    piece_distance_m_ = 0.0;
     pieces_.emplace_back();
     pieces_.back().edges.push_back(m.edge);
     pieces_.back().start_offset_m = pieces_.back().end_offset_m = m.offset_m;
@@ -150,10 +153,62 @@ class PieceBuilder {
   void extend(const RoutePoint& m) {
     held_count_ = 0;
     RoutePiece& rp = pieces_.back();
-    undo_ = {ref_, rp.edges.size(), rp.end_offset_m};
+    history_.push({ref_, rp.edges.size(), rp.end_offset_m, piece_distance_m_});
     for (std::size_t i = 1; i < route_.edges.size(); ++i) rp.edges.push_back(route_.edges[i]);
     rp.end_offset_m = m.offset_m;
+    piece_distance_m_ += route_.distance_m;
     ref_ = &m;
+    replaceLoopTheOdometerDenies(m);
+  }
+
+  /// The piece as it was before one of its extensions.
+  struct Undo {
+    const RoutePoint* ref = nullptr;
+    std::size_t edges = 0;
+    double end_offset_m = 0.0;
+    double distance_m = 0.0;  ///< route length of the piece up to `ref`
+  };
+
+  void rollBack(const Undo& u) {
+    RoutePiece& rp = pieces_.back();
+    rp.edges.resize(u.edges);
+    rp.end_offset_m = u.end_offset_m;
+    piece_distance_m_ = u.distance_m;
+    ref_ = u.ref;
+  }
+
+  /// Several short links may add up to a loop (a small one-way block, a roundabout beside the
+  /// road) around a direct path that the odometer prefers: the points of the last few epochs
+  /// lie on the loop only because the decisions were wrong for a moment. The oldest point of
+  /// the window is routed to `m` directly; when the route through the points is longer than
+  /// the distance driven by more than the slack and the direct route fits that distance
+  /// clearly better, the direct one replaces it.
+  void replaceLoopTheOdometerDenies(const RoutePoint& m) {
+    if (!std::isfinite(m.travelled_m)) return;
+    for (std::size_t back = history_.size(); back >= 2; --back) {
+      const Undo u = history_.back(back - 1);  // the oldest first
+      if (!std::isfinite(u.ref->travelled_m)) continue;
+      const double driven = m.travelled_m - u.ref->travelled_m;
+      const double through = piece_distance_m_ - u.distance_m;
+      if (through - driven < detour_.odometer_slack_m) return;  // the points fit the odometer
+      maps::RouteResult direct;
+      // The direct route must fit the distance driven clearly better (by half the slack).
+      if (!router_.route({u.ref->edge, u.ref->offset_m}, {m.edge, m.offset_m}, {through, false},
+                         direct) ||
+          std::abs(direct.distance_m - driven) >
+              std::abs(through - driven) - 0.5 * detour_.odometer_slack_m) {
+        continue;
+      }
+      rollBack(u);
+      history_.clear();
+      route_ = std::move(direct);
+      RoutePiece& rp = pieces_.back();
+      for (std::size_t i = 1; i < route_.edges.size(); ++i) rp.edges.push_back(route_.edges[i]);
+      rp.end_offset_m = m.offset_m;
+      piece_distance_m_ += route_.distance_m;
+      ref_ = &m;
+      return;
+    }
   }
 
   /// The disagreement lasted. If the points held back follow the reference before it, the last
@@ -163,16 +218,20 @@ class PieceBuilder {
     std::array<const RoutePoint*, kHeldCapacity> held = held_;
     const std::size_t n = held_count_;
     held_count_ = 0;
-    if (undo_.ref && link(*undo_.ref, *held[0]) == Link::kJoined) {
-      RoutePiece& rp = pieces_.back();
-      rp.edges.resize(undo_.edges);
-      rp.end_offset_m = undo_.end_offset_m;
-      ref_ = undo_.ref;
-      undo_ = {};
+    // The newest extension first, then older ones: a few points that went astray together
+    // (into a dead end and back, say) are undone together.
+    bool undone = false;
+    for (std::size_t i = 0; i < history_.size() && !undone; ++i) {
+      const Undo u = history_.back(i);
+      if (link(*u.ref, *held[0]) != Link::kJoined) continue;
+      maps::RouteResult joined = std::move(route_);
+      rollBack(u);
+      history_.clear();
+      route_ = std::move(joined);
       extend(*held[0]);
-    } else {
-      startPiece(*held[0]);
+      undone = true;
     }
+    if (!undone) startPiece(*held[0]);
     for (std::size_t i = 1; i < n; ++i) add(*held[i]);
     add(m);
   }
@@ -186,11 +245,8 @@ class PieceBuilder {
   const RoutePoint* ref_ = nullptr;
   std::array<const RoutePoint*, kHeldCapacity> held_{};
   std::size_t held_count_ = 0;
-  struct Undo {  ///< the piece before its last extension
-    const RoutePoint* ref = nullptr;
-    std::size_t edges = 0;
-    double end_offset_m = 0.0;
-  } undo_;
+  double piece_distance_m_ = 0.0;      ///< route length of the current piece
+  FixedRing<Undo, kHistory> history_;  ///< the piece before each of its last extensions
 };
 
 }  // namespace

@@ -2,7 +2,9 @@
 #include <sys/stat.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "nav/core/input_error.hpp"
 #include "nav/maps/geopackage.hpp"
@@ -62,6 +64,52 @@ std::optional<RoadClass> classFromName(std::string_view s) {
   return std::nullopt;
 }
 
+/// `path` as an SQLite URI (file:...?...), its special characters escaped.
+std::string fileUri(const std::string& path, const char* query) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string uri = "file:";
+  for (const unsigned char c : std::filesystem::absolute(path).string()) {
+    if (std::isalnum(c) || c == '/' || c == '.' || c == '-' || c == '_' || c == '~') {
+      uri.push_back(static_cast<char>(c));
+    } else {
+      uri += {'%', kHex[c >> 4], kHex[c & 15]};
+    }
+  }
+  return uri + "?" + query;
+}
+
+/// The URI that opens a map for reading without writing beside it: immutable (no journal, no
+/// lock files; works from read-only media), unless a write-ahead log with content lies beside
+/// it (a map edited in WAL mode, by QGIS say), which only a plain read-only open reads.
+std::string readOnlyUri(const std::string& path) {
+  std::error_code ec;
+  const auto wal_size = std::filesystem::file_size(path + "-wal", ec);
+  const bool pending_wal = !ec && wal_size > 0;
+  return fileUri(path, pending_wal ? "mode=ro" : "mode=ro&immutable=1");
+}
+
+/// The road's coordinates, length and speed limit are numbers a map can hold: finite, on the
+/// globe. Throws InputError naming the road.
+void checkRoadNumbers(const std::string& path, const RoadRecord& r) {
+  const auto bad = [&](const std::string& what) {
+    return InputError(path, 0,
+                      "road fid " + std::to_string(r.fid) + " (way " +
+                          std::to_string(r.way_id.value()) + "): " + what);
+  };
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const LatLon& p = r.points[i];
+    if (!std::isfinite(p.lat_deg) || !std::isfinite(p.lon_deg) || std::abs(p.lat_deg) > 90.0 ||
+        std::abs(p.lon_deg) > 180.0) {
+      throw bad("vertex " + std::to_string(i) + " is not a coordinate (" +
+                std::to_string(p.lat_deg) + ", " + std::to_string(p.lon_deg) + ")");
+    }
+  }
+  if (!std::isfinite(r.length_m) || r.length_m < 0.0) throw bad("length_m is not a length");
+  if (!std::isfinite(r.maxspeed_kph) || r.maxspeed_kph < 0.0 || r.maxspeed_kph > 1000.0) {
+    throw bad("maxspeed_kph is not a speed limit");
+  }
+}
+
 /// Opens read-only and checks that this is a navigator map of our schema version.
 void checkMap(Db& db, MapInfo& info) {
   const std::string& path = db.path();
@@ -110,12 +158,13 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, 0, "cannot open the map: no such file");
-  Db db(path, SQLITE_OPEN_READONLY);
+  Db db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, readOnlyUri(path));
+  db.exec("PRAGMA trusted_schema = OFF");  // no schema code of the file runs with side effects
   checkMap(db, info);
   RoadNetworkData data;
   Stmt q(db,
-         "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph "
-         "FROM roads ORDER BY fid");
+         "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph, "
+         "tunnel FROM roads ORDER BY fid");
   RoadRecord r;
   while (q.row()) {
     r.fid = q.int64(0);
@@ -135,12 +184,15 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
     r.name = std::string(q.text(7));
     r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);
     r.tunnel = q.int64(9) != 0;
+    checkRoadNumbers(path, r);
+    if (r.tunnel) ++info.tunnels;
     ++info.roads;
     info.edges += r.oneway == Oneway::kBoth ? 2 : 1;
     info.length_by_class_m[static_cast<std::size_t>(r.road_class)] += r.length_m;
     ++info.roads_by_class[static_cast<std::size_t>(r.road_class)];
     if (keep) data.roads.push_back(r);
   }
+  if (info.roads == 0) throw InputError(path, 0, "the map has no roads");
   Stmt n(db, "SELECT count(*) FROM nodes");
   if (n.row()) info.nodes = static_cast<std::size_t>(n.int64(0));
   Stmt tr(db, "SELECT from_way, via_node, to_way, kind FROM turn_restrictions");

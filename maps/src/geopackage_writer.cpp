@@ -1,13 +1,13 @@
 #include <sqlite3.h>
-#include <unistd.h>
-
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <limits>
 
 #include "nav/core/input_error.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "sqlite_util.hpp"
 
@@ -269,10 +269,21 @@ class MapTables {
 
 void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
                      const std::string& source) {
-  const std::string temp = path + ".tmp" + std::to_string(static_cast<long>(::getpid()));
-  std::remove(temp.c_str());
+  if (data.roads.empty()) throw InputError(path, 0, "no roads to write: no map written");
+  for (const RoadRecord& r : data.roads) {
+    for (const LatLon& p : r.points) {
+      if (!std::isfinite(p.lat_deg) || !std::isfinite(p.lon_deg) || std::abs(p.lat_deg) > 90.0 ||
+          std::abs(p.lon_deg) > 180.0) {
+        throw InputError(path, 0,
+                         "way " + std::to_string(r.way_id.value()) +
+                             " has a vertex that is not a coordinate: no map written");
+      }
+    }
+  }
+  OutputFile file(path);
+  file.closeStream();  // SQLite writes the temporary file by name
   try {
-    Db db(temp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    Db db(file.tempPath(), SQLITE_OPEN_READWRITE);
     db.exec("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;");
     db.exec(kSchema);
     db.exec(kRtree);
@@ -287,13 +298,9 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     db.exec("COMMIT");
     db.exec(kRtreeTriggers);
   } catch (const InputError& e) {
-    std::remove(temp.c_str());
-    throw InputError(path, 0, e.problem());
+    throw InputError(path, 0, e.problem());  // `file` removes the temporary file
   }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw InputError(path, 0, "cannot rename the finished map into place");
-  }
+  file.commit();
 }
 
 }  // namespace nav::maps

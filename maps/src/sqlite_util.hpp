@@ -12,8 +12,11 @@ namespace nav::maps {
 
 class Db {
  public:
-  Db(const std::string& path, int flags) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+  /// Opens `path` (or, with SQLITE_OPEN_URI in `flags`, the URI `open_name`; `path` is then the
+  /// name errors give).
+  Db(const std::string& path, int flags, const std::string& open_name = {}) : path_(path) {
+    const std::string& name = open_name.empty() ? path : open_name;
+    if (sqlite3_open_v2(name.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
       const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
       db_ = nullptr;

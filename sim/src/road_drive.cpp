@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "nav/core/angles.hpp"
 #include "nav/maps/road_class.hpp"
@@ -48,13 +49,15 @@ double classWeight(maps::RoadClass c, bool highways) {
 RoadDrive::RoadDrive(const maps::RoadNetwork& net, const RoadDriveConfig& cfg, std::uint64_t seed)
     : net_(net), cfg_(cfg), rng_(seed) {
   for (double& p : err_phase_) p = std::uniform_real_distribution<double>(0.0, 2.0 * kPi)(rng_);
-  // Start on a longish edge of a real road.
+  if (net.edgeCount() == 0) throw std::invalid_argument("RoadDrive: the map has no roads");
+  // Start on a longish edge of a real road, in the open: a car is not parked in a tunnel.
   std::uniform_int_distribution<std::uint32_t> pick(
       0, static_cast<std::uint32_t>(net.edgeCount() - 1));
   EdgeIndex start = EdgeIndex(pick(rng_));
   for (int tries = 0; tries < 1000; ++tries) {
     const EdgeIndex e(pick(rng_));
-    if (net.edge(e).length_m > 100.0 && net.outEdges(net.edge(e).to).size() >= 2) {
+    if (net.edge(e).length_m > 100.0 && !net.edge(e).tunnel &&
+        net.outEdges(net.edge(e).to).size() >= 2) {
       start = e;
       break;
     }

@@ -101,8 +101,12 @@ TEST_F(SimulateMonaco,
   const double acc = numberAt(e.json, "/route_accuracy");
   std::printf("[simulated highway, with map] engine route accuracy %.4f\n", acc);
   EXPECT_GE(acc, 0.99);
-  // Every track row after the first GPS fix names its road.
-  EXPECT_EQ(runCommand("tail -n +100 " + track + " | awk -F, '$15 == \"\"' | wc -l").output, "0\n");
+  // Every track row from 10 s after the first GPS fix on names its road.
+  EXPECT_EQ(runCommand("awk -F, 'NR > 1 && $2 != \"\" && !t0 { t0 = $1 } t0 && $1 >= t0 + 10 && "
+                       "$15 == \"\"' " +
+                       track + " | wc -l")
+                .output,
+            "0\n");
 }
 
 TEST_F(SimulateMonaco, GivenTheBundledSampleDriveWhenReplayedWithTheMapThenTheIssueFiguresHold) {

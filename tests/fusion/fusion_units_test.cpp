@@ -166,7 +166,7 @@ TEST(EngineStateFile, GivenBrokenFilesWhenReadThenNothingAndTheReason) {
   const std::string odd =
       dir.write("o.state", "# navigator state v2\ngyro_bias_dps = 0\nodo_scale = 7\n");
   EXPECT_FALSE(readEngineState(odd, why).has_value());
-  EXPECT_NE(why.find("implausible"), std::string::npos) << why;
+  EXPECT_NE(why.find("odo_scale = 7 is outside [0.5, 1.5]"), std::string::npos) << why;
 }
 
 TEST(NavFilter, GivenAHeadingStartedWhenTheCarDrivesThenThePositionSdGrowsWithTheHeadingSd) {

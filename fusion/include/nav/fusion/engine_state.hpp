@@ -6,6 +6,7 @@
 /// `key = value` text file, written atomically.
 
 #include <optional>
+#include <ostream>
 #include <string>
 
 namespace nav::fusion {
@@ -24,10 +25,17 @@ struct EngineState {
   double heading_deg = 0.0;
 };
 
-/// Reads a state file. nullopt (with `why` set) for a missing or corrupt file: the caller then
-/// starts cold, with a warning; never a failure.
+/// Reads a state file. nullopt (with `why` set) for a missing or corrupt file, or one with a
+/// value out of its range (the key is named): the caller then starts cold, with a warning;
+/// never a failure.
 std::optional<EngineState> readEngineState(const std::string& path, std::string& why);
-/// Writes the state atomically. Throws nav::InputError if the file cannot be written.
+/// Writes the state's text. Throws std::runtime_error, writing nothing, if a value is not
+/// finite: a non-finite state is never saved.
+void writeEngineState(std::ostream& out, const EngineState& s);
+/// Writes the state file atomically, readable by its owner only (0600). Throws nav::InputError
+/// if the file cannot be written, std::runtime_error as above.
 void writeEngineState(const std::string& path, const EngineState& s);
+/// The first value of `s` that is not finite, by its key; empty when all are.
+std::string nonFiniteField(const EngineState& s);
 
 }  // namespace nav::fusion

@@ -27,6 +27,9 @@ struct GyroConfig {
   /// Random walk of the bias drift rate, deg/s^2/sqrt(s); 0 keeps the paper's constant bias.
   double bias_rate_walk_dps2_sqrt_s = 5e-6;
   double initial_bias_rate_sd_dps2 = 1e-4;  ///< prior on the drift rate
+  /// The drift rate forgets itself with this time constant (first-order Gauss-Markov), so an
+  /// outage does not extrapolate a rate learnt before it for ever; 0: a random walk (no decay).
+  double bias_rate_time_constant_s = 0.0;
   /// Estimate e of eq. 4 (the 7th state): many turns one way (roundabouts, ramps) otherwise
   /// leave the heading wrong and the filter overconfident.
   bool estimate_scale = true;

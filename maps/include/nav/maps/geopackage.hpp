@@ -23,18 +23,22 @@ struct MapInfo {
   std::string attribution;
   double min_lat = 0, min_lon = 0, max_lat = 0, max_lon = 0;
   std::size_t roads = 0, edges = 0, nodes = 0, restrictions = 0;
+  std::size_t tunnels = 0;  ///< roads flagged as tunnels
   std::array<double, kRoadClassCount> length_by_class_m{};
   std::array<std::size_t, kRoadClassCount> roads_by_class{};
 };
 
 /// Writes `data` to `path` atomically (a temporary file renamed at the end; nothing is left on
-/// failure). Throws nav::InputError if the file cannot be written.
+/// failure). Throws nav::InputError if the file cannot be written, or if `data` has no road or
+/// a vertex that is not a coordinate (a map is never written that the reader would refuse).
 void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
                      const std::string& source);
 
-/// Opens `path` read-only and loads every road and restriction. Throws nav::InputError for a
-/// missing file, a file that is not a GeoPackage, not a navigator map, or of another schema
-/// version. `info` (optional) receives the summary.
+/// Opens `path` read-only (nothing written beside it, so read-only media work) and loads every
+/// road and restriction. Throws nav::InputError for a missing file, a file that is not a
+/// GeoPackage, not a navigator map, of another schema version, without roads, or with a road
+/// whose vertex, length or speed limit is not finite and in range (the road is named). `info`
+/// (optional) receives the summary.
 RoadNetworkData readGeoPackage(const std::string& path, MapInfo* info = nullptr);
 
 /// Only the summary (no roads kept in memory).
