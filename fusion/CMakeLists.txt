@@ -9,6 +9,7 @@ add_library(nav_fusion
   src/models/gps_speed_model.cpp
   src/process_model.cpp
   src/nav_filter.cpp
+  src/nav_filter_health.cpp
   src/compass_disturbance.cpp
   src/compass_calibration.cpp
   src/compass_fit.cpp

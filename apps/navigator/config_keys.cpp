@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 #include "nav/core/csv_line.hpp"
 
@@ -302,11 +303,76 @@ const ConfigKey* findConfigKey(const std::string& name, bool& deprecated) {
 }
 
 namespace {
+
+bool endsWith(std::string_view s, std::string_view tail) {
+  return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
+}
+
+struct SuffixRange {
+  const char* suffix;
+  ValueRange range;
+};
+
+/// The range of a setting by its unit (the key's suffix), first match wins: no engine setting
+/// means anything outside these, and values like 1e300 would make the filter non-finite.
+constexpr SuffixRange kRangesByUnit[] = {
+    {"_dps_sqrt_hz", {0.0, 10.0}},
+    {"_dps_sqrt_s", {0.0, 10.0}},
+    {"_dps2_sqrt_s", {0.0, 10.0}},
+    {"_dps2", {0.0, 10.0}},
+    {"_frac_sqrt_s", {0.0, 100.0}},
+    {"_frac", {0.0, 100.0}},
+    {"_m_sqrt_s", {0.0, 1e3}},
+    {"_sqrt_s", {0.0, 1.0}},
+    {"_deg_per_m", {0.0, 360.0}},
+    {"_deg", {0.0, 360.0}},
+    {"_dps", {0.0, 1000.0}},
+    {"_mps", {0.0, 1000.0}},
+    {"_m", {0.0, 1e6}},
+    {"_s", {0.0, 1e7}},
+    {"chi2", {0.0, 1e4}},
+    {"sigmas", {0.0, 1e3}},
+    {"_sd", {0.0, 1.0}},
+    {"_scale", {0.0, 10.0}},
+};
+
+}  // namespace
+
+ValueRange configRange(const ConfigKey& key) {
+  const std::string_view k = key.key;
+  if (k == "gyro_sign") return {-1.0, 1.0};
+  if (k == "map.across_road.lane_offset_m") return {-10.0, 10.0};  // < 0: traffic on the left
+  if (endsWith(k, "confidence")) return {0.0, 1.0};
+  ValueRange r{0.0, 1e6};
+  for (const SuffixRange& s : kRangesByUnit) {
+    if (endsWith(k, s.suffix)) {
+      r = s.range;
+      break;
+    }
+  }
+  // A noise of zero would claim a perfect sensor: the filter's innovation could be singular.
+  if (k.find("noise") != std::string_view::npos || endsWith(k, "sigma_m")) r.positive = true;
+  return r;
+}
+
+namespace {
+
+/// "is outside [lo, hi]" for a value out of `r`, empty when inside.
+std::string rangeError(double v, const ValueRange& r) {
+  if (v >= r.lo && v <= r.hi && (!r.positive || v > 0.0)) return {};
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), "%.9g is outside %s%g, %g]", v, r.positive ? "(" : "[", r.lo,
+                r.hi);
+  return buf;
+}
+
 struct Setter {
   const std::string& text;
+  ValueRange range;
   std::string operator()(double* v) const {
     const auto d = parseFiniteDouble(text);
     if (!d) return "'" + text + "' is not a number";
+    if (std::string err = rangeError(*d, range); !err.empty()) return err;
     *v = *d;
     return {};
   }
@@ -324,6 +390,7 @@ struct Setter {
     const auto d = parseFiniteDouble(text);
     if (!d || *d != std::floor(*d) || std::abs(*d) > 1e9)
       return "'" + text + "' is not a whole number";
+    if (std::string err = rangeError(*d, range); !err.empty()) return err;
     *v = static_cast<int>(*d);
     return {};
   }
@@ -332,6 +399,7 @@ struct Setter {
     if (!d || *d != std::floor(*d) || *d < 0.0 || *d > 1e9) {
       return "'" + text + "' is not a whole number >= 0";
     }
+    if (std::string err = rangeError(*d, range); !err.empty()) return err;
     *v = static_cast<std::size_t>(*d);
     return {};
   }
@@ -351,7 +419,7 @@ struct Printer {
 
 std::string setConfigValue(fusion::EngineConfig& cfg, const ConfigKey& key,
                            const std::string& value) {
-  return std::visit(Setter{value}, key.field(cfg));
+  return std::visit(Setter{value, configRange(key)}, key.field(cfg));
 }
 
 std::string configValue(fusion::EngineConfig& cfg, const ConfigKey& key) {

@@ -31,8 +31,17 @@ struct DeprecatedKey {
 /// Keys of earlier versions and the keys they now are.
 const std::vector<DeprecatedKey>& deprecatedConfigKeys();
 
+/// The values a numeric setting may take (`positive`: above lo, not equal).
+struct ValueRange {
+  double lo = 0.0, hi = 1e6;
+  bool positive = false;
+};
+/// A setting's range, from the unit its key ends with (docs/INTERFACES.md lists the rules).
+ValueRange configRange(const ConfigKey& key);
+
 /// Sets `key` to the text `value` in `cfg`. Returns an error message, empty on success.
-/// Booleans take 0/1/true/false; integers must be whole and not negative where unsigned.
+/// Booleans take 0/1/true/false; integers must be whole and not negative where unsigned;
+/// numbers must lie in configRange(key).
 std::string setConfigValue(fusion::EngineConfig& cfg, const ConfigKey& key,
                            const std::string& value);
 /// The value of `key` in `cfg` as text.

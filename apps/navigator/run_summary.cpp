@@ -116,6 +116,12 @@ void printSamples(const RunReport& r) {
   if (c.skipped() > 0) {
     std::cerr << "navigator run: warning: " << c.skipped() << " implausible samples skipped\n";
   }
+  if (r.diagnostics.filter_recoveries > 0) {
+    std::cerr << "navigator run: warning: the filter's state broke "
+              << r.diagnostics.filter_recoveries
+              << " times (not a number, or its covariance not positive definite) and was started "
+                 "again there\n";
+  }
 }
 
 void printMap(const RunReport& r) {
@@ -205,6 +211,7 @@ nlohmann::json engineJson(const RunReport& r) {
             {"skipped", d.samples.skipped()},
             {"stale", d.samples.stale},
             {"time_jumps", d.samples.time_jumps}}},
+          {"filter", {{"recoveries", d.filter_recoveries}}},
           {"sign_check",
            {{"gyro", verdictName(d.gyro_sign)},
             {"gyro_decided_at_s", relTime(d.gyro_sign_decided_at_s, t0)},

@@ -28,6 +28,7 @@ LineInput::~LineInput() {
 
 bool LineInput::getline(std::string& line) {
   line.clear();
+  ++line_number_;
   auto* f = static_cast<gzFile>(file_);
   while (true) {
     if (!gzgets(f, buffer_, sizeof(buffer_))) {
@@ -45,6 +46,10 @@ bool LineInput::getline(std::string& line) {
       return true;
     }
     line.append(buffer_, n);  // a long line: read on
+    if (line.size() > kMaxLineBytes) {
+      throw InputError(path_, line_number_,
+                       "the line is longer than 1 MiB: not a text file of this kind");
+    }
   }
 }
 

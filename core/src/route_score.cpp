@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <set>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/line_input.hpp"
 
 namespace nav {
 namespace {
@@ -32,11 +32,12 @@ void idsOf(const std::vector<std::string>& cells, const std::vector<std::size_t>
   for (std::size_t k = 0; k < names.size(); ++k) {
     const std::size_t i = index[k];
     const std::string cell = i < cells.size() ? cells[i] : "";
-    const auto v = parseFiniteDouble(cell);
-    if (!v || *v != std::floor(*v)) {
-      throw InputError(path, line, "column " + names[k] + ": '" + cell + "' is not an integer id");
+    const auto v = parseInt64(cell);
+    if (!v) {
+      throw InputError(path, line,
+                       "column " + names[k] + ": '" + cell + "' is not an integer id (64 bits)");
     }
-    values[k] = static_cast<std::int64_t>(*v);
+    values[k] = *v;
   }
 }
 
@@ -44,15 +45,14 @@ void idsOf(const std::vector<std::string>& cells, const std::vector<std::size_t>
 void readColumns(
     const std::string& path, const std::vector<std::string>& names,
     const std::function<void(std::size_t line, const std::vector<std::int64_t>&)>& row) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the file");
+  LineInput in(path);
   std::string line;
   std::vector<std::string> cells;
   std::optional<std::vector<std::size_t>> index;  // from the header
   std::size_t n = 0;
   std::vector<std::int64_t> values(names.size());
-  while (std::getline(in, line)) {
-    ++n;
+  while (in.getline(line)) {
+    n = in.lineNumber();
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (auto err = splitCsvLine(line, cells)) throw InputError(path, n, *err);

@@ -87,9 +87,18 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
   return {MeasurementStatus::kInitialized, std::nullopt};
 }
 
+void CompassAid::forgetCalibrationTheFilterDropped(const NavFilter& filter) {
+  if (calibration_.state() == CompassCalibrationState::kUnseen || filter.compassActive()) return;
+  // The filter dropped its calibration states (they were no longer numbers): start afresh.
+  calibration_ = CompassCalibration(cfg_.calibration);
+  disturbance_.reset();
+  rotation_at_fusion_.reset();
+}
+
 CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
                                      bool external_heading, bool stopped) {
   if (!z.allFinite() || z.isZero()) return {MeasurementStatus::kRejectedInvalid, std::nullopt};
+  forgetCalibrationTheFilterDropped(filter);
   if (calibration_.state() == CompassCalibrationState::kUnseen) {
     const Step s = start(time_s, z, filter);
     if (s.status == MeasurementStatus::kInitialized) return s;

@@ -96,6 +96,7 @@ Diagnostics Engine::diagnostics() const {
   d.compass_axes_decided_at_s = sign_check_.compassDecidedAtS();
   if (map_aid_) d.map = mapDiagnostics(*map_aid_);
   d.distance_m = distance_m_;
+  d.filter_recoveries = filter_.recoveries();
   return d;
 }
 

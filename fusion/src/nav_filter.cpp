@@ -44,6 +44,7 @@ void NavFilter::predict(const MotionStep& step) {
     elapsed_s_ += step.dt_s;
   }
   propagateCovariance(P_, last_);
+  checkHealth(++predicts_ % kFullCheckInterval == 0);
 }
 
 void NavFilter::startHeading(double theta_rad, double var_rad2) {

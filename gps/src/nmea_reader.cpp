@@ -1,9 +1,9 @@
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/line_input.hpp"
 #include "nav/core/plausibility.hpp"
 #include "nav/gps/trace.hpp"
 
@@ -121,16 +121,15 @@ class NmeaParser {
 }  // namespace
 
 GpsTrace readNmea(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the file");
+  LineInput in(path);
   GpsTrace trace;
   trace.format = "nmea";
   NmeaParser parser(trace);
   std::string line, body;
   std::vector<std::string> f;
   std::size_t n = 0, sentences = 0;
-  while (std::getline(in, line)) {
-    ++n;
+  while (in.getline(line)) {
+    n = in.lineNumber();
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line[0] != '$') throw InputError(path, n, "not an NMEA 0183 sentence (no leading $)");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "nav/core/angles.hpp"
@@ -188,6 +189,83 @@ TEST(NavFilter, GivenAHeadingStartedWhenTheCarDrivesThenThePositionSdGrowsWithTh
   EXPECT_NEAR(f.covariance()(kTheta, kTheta), before + 0.01, 1e-12);
   f.shiftPosition(-1000.0, 0.0);
   EXPECT_NEAR(f.state()(kEast), -1000.0, 1e-9);
+}
+
+/// A filter with heading, position and calibration started, driven straight for 10 s.
+NavFilter drivingFilter() {
+  NavFilter f;
+  f.startHeading(0.3, std::pow(degToRad(2.0), 2));
+  f.startPosition(100.0, 200.0, 3.0);
+  MotionStep step;
+  step.dt_s = 0.1;
+  step.distance_m = 1.0;
+  for (int i = 0; i < 100; ++i) f.predict(step);
+  return f;
+}
+
+TEST(NavFilterHealth, GivenAHealthyFilterWhenItDrivesAnHourThenItNeverRecovers) {
+  NavFilter f = drivingFilter();
+  MotionStep step;
+  step.dt_s = 0.1;
+  step.distance_m = 1.0;
+  step.yaw_rate_rad_s = 0.01;
+  for (int i = 0; i < 36000; ++i) f.predict(step);
+  EXPECT_EQ(f.recoveries(), 0u);
+  EXPECT_TRUE(f.covarianceHealthy());
+}
+
+TEST(NavFilterHealth,
+     GivenAnInfiniteHeadingVarianceWhenPredictedThenTheHeadingRestartsAndAllIsFinite) {
+  NavFilter f = drivingFilter();
+  f.widen(kTheta, std::numeric_limits<double>::infinity());
+  MotionStep step;  // standing: the heading's variance does not reach the position's
+  step.dt_s = 0.1;
+  f.predict(step);
+  EXPECT_EQ(f.recoveries(), 1u);
+  EXPECT_FALSE(f.headingKnown());  // restarts from the next heading measurement
+  EXPECT_TRUE(f.positionKnown());  // the position was a number: kept
+  EXPECT_TRUE(f.state().allFinite());
+  EXPECT_TRUE(f.covariance().allFinite());
+  EXPECT_TRUE(f.covarianceHealthy());
+  EXPECT_NEAR(f.state()(kEast), 100.0 + 100.0 * std::sin(0.3), 1e-6);  // 100 m driven
+  // Driving on, the variance would have reached the position: it restarts too.
+  NavFilter g = drivingFilter();
+  g.widen(kTheta, std::numeric_limits<double>::infinity());
+  step.distance_m = 1.0;
+  g.predict(step);
+  EXPECT_FALSE(g.headingKnown() || g.positionKnown());
+  EXPECT_TRUE(g.covarianceHealthy());
+}
+
+TEST(NavFilterHealth, GivenANegativeBiasVarianceWhenPredictedThenItIsReopenedAtItsPrior) {
+  NavFilter f = drivingFilter();
+  f.reopenState(kGyroBias, -1.0);
+  MotionStep step;
+  step.dt_s = 0.1;
+  f.predict(step);
+  EXPECT_EQ(f.recoveries(), 1u);
+  EXPECT_TRUE(f.headingKnown());
+  EXPECT_NEAR(std::sqrt(f.covariance()(kGyroBias, kGyroBias)),
+              degToRad(GyroConfig{}.initial_bias_sd_dps), 1e-6);
+  EXPECT_TRUE(f.covarianceHealthy());
+}
+
+TEST(NavFilterHealth, GivenACovarianceThatIsNotPositiveDefiniteWhenTheFullCheckRunsThenItRecovers) {
+  NavFilter f = drivingFilter();
+  // Correlation beyond 1 between heading and bias: every variance positive, P not SPD.
+  NavFilter g = f;
+  const double cross =
+      2.0 * std::sqrt(f.covariance()(kTheta, kTheta) * f.covariance()(kGyroBias, kGyroBias));
+  // Built through startStates, which takes any covariance block.
+  Eigen::Matrix2d bad;
+  bad << f.covariance()(kTheta, kTheta), cross, cross, f.covariance()(kGyroBias, kGyroBias);
+  g.startStates<2>({kTheta, kGyroBias}, Eigen::Vector2d(g.state()(kTheta), 0.0), bad);
+  EXPECT_FALSE(g.covarianceHealthy());
+  MotionStep step;
+  step.dt_s = 0.1;
+  for (std::size_t i = 0; i < NavFilter::kFullCheckInterval; ++i) g.predict(step);
+  EXPECT_GE(g.recoveries(), 1u);
+  EXPECT_TRUE(g.covarianceHealthy());
 }
 
 }  // namespace nav::fusion

@@ -9,14 +9,17 @@
 namespace nav {
 
 /// A file that breaks its format. what() reads "FILE:LINE: PROBLEM" (or "FILE: PROBLEM" when
-/// the problem has no line). Command-line front ends map it to exit status 2.
+/// the problem has no line), the problem cut to kMaxProblemChars (it may quote a cell of a
+/// hostile file). Command-line front ends map it to exit status 2.
 class InputError : public std::runtime_error {
  public:
+  static constexpr std::size_t kMaxProblemChars = 200;
+
   InputError(const std::string& file, std::size_t line, const std::string& problem)
-      : std::runtime_error(format(file, line, problem)),
+      : std::runtime_error(format(file, line, cut(problem))),
         file_(file),
         line_(line),
-        problem_(problem) {}
+        problem_(cut(problem)) {}
 
   const std::string& file() const { return file_; }
   /// Physical 1-based line number (comment lines count); 0 when not about a line.
@@ -24,6 +27,10 @@ class InputError : public std::runtime_error {
   const std::string& problem() const { return problem_; }
 
  private:
+  static std::string cut(const std::string& problem) {
+    if (problem.size() <= kMaxProblemChars) return problem;
+    return problem.substr(0, kMaxProblemChars - 12) + "... (cut)";
+  }
   static std::string format(const std::string& file, std::size_t line, const std::string& problem) {
     std::string m = file;
     if (line > 0) {

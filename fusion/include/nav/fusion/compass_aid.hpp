@@ -115,6 +115,8 @@ class CompassAid {
                                         NavFilter& filter, const Proposal<2>& p, bool magnitude_ok);
   Step reject(MeasurementStatus why, double time_s, NavFilter& filter);
   void restartCalibration(NavFilter& filter);
+  /// Back to unseen when the filter dropped the calibration states (NavFilter::recover).
+  void forgetCalibrationTheFilterDropped(const NavFilter& filter);
   void adoptMagnetizationChange(double time_s, NavFilter& filter);
   void completeLearningIfReady(double time_s, NavFilter& filter);
   double noiseSd(const NavFilter& filter) const;

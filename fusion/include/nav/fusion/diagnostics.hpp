@@ -64,6 +64,9 @@ struct Diagnostics {
   std::optional<double> compass_axes_decided_at_s;
   MapDiagnostics map;
   double distance_m = 0.0;  ///< driven, by the scaled odometry
+  /// The filter found its state or covariance broken and started that part again (0 in a
+  /// healthy run: a sign of inputs at the edge of their ranges).
+  std::size_t filter_recoveries = 0;
 };
 
 }  // namespace nav::fusion

@@ -33,6 +33,7 @@ class NavFilter {
     if (r.fused()) {
       clampState();
       ++updates_;
+      checkHealth(false);
     }
     return r;
   }
@@ -108,6 +109,14 @@ class NavFilter {
   /// standstill, say) corrects the whole interval.
   double rotationSince(const RotationMark& mark) const;
 
+  /// Times the state or its covariance was found non-finite or not positive definite and the
+  /// broken part was started again (nav_filter_health.cpp); 0 in a healthy run.
+  std::size_t recoveries() const { return recoveries_; }
+  /// x finite, P finite, symmetric and positive definite over the live states (a Cholesky
+  /// factorisation: O(n^3), run by predict() every kFullCheckInterval steps).
+  bool covarianceHealthy() const;
+  static constexpr std::size_t kFullCheckInterval = 256;
+
   double headingSdRad() const;
   /// 1-sigma along the longer axis of the horizontal error ellipse, metres.
   double positionSdM() const;
@@ -115,6 +124,15 @@ class NavFilter {
  private:
   StateMask inactive() const;
   void clampState();
+  /// O(n) checks (finite, non-negative variances) every call, the full one when `full`; on a
+  /// failure, recover().
+  void checkHealth(bool full);
+  /// Starts again what broke: a state that is not finite goes back to its prior (the heading
+  /// and the position stop and restart from the next measurement; the compass calibration is
+  /// relearned); the covariance keeps its variances (or the priors) and drops its correlations.
+  void recover();
+  /// The variances the states start with (zero for those started by a measurement).
+  NavVector priorVariances() const;
 
   ProcessConfig cfg_;
   NavVector x_ = NavVector::Zero();
@@ -126,6 +144,8 @@ class NavFilter {
   double raw_rotation_rad_ = 0.0;
   double elapsed_s_ = 0.0;
   std::size_t updates_ = 0;
+  std::size_t recoveries_ = 0;
+  std::size_t predicts_ = 0;
 };
 
 }  // namespace nav::fusion
