@@ -16,6 +16,8 @@
 namespace nav::cli {
 namespace {
 
+struct Interrupted {};  ///< thrown out of the simulation loop by its progress callback
+
 constexpr const char* kHelp =
     "Usage: navigator simulate --map MAP.gpkg --out DRIVE.csv --duration S --seed N\n"
     "                          [--scenario NAME] [--truth-route GT.csv] [--gps-outage A:B]\n"
@@ -116,10 +118,15 @@ int runSimulate(const Argv& argv) {
   OutputSet files;  // both outputs, or neither
   {
     Progress progress("navigator simulate", args.has("quiet"));
-    sum = sim::writeRoadDrive(drive, net, cfg, files.add(out_path).stream(),
-                              [&](double f) { progress.update(f); });
+    try {
+      sum = sim::writeRoadDrive(drive, net, cfg, files.add(out_path).stream(), [&](double f) {
+        if (interrupted()) throw Interrupted{};
+        progress.update(f);
+      });
+    } catch (const Interrupted&) {
+      return interruptedExitStatus();  // `files` removes the temporary files
+    }
     progress.done();
-    if (interrupted()) return interruptedExitStatus();
   }
   if (truth_path) writeTruthRoute(files.add(*truth_path).stream(), net, drive);
   files.commitAll();

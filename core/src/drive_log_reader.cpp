@@ -84,11 +84,7 @@ void DriveLogReader::fail(const std::string& problem) const {
 
 bool DriveLogReader::readLine(std::string& line) {
   while (true) {
-    try {
-      if (!in_.getline(line)) return false;
-    } catch (const InputError& e) {
-      fail(e.problem());
-    }
+    if (!in_.getline(line)) return false;  // its errors name the file and the line
     ++line_number_;
     if (line_number_ == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
       line.erase(0, 3);  // UTF-8 byte order mark

@@ -257,6 +257,24 @@ void OutputSet::commitAll() {
 
 // ---- checks ----
 
+namespace {
+/// Two outputs that do not exist yet but name the same file (after resolving the folders).
+void refuseSameNewPath(const std::string& out,
+                       std::vector<std::pair<std::string, const std::string*>>& seen) {
+  if (out == "-" || fs::exists(out)) return;  // streams; devices and FIFOs are written as they go
+  std::error_code ec;
+  const std::string where = fs::weakly_canonical(fs::absolute(out), ec).string();
+  if (ec) return;
+  for (const auto& [path, name] : seen) {
+    if (path == where) {
+      throw InputError(
+          out, 0, "is the same file as another output, " + *name + ": refusing to write it twice");
+    }
+  }
+  seen.emplace_back(where, &out);
+}
+}  // namespace
+
 void refuseOutputOverInput(const std::vector<std::string>& inputs,
                            const std::vector<std::string>& outputs) {
   std::vector<std::pair<FileId, const std::string*>> seen;
@@ -264,9 +282,13 @@ void refuseOutputOverInput(const std::vector<std::string>& inputs,
     if (auto id = regularFileId(in)) seen.emplace_back(*id, &in);
   }
   const std::size_t n_inputs = seen.size();
+  std::vector<std::pair<std::string, const std::string*>> new_paths;  // outputs not there yet
   for (const std::string& out : outputs) {
     const auto id = regularFileId(out);
-    if (!id) continue;
+    if (!id) {
+      refuseSameNewPath(out, new_paths);
+      continue;
+    }
     for (std::size_t i = 0; i < seen.size(); ++i) {
       if (seen[i].first != *id) continue;
       const char* kind = i < n_inputs ? "the input " : "another output, ";

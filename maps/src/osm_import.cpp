@@ -1,10 +1,14 @@
 #include "nav/maps/osm_import.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <GeographicLib/Geodesic.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
@@ -149,14 +153,38 @@ std::uint64_t fileSize(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? static_cast<std::uint64_t>(st.st_size) : 0;
 }
 
-}  // namespace
+/// The process's open file descriptors.
+std::vector<int> openDescriptors() {
+  std::vector<int> fds;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    int fd = -1;
+    const std::string name = e.path().filename().string();
+    std::from_chars(name.data(), name.data() + name.size(), fd);
+    fds.push_back(fd);
+  }
+  // The listing's own descriptor was among them and is closed now.
+  std::erase_if(fds, [](int fd) { return fd < 0 || ::fcntl(fd, F_GETFD) == -1; });
+  return fds;
+}
 
-RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
-                          OsmImportStats& stats, const ProgressFn& progress) {
-  stats = {};
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the file");
-  RoadHandler handler(opt, stats);
+/// libosmium's PBF parser closes the input only when it reaches the end: a file that fails to
+/// parse leaves its descriptor open (one per failed import, which an embedder would run out
+/// of). Closes the descriptors opened since `before` that still name the input file.
+void closeLeakedInput(const std::vector<int>& before, const struct stat& input) {
+  for (int fd : openDescriptors()) {
+    if (fd < 0 || std::find(before.begin(), before.end(), fd) != before.end()) continue;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_dev == input.st_dev && st.st_ino == input.st_ino) {
+      ::close(fd);
+    }
+  }
+}
+
+/// Reads the whole file through `handler`, node locations added to the ways.
+void readOsmFile(const std::string& path, const struct stat& input, RoadHandler& handler,
+                 const ProgressFn& progress) {
+  const std::vector<int> fds_before = openDescriptors();
   try {
     using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
     Index index;
@@ -170,10 +198,26 @@ RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
     }
     reader.close();
   } catch (const InputError&) {
+    closeLeakedInput(fds_before, input);
     throw;
   } catch (const std::exception& e) {
+    closeLeakedInput(fds_before, input);
     throw InputError(path, 0, std::string("not a readable OpenStreetMap file: ") + e.what());
+  } catch (...) {  // an interruption thrown by `progress`
+    closeLeakedInput(fds_before, input);
+    throw;
   }
+}
+
+}  // namespace
+
+RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
+                          OsmImportStats& stats, const ProgressFn& progress) {
+  stats = {};
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the file");
+  RoadHandler handler(opt, stats);
+  readOsmFile(path, st, handler, progress);
   if (stats.ways_read == 0 && stats.nodes_read == 0) {
     throw InputError(path, 0, "no OpenStreetMap data in the file");
   }
