@@ -10,6 +10,7 @@ add_library(nav_fusion
   src/process_model.cpp
   src/nav_filter.cpp
   src/nav_filter_health.cpp
+  src/distance_check.cpp
   src/compass_disturbance.cpp
   src/compass_calibration.cpp
   src/compass_fit.cpp

@@ -107,6 +107,9 @@ std::vector<ConfigKey> gpsKeys() {
       NAV_CONFIG_KEY(gps.speed.use),
       NAV_CONFIG_KEY(gps.speed.min_speed_mps),
       NAV_CONFIG_KEY(gps.speed.gate_chi2),
+      NAV_CONFIG_KEY(gps.jump.min_step_m),
+      NAV_CONFIG_KEY(gps.jump.max_gap_s),
+      NAV_CONFIG_KEY(gps.jump.max_hold_s),
   };
 }
 
@@ -162,6 +165,12 @@ std::vector<ConfigKey> clockAndStartKeys() {
       NAV_CONFIG_KEY(frame.recentre_distance_m),
       NAV_CONFIG_KEY(limits.max_yaw_rate_dps),
       NAV_CONFIG_KEY(limits.max_speed_mps),
+      NAV_CONFIG_KEY(distance.stuck_min_gps_speed_mps),
+      NAV_CONFIG_KEY(distance.stuck_max_sensor_speed_mps),
+      NAV_CONFIG_KEY(distance.stuck_confirm_s),
+      NAV_CONFIG_KEY(distance.recover_fraction),
+      NAV_CONFIG_KEY(distance.gps_speed_timeout_s),
+      NAV_CONFIG_KEY(distance.odometer_step_margin_m),
   };
 }
 

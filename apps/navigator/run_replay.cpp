@@ -109,6 +109,8 @@ ReplayResult Replay::run() {
 void Replay::pushRow(const DriveLogRow& row) {
   // Predict to this instant with the gyro, then apply this instant's measurements.
   const auto gyro = gyroFromRow(row);
+  // Without the gyro the other sensors bridge the gap: the row still gets an estimate.
+  const bool bridged = !gyro && engine_.bridgeGyroGap(row.time_s());
   if (gyro) engine_.pushGyro(*gyro);
   if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
   if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
@@ -124,7 +126,7 @@ void Replay::pushRow(const DriveLogRow& row) {
     }
   }
   noteRoute();
-  ReplayRow out = rowOut(row, gyro.has_value());
+  ReplayRow out = rowOut(row, gyro.has_value() || bridged);
   if (opt_.smooth) {
     buffered_.push_back(out);
   } else {

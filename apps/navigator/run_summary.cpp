@@ -72,9 +72,9 @@ void printGpsAndStandstill(const RunReport& r) {
   const fusion::Diagnostics& d = r.diagnostics;
   const fusion::GpsCounters& g = d.gps;
   std::printf(
-      "gps: %zu fixes used, %zu withheld, %zu outliers rejected, %zu resets; course fused %zu, "
-      "rejected %zu\n",
-      g.fused, r.replay.gps_withheld, g.rejected_outlier, g.resets, g.course_fused,
+      "gps: %zu fixes used, %zu withheld, %zu outliers rejected (%zu of them a receiver jump "
+      "held off), %zu resets; course fused %zu, rejected %zu\n",
+      g.fused, r.replay.gps_withheld, g.rejected_outlier, g.rejected_jump, g.resets, g.course_fused,
       g.course_rejected);
   const fusion::StandstillCounters& s = d.standstill;
   std::printf(
@@ -105,9 +105,10 @@ void printSamples(const RunReport& r) {
   const fusion::EngineCounters& c = r.diagnostics.samples;
   std::printf(
       "skipped samples: %zu (gyro invalid %zu, out of order %zu; compass %zu; speed %zu; "
-      "odometer %zu; gps %zu; stale %zu); time jumps %zu\n",
+      "odometer %zu; gps %zu; stale %zu); time jumps %zu; gyro gaps bridged %zu (%zu rows)\n",
       c.skipped(), c.gyro_invalid, c.gyro_out_of_order, c.compass_invalid, c.speed_invalid,
-      c.odometer_invalid, c.gps_invalid, c.stale, c.time_jumps);
+      c.odometer_invalid, c.gps_invalid, c.stale, c.time_jumps, c.gyro_gaps_bridged,
+      c.gyro_bridged_steps);
   if (c.time_jumps > 0) {
     std::cerr << "navigator run: warning: the gyro's clock jumped " << c.time_jumps
               << " times (gaps over " << r.options.engine.time.max_time_jump_s
@@ -115,6 +116,12 @@ void printSamples(const RunReport& r) {
   }
   if (c.skipped() > 0) {
     std::cerr << "navigator run: warning: " << c.skipped() << " implausible samples skipped\n";
+  }
+  if (r.diagnostics.distance_sensor_stuck > 0) {
+    std::cerr << "navigator run: warning: the speed sensor or odometer read 0 while GPS said the "
+                 "car drove ("
+              << r.diagnostics.distance_sensor_stuck << " times, "
+              << r.diagnostics.distance_from_gps_s << " s): the distance came from the GPS speed\n";
   }
   if (r.diagnostics.filter_recoveries > 0) {
     std::cerr << "navigator run: warning: the filter's state broke "
@@ -192,6 +199,7 @@ nlohmann::json engineJson(const RunReport& r) {
             {"withheld", r.replay.gps_withheld},
             {"rejected_outlier", g.rejected_outlier},
             {"resets", g.resets},
+            {"rejected_jump", g.rejected_jump},
             {"course_fused", g.course_fused},
             {"course_rejected", g.course_rejected},
             {"speed_fused", g.speed_fused}}},
@@ -210,8 +218,12 @@ nlohmann::json engineJson(const RunReport& r) {
            {{"gyro", d.samples.gyro},
             {"skipped", d.samples.skipped()},
             {"stale", d.samples.stale},
-            {"time_jumps", d.samples.time_jumps}}},
+            {"time_jumps", d.samples.time_jumps},
+            {"gyro_gaps_bridged", d.samples.gyro_gaps_bridged},
+            {"gyro_bridged_rows", d.samples.gyro_bridged_steps}}},
           {"filter", {{"recoveries", d.filter_recoveries}}},
+          {"distance",
+           {{"sensor_stuck", d.distance_sensor_stuck}, {"from_gps_s", d.distance_from_gps_s}}},
           {"sign_check",
            {{"gyro", verdictName(d.gyro_sign)},
             {"gyro_decided_at_s", relTime(d.gyro_sign_decided_at_s, t0)},

@@ -15,7 +15,8 @@ Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
       gps_(cfg.gps),
       alignment_(cfg.alignment),
       sign_check_(cfg.sign_check),
-      standstill_(cfg.standstill, cfg.gyro.noise_dps) {
+      standstill_(cfg.standstill, cfg.gyro.noise_dps),
+      distance_check_(cfg.distance) {
   if (map) {
     frame_.emplace(map->frame());
     map_frame_ = true;
@@ -49,6 +50,7 @@ void Engine::onTimeJump(double gap_s) {
   compass_.forgetTimers();
   gps_.forgetTimers();
   standstill_.reset();
+  distance_check_.reset();
   alignment_.reset();
   sign_check_.reset();
   history_.clear();
@@ -98,7 +100,7 @@ void Engine::noteHeadingStart(double time_s, HeadingOrigin origin) {
   heading_origin_ = origin;
 }
 
-double Engine::takeDistance(double time_s, double dt_s) {
+double Engine::sensorDistance(double time_s, double dt_s) {
   if (have_odometer_) {
     const double d = pending_odometer_m_;
     pending_odometer_m_ = 0.0;
@@ -108,6 +110,16 @@ double Engine::takeDistance(double time_s, double dt_s) {
     return speed_mps_ * dt_s * (reverse_ ? -1.0 : 1.0);
   }
   return 0.0;
+}
+
+double Engine::takeDistance(double time_s, double dt_s) {
+  const double d = sensorDistance(time_s, dt_s);
+  distance_check_.addSensorDistance(d);
+  if (!distance_check_.stuck()) return d;
+  // The sensor is stuck: the GPS speed gives the true distance (the filter scales the
+  // measured one by the odometer scale, so it is divided by it here).
+  return distance_check_.distanceFromGps(time_s, dt_s) * (reverse_ ? -1.0 : 1.0) /
+         filter_.state()(kOdoScale);
 }
 
 void Engine::pushGyro(const GyroSample& s) {
@@ -128,7 +140,44 @@ void Engine::pushGyro(const GyroSample& s) {
     return;
   }
   last_gyro_time_s_ = s.time_s;
+  bridging_gyro_gap_ = false;
+  if (dt > 0.0 && dt <= cfg_.gyro.max_step_s) {
+    gyro_interval_s_ = gyro_interval_s_ > 0.0 ? 0.9 * gyro_interval_s_ + 0.1 * dt : dt;
+  }
   integrateGyro(s.time_s, dt, degToRad(cfg_.gyro_sign * s.yaw_rate_dps));
+}
+
+bool Engine::bridgeGyroGap(double time_s) {
+  if (!last_gyro_time_s_ || !std::isfinite(time_s)) return false;
+  const double dt = time_s - *last_gyro_time_s_;
+  if (dt <= 0.0) return bridging_gyro_gap_;
+  if (!bridging_gyro_gap_) {
+    // A slower sensor between two gyro samples, or a gap the clock treats as a jump.
+    const double late_after_s =
+        gyro_interval_s_ > 0.0 ? 1.5 * gyro_interval_s_ : cfg_.gyro.max_step_s;
+    if (dt < late_after_s || dt > cfg_.time.max_time_jump_s) return false;
+    bridging_gyro_gap_ = true;
+    ++counters_.gyro_gaps_bridged;
+  }
+  ++counters_.gyro_bridged_steps;
+  last_gyro_time_s_ = time_s;
+  if (filter_.headingKnown()) {
+    filter_.widen(kTheta, std::pow(degToRad(cfg_.time.jump_turn_rate_dps) * dt, 2));
+  }
+  MotionStep step;
+  step.dt_s = dt;
+  step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // no turn: (Omega_o - b) / (1 + e) = 0
+  step.distance_m = takeDistance(time_s, dt);
+  if (recorder_) recorder_->beforePredict(filter_);
+  filter_.predict(step);
+  if (recorder_) recorder_->afterPredict(time_s, step, filter_);
+  afterMotion(time_s, step);
+  feedMap(time_s);
+  if (filter_.positionKnown()) {
+    history_.push(time_s, {filter_.state()(kEast), filter_.state()(kNorth)},
+                  filter_.state()(kTheta));
+  }
+  return true;
 }
 
 void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
@@ -220,22 +269,41 @@ void Engine::pushSpeed(const SpeedSample& s) {
   speed_mps_ = s.speed_mps;
   speed_time_s_ = s.time_s;
   reverse_ = s.reverse;
-  if (!have_odometer_) standstill_.addSpeed(s.time_s, s.speed_mps);
+  if (!have_odometer_) standstill_.addSpeed(s.time_s, speedForStandstill(s.time_s, s.speed_mps));
+}
+
+bool Engine::implausibleOdometerStep(const OdometerSample& s) const {
+  const double step = s.odometer_m - last_odometer_m_;
+  if (step < 0.0) return true;
+  const double dt = last_odometer_time_s_ ? std::max(s.time_s - *last_odometer_time_s_, 0.0) : 0.0;
+  return step > cfg_.limits.max_speed_mps * dt + cfg_.distance.odometer_step_margin_m;
+}
+
+double Engine::speedForStandstill(double time_s, double sensor_speed_mps) const {
+  return distance_check_.gpsSpeedWhileStuck(time_s).value_or(sensor_speed_mps);
 }
 
 void Engine::pushOdometer(const OdometerSample& s) {
-  if (!std::isfinite(s.odometer_m) || !std::isfinite(s.time_s) ||
-      (have_odometer_ && s.odometer_m < last_odometer_m_)) {
+  if (!std::isfinite(s.odometer_m) || !std::isfinite(s.time_s)) {
     ++counters_.odometer_invalid;
     return;
   }
   if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
+  if (have_odometer_ && implausibleOdometerStep(s)) {
+    // Backwards (a reset counter) or further than the car can drive: not driven. The count
+    // starts again from this reading.
+    ++counters_.odometer_invalid;
+    last_odometer_m_ = s.odometer_m;
+    last_odometer_time_s_ = s.time_s;
+    return;
+  }
   ++counters_.odometer;
   if (have_odometer_) {
     const double step = s.odometer_m - last_odometer_m_;
     pending_odometer_m_ += step * (s.reverse ? -1.0 : 1.0);
     if (last_odometer_time_s_ && s.time_s > *last_odometer_time_s_) {
-      standstill_.addSpeed(s.time_s, step / (s.time_s - *last_odometer_time_s_));
+      const double speed = step / (s.time_s - *last_odometer_time_s_);
+      standstill_.addSpeed(s.time_s, speedForStandstill(s.time_s, speed));
     }
   }
   last_odometer_m_ = s.odometer_m;

@@ -13,6 +13,8 @@ void Engine::pushGps(const GpsFix& f) {
   }
   if (stale(f.time_s, cfg_.gps.max_age_s)) return;
   ++counters_.gps;
+  // Before the position's verdict: a stuck distance sensor makes the fixes look wrong.
+  distance_check_.addGpsSpeed(f.time_s, f.speed_mps);
   ensureFrame({f.lat_deg, f.lon_deg});
   const gps::FixSigma fix_sigma = gps::fixSigma(f, cfg_.gps.quality);
   const double sigma = fix_sigma.sigma_m;
@@ -33,7 +35,7 @@ void Engine::pushGps(const GpsFix& f) {
   MeasurementStatus st = step.status;
   if (step.proposal) {
     const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);
-    st = gps_.recordPosition(fix, r, filter_);
+    st = gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
   }
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;

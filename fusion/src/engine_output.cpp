@@ -97,6 +97,8 @@ Diagnostics Engine::diagnostics() const {
   if (map_aid_) d.map = mapDiagnostics(*map_aid_);
   d.distance_m = distance_m_;
   d.filter_recoveries = filter_.recoveries();
+  d.distance_sensor_stuck = distance_check_.episodes();
+  d.distance_from_gps_s = distance_check_.stuckSeconds();
   return d;
 }
 

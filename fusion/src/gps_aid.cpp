@@ -45,21 +45,35 @@ GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix
   return {MeasurementStatus::kFused, p};
 }
 
-MeasurementStatus GpsAid::recordPosition(const EastNorth& fix, const UpdateResult& r,
+MeasurementStatus GpsAid::recordPosition(double time_s, const EastNorth& fix,
+                                         const Measurement<2>& m, const UpdateResult& r,
                                          NavFilter& filter) {
+  const double offset_m = m.innovation.norm();
   if (r.fused()) {
     consecutive_rejections_ = 0;
+    last_fused_s_ = time_s;
+    last_fused_offset_m_ = offset_m;
     ++counters_.fused;
     return MeasurementStatus::kFused;
   }
   if (r.outcome != UpdateOutcome::kRejectedGate) return MeasurementStatus::kRejectedInvalid;
   ++counters_.rejected_outlier;
+  if (consecutive_rejections_ == 0) {
+    rejection_run_start_s_ = time_s;
+    rejection_run_is_jump_ = last_fused_s_ && time_s - *last_fused_s_ <= cfg_.jump.max_gap_s &&
+                             offset_m - last_fused_offset_m_ >= cfg_.jump.min_step_m;
+  }
   if (++consecutive_rejections_ < cfg_.reset_after_rejections) {
+    return MeasurementStatus::kRejectedGate;
+  }
+  if (rejection_run_is_jump_ && time_s - rejection_run_start_s_ < cfg_.jump.max_hold_s) {
+    ++counters_.rejected_jump;  // the receiver jumped; the dead reckoning did not
     return MeasurementStatus::kRejectedGate;
   }
   // GPS has disagreed for a while: dead reckoning is what went wrong.
   ++counters_.resets;
   consecutive_rejections_ = 0;
+  last_fused_s_.reset();
   filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
   return MeasurementStatus::kInitialized;
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "nav/core/angles.hpp"
+#include "nav/fusion/distance_check.hpp"
 #include "nav/fusion/engine_state.hpp"
 #include "nav/fusion/heading_alignment.hpp"
 #include "nav/fusion/motion_history.hpp"
@@ -266,6 +267,34 @@ TEST(NavFilterHealth, GivenACovarianceThatIsNotPositiveDefiniteWhenTheFullCheckR
   for (std::size_t i = 0; i < NavFilter::kFullCheckInterval; ++i) g.predict(step);
   EXPECT_GE(g.recoveries(), 1u);
   EXPECT_TRUE(g.covarianceHealthy());
+}
+
+TEST(DistanceCheck, GivenGpsMovingAndTheSensorStillForTwoSecondsThenStuckUntilItReadsAgain) {
+  DistanceCheck c;
+  c.addGpsSpeed(0.0, 10.0);
+  c.addSensorDistance(10.0);
+  c.addGpsSpeed(1.0, 10.0);  // both move
+  EXPECT_FALSE(c.stuck());
+  c.addGpsSpeed(2.0, 10.0);  // the sensor said nothing for a second
+  EXPECT_FALSE(c.stuck());
+  c.addGpsSpeed(3.0, 10.0);  // two seconds
+  EXPECT_TRUE(c.stuck());
+  EXPECT_EQ(c.episodes(), 1u);
+  EXPECT_NEAR(c.distanceFromGps(3.5, 0.1), 1.0, 1e-12);
+  EXPECT_EQ(c.distanceFromGps(6.0, 0.1), 0.0);  // the GPS speed is too old
+  EXPECT_EQ(c.gpsSpeedWhileStuck(3.5), 10.0);
+  c.addSensorDistance(9.0);
+  c.addGpsSpeed(4.0, 10.0);
+  EXPECT_FALSE(c.stuck());
+  EXPECT_NEAR(c.stuckSeconds(), 1.0, 1e-12);
+}
+
+TEST(DistanceCheck, GivenACarStandingAtALightThenTheSensorIsNotStuck) {
+  DistanceCheck c;
+  for (int i = 0; i < 30; ++i) c.addGpsSpeed(i, 0.2);  // GPS noise at a standstill
+  EXPECT_FALSE(c.stuck());
+  c.addGpsSpeed(31.0, std::numeric_limits<double>::quiet_NaN());  // a fix without speed
+  EXPECT_FALSE(c.stuck());
 }
 
 }  // namespace nav::fusion

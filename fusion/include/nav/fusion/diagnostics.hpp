@@ -18,6 +18,8 @@ namespace nav::fusion {
 /// Samples by sensor and reason.
 struct EngineCounters {
   std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0, gyro_gaps = 0;
+  /// Gaps of the gyro bridged by the other sensors (Engine::bridgeGyroGap), and their steps.
+  std::size_t gyro_gaps_bridged = 0, gyro_bridged_steps = 0;
   std::size_t time_jumps = 0;  ///< forward gaps over max_time_jump_s and clock resets backwards
   std::size_t compass = 0, compass_invalid = 0;
   std::size_t speed = 0, speed_invalid = 0;
@@ -67,6 +69,10 @@ struct Diagnostics {
   /// The filter found its state or covariance broken and started that part again (0 in a
   /// healthy run: a sign of inputs at the edge of their ranges).
   std::size_t filter_recoveries = 0;
+  /// The speed sensor or odometer read 0 while GPS said the car drove: times, and the seconds
+  /// the distance came from the GPS speed instead.
+  std::size_t distance_sensor_stuck = 0;
+  double distance_from_gps_s = 0.0;
 };
 
 }  // namespace nav::fusion

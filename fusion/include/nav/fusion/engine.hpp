@@ -47,6 +47,13 @@ class Engine {
   void pushSpeed(const SpeedSample& s);
   void pushOdometer(const OdometerSample& s);
   void pushGps(const GpsFix& f);
+  /// The gyro is silent at `time_s` while other sensors speak (a drive-log row without a yaw
+  /// rate). Once no gyro sample has come for 1.5 of its usual intervals, the engine bridges the
+  /// gap: it moves its clock to `time_s` with the turn unknown (no turn integrated, the heading
+  /// widened by TimeConfig::jump_turn_rate_dps per second), so that the compass, the GPS course
+  /// and the map steer the heading and the odometer still moves the car, until the gyro speaks
+  /// again. Returns true while bridging (an estimate is due for this instant).
+  bool bridgeGyroGap(double time_s);
 
   /// Initial position (and heading, if known) before any GPS, e.g. `--start`; the sds default
   /// to StartConfig's.
@@ -84,6 +91,12 @@ class Engine {
   void maybeRecentre();
   /// The measured distance since the last gyro step (odometer increments or speed x dt).
   double takeDistance(double time_s, double dt_s);
+  /// What the odometer or speedometer says the car moved since the last gyro step.
+  double sensorDistance(double time_s, double dt_s);
+  /// The speed the standstill detector is given: the sensor's, or GPS's while it is stuck.
+  double speedForStandstill(double time_s, double sensor_speed_mps) const;
+  /// An odometer reading behind the last one, or further ahead than the car can have driven.
+  bool implausibleOdometerStep(const OdometerSample& s) const;
   void integrateGyro(double time_s, double dt_s, double rate_rad_s);
   void afterMotion(double time_s, const MotionStep& step);
   void feedMap(double time_s);
@@ -102,6 +115,7 @@ class Engine {
   HeadingAlignment alignment_;
   SignCheck sign_check_;
   StandstillDetector standstill_;
+  DistanceCheck distance_check_;
   std::optional<LocalFrame> frame_;
   bool map_frame_ = false;
   std::optional<MapAid> map_aid_;
@@ -109,6 +123,8 @@ class Engine {
   EngineCounters counters_;
   StepRecorder* recorder_ = nullptr;
   std::optional<double> last_gyro_time_s_;
+  bool bridging_gyro_gap_ = false;
+  double gyro_interval_s_ = 0.0;  ///< the gyro's usual sample interval (a running mean)
   double speed_mps_ = 0.0;
   std::optional<double> speed_time_s_;
   bool reverse_ = false;

@@ -6,6 +6,7 @@
 
 #include "nav/core/plausibility.hpp"
 #include "nav/fusion/compass_aid.hpp"
+#include "nav/fusion/distance_check.hpp"
 #include "nav/fusion/gps_aid.hpp"
 #include "nav/fusion/heading_alignment.hpp"
 #include "nav/fusion/map_aid.hpp"
@@ -64,6 +65,7 @@ struct EngineConfig {
   StartConfig start;
   FrameConfig frame;
   PlausibilityLimits limits;
+  DistanceCheckConfig distance;  ///< a stuck speed sensor, an odometer that jumps
   MapAidConfig map;              ///< with a map: matching and feedback
   double gyro_sign = 1.0;        ///< -1 flips a gyro that is positive turning left
   double declination_deg = 0.0;  ///< true = magnetic + declination (the paper's variance)

@@ -34,6 +34,17 @@ struct GpsSpeedConfig {
   double gate_chi2 = 10.8;     ///< 1 dof, 99.9 %
 };
 
+/// A receiver that jumps (multipath, a bad almanac, a spoofer) and stays off for a while: the
+/// fixes are all rejected, and after reset_after_rejections in a row the position would
+/// follow them. A run of rejections that began with a sudden step away from a dead reckoning
+/// that agreed with GPS the fix before is a jump of the receiver, not a drift of the dead
+/// reckoning (which drifts smoothly): it is rejected for up to max_hold_s.
+struct GpsJumpConfig {
+  double min_step_m = 50.0;  ///< the innovation grew by this much between two fixes...
+  double max_gap_s = 3.0;    ///< ...no further apart than this
+  double max_hold_s = 60.0;  ///< then a reset after all: dead reckoning alone is not trusted longer
+};
+
 struct GpsConfig {
   /// From acc / hdop to a sigma; its speed_sigma_mps is the one GPS speed noise (course sd
   /// and speed measurement).
@@ -44,6 +55,7 @@ struct GpsConfig {
   double max_age_s = 1.5;           ///< an older fix is stale; a younger late one is moved to now
   GpsCourseConfig course;
   GpsSpeedConfig speed;
+  GpsJumpConfig jump;
 };
 
 struct GpsCounters {
@@ -51,6 +63,7 @@ struct GpsCounters {
   std::size_t passed_through = 0;  ///< taken as the position while the heading was unknown
   std::size_t rejected_outlier = 0;
   std::size_t resets = 0;
+  std::size_t rejected_jump = 0;  ///< rejected past reset_after_rejections: a receiver jump held
   std::size_t course_fused = 0;
   std::size_t course_rejected = 0;
   std::size_t heading_resets = 0;  ///< heading (re)started from the course
@@ -73,8 +86,10 @@ class GpsAid {
   /// Starts the position at the first fix.
   PositionStep proposePosition(double time_s, const EastNorth& fix, const gps::FixSigma& sigma,
                                NavFilter& filter);
-  /// The filter's verdict; resets the position after too many rejections in a row.
-  MeasurementStatus recordPosition(const EastNorth& fix, const UpdateResult& r, NavFilter& filter);
+  /// The filter's verdict on the proposal `m` for the fix at `time_s`; resets the position
+  /// after too many rejections in a row, unless they are a receiver's jump (GpsJumpConfig).
+  MeasurementStatus recordPosition(double time_s, const EastNorth& fix, const Measurement<2>& m,
+                                   const UpdateResult& r, NavFilter& filter);
 
   struct CourseStep {
     MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
@@ -107,6 +122,12 @@ class GpsAid {
   std::optional<double> last_fix_s_;
   double last_white_var_m2_ = 0.0;
   int consecutive_rejections_ = 0;
+  /// The last fused fix: when, and how far from the prediction it was.
+  std::optional<double> last_fused_s_;
+  double last_fused_offset_m_ = 0.0;
+  /// The current run of rejections: when it began, and whether it began with a jump.
+  double rejection_run_start_s_ = 0.0;
+  bool rejection_run_is_jump_ = false;
   int course_rejections_ = 0;
   double pending_course_rad_ = 0.0;  ///< the course of the last proposal (for a restart)
   double pending_course_sd_rad_ = 0.0;
