@@ -3,6 +3,21 @@ project(navigator VERSION 0.1.0 DESCRIPTION "Car positioning engine: heading EKF
 
 option(NAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(NAV_BUILD_FUZZERS "Build the libFuzzer harnesses fuzz_<reader> (clang; the libraries only)" OFF)
+option(NAV_FUZZ_TESTS "Register ctest runs of the fuzzers built in build/fuzz (scripts/fuzz.sh)" OFF)
+
+if(NAV_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NAV_BUILD_FUZZERS needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  # Coverage for the fuzzer and both sanitizers in every object; the harnesses add the
+  # fuzzer's main when they link.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(NAV_BUILD_TESTS OFF)
+  set(NAV_BUILD_BENCH OFF)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake" "/usr/share/cmake/geographiclib")
 
@@ -28,7 +43,11 @@ add_subdirectory(maps)
 add_subdirectory(sim)
 add_subdirectory(mapmatch)
 add_subdirectory(fusion)
-add_subdirectory(apps)
+if(NAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(apps)
+endif()
 
 if(NAV_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ PACKAGES=(
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev
   gdal-bin sqlite3 osmium-tool python3 bzip2 gzip
   nlohmann-json3-dev pmccabe
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -51,3 +51,14 @@ nav_add_test(test_engine_realtime SOURCES fusion/no_allocation_test.cpp
   LIBS nav::fusion nav::sim nav::maps)
 
 nav_add_test(test_project SOURCES project/project_checks_test.cpp)
+
+# The libFuzzer harnesses over their seed corpora plus 5 s of fuzzing each (scripts/test.sh
+# builds them in build/fuzz with clang and makes the seeds first).
+if(NAV_FUZZ_TESTS)
+  foreach(target drive_log drive_log_gzip nmea gpx trace track route_csv state config geopackage
+                 osm_xml osm_pbf)
+    add_test(NAME Fuzz.${target}.SeedCorpusAndFiveSeconds
+             COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh run ${target} 5)
+    set_tests_properties(Fuzz.${target}.SeedCorpusAndFiveSeconds PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

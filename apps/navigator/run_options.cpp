@@ -64,6 +64,8 @@ void applyConfigLine(const std::string& key, const std::string& val, const std::
   }
 }
 
+}  // namespace
+
 void readConfigFile(const std::string& path, RunOptions& o) {
   for (const KeyValueEntry& e : readKeyValueFile(path).entries) {
     try {
@@ -73,8 +75,6 @@ void readConfigFile(const std::string& path, RunOptions& o) {
     }
   }
 }
-
-}  // namespace
 
 std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
   std::vector<std::string> parts;

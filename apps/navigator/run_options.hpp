@@ -54,6 +54,8 @@ std::vector<FlagSpec> runFlagSpecs();
 /// bad flag value and InputError (file, line) for a bad config file. With --print-config only
 /// the config file and the engine's flags are read (no --drive or --out needed).
 RunOptions buildRunOptions(const Args& args);
+/// Applies a `--config` file to `o`. Throws InputError (file, line, key) for a bad file.
+void readConfigFile(const std::string& path, RunOptions& o);
 /// Every engine setting as `key = value` lines.
 std::string printConfig(fusion::EngineConfig cfg);
 

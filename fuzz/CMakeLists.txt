@@ -1,0 +1,30 @@
+# libFuzzer harnesses, one per reader (NAV_BUILD_FUZZERS=ON, clang; scripts/fuzz.sh builds,
+# seeds and runs them). The whole project is compiled with the fuzzer's coverage
+# instrumentation and the address and undefined-behaviour sanitizers.
+function(nav_fuzzer name)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(fuzz_${name} ${F_SOURCES})
+  target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS})
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  nav_set_warnings(fuzz_${name})
+endfunction()
+
+find_package(ZLIB REQUIRED)
+nav_fuzzer(drive_log SOURCES fuzz_drive_log.cpp LIBS nav::core)
+nav_fuzzer(drive_log_gzip SOURCES fuzz_drive_log_gzip.cpp LIBS nav::core ZLIB::ZLIB)
+nav_fuzzer(nmea SOURCES fuzz_nmea.cpp LIBS nav::gps)
+nav_fuzzer(gpx SOURCES fuzz_gpx.cpp LIBS nav::gps)
+nav_fuzzer(trace SOURCES fuzz_trace.cpp LIBS nav::gps)
+nav_fuzzer(track SOURCES fuzz_track.cpp LIBS nav::core)
+nav_fuzzer(route_csv SOURCES fuzz_route_csv.cpp LIBS nav::core)
+nav_fuzzer(state SOURCES fuzz_state.cpp LIBS nav::fusion)
+nav_fuzzer(config
+  SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/run_options.cpp
+          ${PROJECT_SOURCE_DIR}/apps/navigator/config_keys.cpp
+          ${PROJECT_SOURCE_DIR}/apps/navigator/args.cpp
+  LIBS nav::fusion)
+target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)
+nav_fuzzer(geopackage SOURCES fuzz_geopackage.cpp LIBS nav::maps)
+nav_fuzzer(osm_xml SOURCES fuzz_osm_xml.cpp LIBS nav::maps)
+nav_fuzzer(osm_pbf SOURCES fuzz_osm_pbf.cpp LIBS nav::maps)
