@@ -9,6 +9,7 @@ add_library(nav_core
   src/drive_log_samples.cpp
   src/magnetic_declination.cpp
   src/track_score.cpp
+  src/error_stats.cpp
   src/track_writer.cpp
   src/route_score.cpp
   src/output_file.cpp

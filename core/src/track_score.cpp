@@ -9,23 +9,6 @@
 
 namespace nav {
 
-ErrorStats summarizeErrors(std::vector<double> e) {
-  ErrorStats s;
-  s.count = e.size();
-  if (e.empty()) return s;
-  double sum2 = 0.0;
-  for (double v : e) sum2 += v * v;
-  s.rms = std::sqrt(sum2 / static_cast<double>(e.size()));
-  std::sort(e.begin(), e.end());
-  auto pct = [&](double p) {
-    return e[static_cast<std::size_t>(p * static_cast<double>(e.size() - 1) + 0.5)];
-  };
-  s.median = pct(0.5);
-  s.p95 = pct(0.95);
-  s.max = e.back();
-  return s;
-}
-
 void Consistency::add(double abs_error, double sd) {
   if (!std::isfinite(abs_error) || !std::isfinite(sd)) return;
   ++count;
@@ -60,7 +43,7 @@ void TrackScorer::addHeading(double time_s, double est_deg, double sd_deg, doubl
     return;
   }
   const double err = std::abs(wrap180Deg(est_deg - truth_deg));
-  if (t >= options_.heading_after_s) heading_errors_.push_back(err);
+  if (t >= options_.heading_after_s) heading_errors_.add(err);
   if (t >= options_.consistency_after_s) heading_consistency_.add(err, sd_deg);
 }
 
@@ -75,7 +58,7 @@ void TrackScorer::addPosition(double time_s, const LatLon& est, double sd_m, con
   if (!std::isfinite(est.lat_deg)) return;
   double err = 0.0;
   geod.Inverse(est.lat_deg, est.lon_deg, truth.lat_deg, truth.lon_deg, err);
-  position_errors_.push_back(err);
+  position_errors_.add(err);
   if (t >= options_.consistency_after_s) position_consistency_.add(err, sd_m);
   for (OutageDrift& d : drifts_) {
     if (time_s < d.start_s || time_s >= d.end_s) continue;

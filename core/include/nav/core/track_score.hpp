@@ -3,23 +3,18 @@
 /// Scores of an estimated track against ground truth (docs/INTERFACES.md, "Scores"): heading
 /// error, position error, dead-reckoning drift over GPS outages, and the consistency of the
 /// reported uncertainty (the share of samples whose error is within 1, 2 and 3 sd). For
-/// evaluation, not for the real-time path: it keeps every error to take percentiles.
+/// evaluation, not for the real-time path; its memory does not grow with the drive
+/// (ErrorAccumulator).
 
 #include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "nav/core/error_stats.hpp"
 #include "nav/core/local_frame.hpp"
 
 namespace nav {
-
-/// RMS, median, 95th percentile and maximum of absolute errors.
-struct ErrorStats {
-  std::size_t count = 0;
-  double rms = 0.0, median = 0.0, p95 = 0.0, max = 0.0;
-};
-ErrorStats summarizeErrors(std::vector<double> abs_errors);
 
 /// How often the error was within k reported sd, k = 1, 2, 3.
 struct Consistency {
@@ -66,8 +61,8 @@ class TrackScorer {
   void addPosition(double time_s, const LatLon& estimate, double estimate_sd_m,
                    const LatLon& truth);
 
-  ErrorStats heading() const { return summarizeErrors(heading_errors_); }
-  ErrorStats position() const { return summarizeErrors(position_errors_); }
+  ErrorStats heading() const { return heading_errors_.summary(); }
+  ErrorStats position() const { return position_errors_.summary(); }
   const Consistency& headingConsistency() const { return heading_consistency_; }
   const Consistency& positionConsistency() const { return position_consistency_; }
   const std::vector<OutageDrift>& outages() const { return drifts_; }
@@ -80,8 +75,8 @@ class TrackScorer {
   ScoringOptions options_;
   std::optional<double> first_time_s_;
   std::optional<double> speed_mps_;
-  std::vector<double> heading_errors_;
-  std::vector<double> position_errors_;
+  ErrorAccumulator heading_errors_;
+  ErrorAccumulator position_errors_;
   Consistency heading_consistency_, position_consistency_;
   std::vector<OutageDrift> drifts_;
   std::optional<LatLon> last_truth_;
