@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
+#include "bench_data.hpp"
 #include "latency.hpp"
 
 #include <algorithm>
@@ -18,19 +19,10 @@
 
 namespace {
 using namespace nav;
-const std::string kData = NAV_TEST_DATA_DIR;
 const std::string kExe = NAV_NAVIGATOR_EXE;
 
 const std::string& monacoMap() {
-  static const std::string p = [] {
-    const std::string path = "/tmp/navigator_bench_engine_monaco.gpkg";
-    if (std::system((kExe + " import --quiet --osm " + kData + "/osm/monaco.osm.pbf --out " + path +
-                     " > /dev/null")
-                        .c_str()) != 0) {
-      std::abort();
-    }
-    return path;
-  }();
+  static const std::string p = bench::importMonaco("/tmp/navigator_bench_engine_monaco.gpkg");
   return p;
 }
 
@@ -49,14 +41,7 @@ void BM_EngineStepWithMap(benchmark::State& state) {
       const auto t0 = std::chrono::steady_clock::now();
       engine.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
       if (i % 10 == 0) {
-        GpsFix f;
-        f.time_s = s.time_s;
-        const LatLon p = net.frame().reverse({s.east_m, s.north_m});
-        f.lat_deg = p.lat_deg;
-        f.lon_deg = p.lon_deg;
-        f.speed_mps = s.speed_mps;
-        f.course_deg = s.heading_deg;
-        if (s.time_s < 600.0 || s.time_s > 1200.0) engine.pushGps(f);
+        if (s.time_s < 600.0 || s.time_s > 1200.0) engine.pushGps(bench::truthFix(net, s));
       }
       engine.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
       benchmark::DoNotOptimize(engine.estimate());

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "bench_data.hpp"
 #include "nav/core/track_score.hpp"
 #include "nav/fusion/engine.hpp"
 #include "nav/maps/geopackage.hpp"
@@ -20,8 +21,6 @@
 
 namespace {
 using namespace nav;
-const std::string kData = NAV_TEST_DATA_DIR;
-const std::string kExe = NAV_NAVIGATOR_EXE;
 
 /// Resident memory now, MiB (/proc/self/statm).
 double residentMiB() {
@@ -31,18 +30,9 @@ double residentMiB() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1048576.0;
 }
 
-std::string monacoMap() {
-  const std::string path = "/tmp/navigator_bench_soak_monaco.gpkg";
-  if (std::system((kExe + " import --quiet --osm " + kData + "/osm/monaco.osm.pbf --out " + path +
-                   " > /dev/null")
-                      .c_str()) != 0) {
-    std::abort();
-  }
-  return path;
-}
-
 void BM_Soak24Hours(benchmark::State& state) {
-  const maps::MemoryRoadNetwork net(maps::readGeoPackage(monacoMap()));
+  const maps::MemoryRoadNetwork net(
+      maps::readGeoPackage(bench::importMonaco("/tmp/navigator_bench_soak_monaco.gpkg")));
   constexpr int kStepsPerHour = 36000;
   constexpr int kHours = 24;
   for (auto _ : state) {
@@ -61,14 +51,7 @@ void BM_Soak24Hours(benchmark::State& state) {
         engine.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
         const double in_hour = s.time_s - 3600.0 * h;
         if (i % 10 == 0 && (in_hour < 1800.0 || in_hour > 2400.0)) {
-          GpsFix f;
-          f.time_s = s.time_s;
-          const LatLon p = net.frame().reverse({s.east_m, s.north_m});
-          f.lat_deg = p.lat_deg;
-          f.lon_deg = p.lon_deg;
-          f.speed_mps = s.speed_mps;
-          f.course_deg = s.heading_deg;
-          engine.pushGps(f);
+          engine.pushGps(bench::truthFix(net, s));
         }
         engine.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
         const Estimate e = engine.estimate();

@@ -13,15 +13,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::dataPath;
 using test::navigator;
+using test::readFile;
 using test::runCommand;
 using test::TempDir;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Names of the files in `dir`, sorted, one per line.
 std::string listing(const std::string& dir) { return runCommand("ls -A " + dir).output; }
@@ -52,8 +46,8 @@ TEST_F(Hardening,
   const std::string drive_copy = work_.file("d.csv");
   fs::copy_file(drive(), drive_copy);
   fs::create_symlink(drive_copy, work_.file("link.csv"));
-  const std::string before = slurp(drive_copy);
-  const std::string map_before = slurp(map());
+  const std::string before = readFile(drive_copy);
+  const std::string map_before = readFile(map());
   const std::string osm = dataPath("osm/monaco.osm.pbf");
   struct Case {
     std::string cmd, victim;
@@ -75,15 +69,15 @@ TEST_F(Hardening,
        drive_copy},
       {" import --quiet --osm " + osm + " --out " + osm, osm},
   };
-  const std::string osm_before = slurp(osm);
+  const std::string osm_before = readFile(osm);
   for (const Case& c : cases) {
     const auto r = runCommand(navigator() + c.cmd);
     EXPECT_EQ(r.exit_code, 2) << c.cmd << "\n" << r.output;
     EXPECT_NE(r.output.find("is the same file as"), std::string::npos) << r.output;
   }
-  EXPECT_EQ(slurp(drive_copy), before);
-  EXPECT_EQ(slurp(map()), map_before);
-  EXPECT_EQ(slurp(osm), osm_before);
+  EXPECT_EQ(readFile(drive_copy), before);
+  EXPECT_EQ(readFile(map()), map_before);
+  EXPECT_EQ(readFile(osm), osm_before);
   EXPECT_FALSE(fs::exists(work_.file("t.csv")));
 }
 
@@ -92,7 +86,7 @@ TEST_F(Hardening, GivenASecondOutputThatCannotBeWrittenWhenRunThenTheFirstIsNotW
   const auto r = runCommand(navigator() + " run --quiet --drive " + drive() + " --map " + map() +
                             " --out " + track + " --route-out " + work_.file("no/such/r.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(slurp(track), "old track\n");
+  EXPECT_EQ(readFile(track), "old track\n");
   EXPECT_EQ(listing(work_.path()), "t.csv\n");  // no temporary file left
 }
 
@@ -155,7 +149,7 @@ TEST_F(Hardening, GivenARunWhenTerminatedThenTheOldTrackStaysAndNoTemporaryIsLef
                                " --out " + track + " --route-out " + work_.file("r.csv"),
                            "TERM", 0.3);
   EXPECT_EQ(rc, 143);
-  EXPECT_EQ(slurp(track), "old track\n");
+  EXPECT_EQ(readFile(track), "old track\n");
   EXPECT_EQ(listing(work_.path()), "long.csv\nt.csv\n");
 }
 
@@ -192,7 +186,7 @@ TEST_F(Hardening,
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("mag_off_x = 1e+300 is outside"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("cold start"), std::string::npos) << r.output;
-  const std::string saved = slurp(state);
+  const std::string saved = readFile(state);
   EXPECT_EQ(saved.find("nan"), std::string::npos) << saved;
   EXPECT_EQ(saved.find("inf"), std::string::npos) << saved;
   EXPECT_NE(saved.find("gyro_bias_dps = "), std::string::npos) << saved;

@@ -18,14 +18,8 @@
 namespace nav {
 namespace {
 namespace fs = std::filesystem;
+using test::readFile;
 using test::TempDir;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Files in `dir` whose name holds `part`.
 int filesHolding(const std::string& dir, const std::string& part) {
@@ -45,7 +39,7 @@ TEST(OutputFile, GivenAnExistingTargetWhenTheWriterStopsBeforeCommitThenTheTarge
     EXPECT_EQ(openTemporaryFileCount(), 1);
     EXPECT_EQ(filesHolding(dir.path(), "navtmp"), 1);
   }
-  EXPECT_EQ(slurp(target), "old\n");
+  EXPECT_EQ(readFile(target), "old\n");
   EXPECT_EQ(filesHolding(dir.path(), "navtmp"), 0);
   EXPECT_EQ(openTemporaryFileCount(), 0);
 }
@@ -56,7 +50,7 @@ TEST(OutputFile, GivenATargetWhenCommittedThenItHoldsTheNewTextAndNoTemporaryIsL
   OutputFile f(target);
   f.stream() << "new\n";
   f.commit();
-  EXPECT_EQ(slurp(target), "new\n");
+  EXPECT_EQ(readFile(target), "new\n");
   EXPECT_EQ(filesHolding(dir.path(), "navtmp"), 0);
 }
 
@@ -70,8 +64,8 @@ TEST(OutputFile, GivenASymlinkPlantedAtTheOldTemporaryNameWhenWrittenThenItsTarg
   OutputFile f(target);
   f.stream() << "track\n";
   f.commit();
-  EXPECT_EQ(slurp(victim), "precious\n");
-  EXPECT_EQ(slurp(target), "track\n");
+  EXPECT_EQ(readFile(victim), "precious\n");
+  EXPECT_EQ(readFile(target), "track\n");
   EXPECT_TRUE(fs::is_symlink(planted));
 }
 
@@ -84,7 +78,7 @@ TEST(OutputFile, GivenATargetThatIsASymlinkWhenCommittedThenTheLinkStaysAndItsFi
   f.stream() << "new\n";
   f.commit();
   EXPECT_TRUE(fs::is_symlink(link));
-  EXPECT_EQ(slurp(real), "new\n");
+  EXPECT_EQ(readFile(real), "new\n");
 }
 
 TEST(OutputFile, GivenADeviceWhenWrittenThenItIsWrittenDirectlyAndStaysADevice) {
@@ -141,7 +135,7 @@ TEST(OutputSet, GivenTwoOutputsWhenTheSecondCannotBeCreatedThenTheFirstTargetIsU
     set.add(first).stream() << "new\n";
     EXPECT_THROW(set.add(dir.file("no/such/folder/route.csv")), InputError);
   }
-  EXPECT_EQ(slurp(first), "old\n");
+  EXPECT_EQ(readFile(first), "old\n");
   EXPECT_EQ(filesHolding(dir.path(), "navtmp"), 0);
 }
 
@@ -152,8 +146,8 @@ TEST(OutputSet, GivenTwoOutputsWhenCommittedThenBothHoldTheirText) {
   set.add(dir.file("b.csv")).stream() << "b\n";
   EXPECT_FALSE(fs::exists(dir.file("a.csv")));  // nothing reaches a target before commitAll
   set.commitAll();
-  EXPECT_EQ(slurp(dir.file("a.csv")), "a\n");
-  EXPECT_EQ(slurp(dir.file("b.csv")), "b\n");
+  EXPECT_EQ(readFile(dir.file("a.csv")), "a\n");
+  EXPECT_EQ(readFile(dir.file("b.csv")), "b\n");
 }
 
 TEST(OutputFile, GivenOpenTemporariesWhenASignalHandlerRemovesThemThenNoneIsLeft) {

@@ -12,6 +12,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
 
 namespace nav::test {
@@ -87,6 +88,14 @@ inline double numberAt(const nlohmann::json& j, const std::string& path) {
 }
 inline std::string dataPath(const std::string& name) {
   return std::string(NAV_TEST_DATA_DIR) + "/" + name;
+}
+
+/// The whole file as a string (empty if it cannot be read).
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 /// A fresh temporary directory for one test, removed by the destructor.
