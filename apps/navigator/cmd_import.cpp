@@ -64,7 +64,11 @@ int runImport(const Argv& argv) {
     std::cerr << "navigator import: no drivable road in " << in << ": no map written\n";
     return 1;
   }
-  maps::writeGeoPackage(out, data, in);
+  try {
+    maps::writeGeoPackage(out, data, in, [] { return interrupted(); });
+  } catch (const maps::WriteStopped&) {
+    return interruptedExitStatus();
+  }
   const auto t2 = std::chrono::steady_clock::now();
   const double read_s = std::chrono::duration<double>(t1 - t0).count();
   const double write_s = std::chrono::duration<double>(t2 - t1).count();

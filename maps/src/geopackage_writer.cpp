@@ -268,7 +268,7 @@ class MapTables {
 }  // namespace
 
 void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
-                     const std::string& source) {
+                     const std::string& source, const std::function<bool()>& stop) {
   if (data.roads.empty()) throw InputError(path, 0, "no roads to write: no map written");
   for (const RoadRecord& r : data.roads) {
     for (const LatLon& p : r.points) {
@@ -290,7 +290,11 @@ void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
     db.exec("BEGIN");
     {
       MapTables tables(db);
-      for (const RoadRecord& r : data.roads) tables.road(r);
+      std::size_t n = 0;
+      for (const RoadRecord& r : data.roads) {
+        if (stop && (++n & 1023) == 0 && stop()) throw WriteStopped{};  // `file` cleans up
+        tables.road(r);
+      }
       tables.restrictions(data.restrictions);
       tables.contents();
       tables.metadata(source, data);

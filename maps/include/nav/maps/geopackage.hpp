@@ -6,6 +6,7 @@
 /// ODbL attribution). GDAL and QGIS open it as is.
 
 #include <array>
+#include <functional>
 #include <string>
 
 #include "nav/maps/road_network_data.hpp"
@@ -31,8 +32,12 @@ struct MapInfo {
 /// Writes `data` to `path` atomically (a temporary file renamed at the end; nothing is left on
 /// failure). Throws nav::InputError if the file cannot be written, or if `data` has no road or
 /// a vertex that is not a coordinate (a map is never written that the reader would refuse).
+/// `stop` (optional) is asked every 1,024 roads; when it says yes the write ends, nothing is
+/// left, and WriteStopped is thrown.
 void writeGeoPackage(const std::string& path, const RoadNetworkData& data,
-                     const std::string& source);
+                     const std::string& source, const std::function<bool()>& stop = {});
+/// Thrown by writeGeoPackage when its `stop` asked it to.
+struct WriteStopped {};
 
 /// Opens `path` read-only (nothing written beside it, so read-only media work) and loads every
 /// road and restriction. Throws nav::InputError for a missing file, a file that is not a
