@@ -5,6 +5,7 @@ add_library(nav_maps
   src/memory_road_network.cpp
   src/router.cpp
   src/osm_import.cpp
+  src/pbf_check.cpp
   src/geopackage_writer.cpp
   src/geopackage_reader.cpp)
 add_library(nav::maps ALIAS nav_maps)

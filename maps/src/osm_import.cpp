@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "nav/core/input_error.hpp"
+#include "pbf_check.hpp"
 
 namespace nav::maps {
 namespace {
@@ -216,6 +217,7 @@ RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
   stats = {};
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the file");
+  if (osmium::io::File(path).format() == osmium::io::file_format::pbf) checkPbfBlobHeaders(path);
   RoadHandler handler(opt, stats);
   readOsmFile(path, st, handler, progress);
   if (stats.ways_read == 0 && stats.nodes_read == 0) {

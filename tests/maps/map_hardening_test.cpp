@@ -152,6 +152,19 @@ TEST(MapHardening, GivenABrokenPbfWhenImportedAHundredTimesThenNoDescriptorIsLef
   EXPECT_EQ(openDescriptorCount(), before);
 }
 
+TEST(MapHardening, GivenAPbfWhoseSecondBlobHeaderHasNoTypeWhenImportedThenItIsRefusedWithWhere) {
+  // Found by fuzz_osm_pbf: libosmium passed the missing type's null pointer to strncmp.
+  try {
+    OsmImportStats stats;
+    importOsm(dataPath("fuzz/pbf_blob_header_without_type.osm.pbf"), {}, stats, {});
+    FAIL() << "the broken PBF was imported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("PBF blob header at byte 92: type '', expected OSMData"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MapHardening, GivenAMapInAFolderWhenReadThenNothingIsWrittenBesideIt) {
   TempDir dir;
   const std::string map = monacoMap(dir);
