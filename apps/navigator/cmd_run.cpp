@@ -1,6 +1,9 @@
 // navigator run: replays a recorded drive through the engine (one coupled filter over heading,
 // gyro, compass calibration, position and scales; GPS; the map when given) and writes
 // TRACK.csv, one row per gyro sample.
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 
 #include "args.hpp"
@@ -32,6 +35,7 @@ constexpr const char* kHelp =
     "prints a summary; with truth columns in the log, also the heading and position errors,\n"
     "how often they were within 1, 2 and 3 reported sd, and the drift over each --gps-outage.\n"
     "Without GPS and without --start, heading still runs and the position columns stay empty.\n"
+    "--out - writes the track to standard output (the summary then goes to standard error).\n"
     "\n";
 
 /// Every output but the track, staged in `outputs` (committed with the track, or not at all).
@@ -95,6 +99,12 @@ int runRun(const Argv& argv) {
   if (replay.interrupted) return interruptedExitStatus();
   writeOutputs(opt, setup, replay, engine, sink.exported(), outputs);
   outputs.commitAll();
+  if (opt.out_path == "-") {
+    // Standard output carried the track: the summary goes to standard error.
+    std::cout.flush();
+    std::fflush(stdout);
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  }
 
   const RunReport report{
       opt, setup, replay, sink.scorer(), sink.trackRows(), engine.diagnostics(), engine.estimate()};

@@ -105,6 +105,27 @@ TEST_F(Hardening, GivenATraceFarFromTheMapWhenMatchedThenExit1AndNoOutput) {
   EXPECT_EQ(listing(work_.path()), "far.gpx\n");
 }
 
+TEST_F(Hardening, GivenOutToStandardOutputOrAFifoWhenRunThenTheTrackIsStreamedWhole) {
+  const std::string file = work_.file("t.csv"), piped = work_.file("piped.csv");
+  ASSERT_EQ(
+      runCommand(navigator() + " run --quiet --drive " + drive() + " --out " + file).exit_code, 0);
+  // (In a subshell: runCommand sends the whole command's stderr to its output.)
+  const auto r = runCommand("(" + navigator() + " run --quiet --drive " + drive() + " --out - > " +
+                            piped + " 2> " + work_.file("summary.txt") + ")");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(readFile(piped), readFile(file));  // stdout holds the track and nothing else
+  EXPECT_NE(readFile(work_.file("summary.txt")).find("track rows: 3000"), std::string::npos);
+  // A FIFO is written as it goes (no temporary file, no rename over it).
+  const std::string fifo = work_.file("track.fifo");
+  ASSERT_EQ(runCommand("mkfifo " + fifo).exit_code, 0);
+  const auto f =
+      runCommand("cat " + fifo + " > " + work_.file("from_fifo.csv") + " & " + navigator() +
+                 " run --quiet --drive " + drive() + " --out " + fifo + " > /dev/null; wait");
+  EXPECT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(readFile(work_.file("from_fifo.csv")), readFile(file));
+  EXPECT_EQ(runCommand("test -p " + fifo + " && echo fifo").output, "fifo\n");
+}
+
 TEST_F(Hardening, GivenAnExtractWithoutRoadsWhenImportedThenExit1AndNoMap) {
   const std::string osm = work_.write(
       "paths.osm",
