@@ -168,16 +168,27 @@ bool Engine::bridgeGyroGap(double time_s) {
   step.dt_s = dt;
   step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // no turn: (Omega_o - b) / (1 + e) = 0
   step.distance_m = takeDistance(time_s, dt);
-  if (recorder_) recorder_->beforePredict(filter_);
-  filter_.predict(step);
-  if (recorder_) recorder_->afterPredict(time_s, step, filter_);
+  predictStep(time_s, step);
+  afterMeasurements(time_s);
+  return true;
+}
+
+void Engine::predictStep(double time_s, const MotionStep& step) {
+  if (step.dt_s > 0.0) {
+    if (recorder_) recorder_->beforePredict(filter_);
+    filter_.predict(step);
+    if (recorder_) recorder_->afterPredict(time_s, step, filter_);
+  }
   afterMotion(time_s, step);
+}
+
+void Engine::afterMeasurements(double time_s) {
   feedMap(time_s);
   if (filter_.positionKnown()) {
     history_.push(time_s, {filter_.state()(kEast), filter_.state()(kNorth)},
                   filter_.state()(kTheta));
   }
-  return true;
+  maybeRecentre();
 }
 
 void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
@@ -197,12 +208,7 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
     if (filter_.headingKnown()) filter_.widen(kTheta, unknown * unknown);
     step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // integrate no turn over it
   }
-  if (dt_s > 0.0) {
-    if (recorder_) recorder_->beforePredict(filter_);
-    filter_.predict(step);
-    if (recorder_) recorder_->afterPredict(time_s, step, filter_);
-  }
-  afterMotion(time_s, step);
+  predictStep(time_s, step);
   if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {
     const UpdateResult r = filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable);
     if (auto widen = standstill_.record(time_s, r, filter_)) {
@@ -213,12 +219,7 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
                          filter_);
     }
   }
-  feedMap(time_s);
-  if (filter_.positionKnown()) {
-    history_.push(time_s, {filter_.state()(kEast), filter_.state()(kNorth)},
-                  filter_.state()(kTheta));
-  }
-  maybeRecentre();
+  afterMeasurements(time_s);
 }
 
 void Engine::afterMotion(double time_s, const MotionStep& step) {

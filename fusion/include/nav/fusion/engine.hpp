@@ -99,6 +99,10 @@ class Engine {
   bool implausibleOdometerStep(const OdometerSample& s) const;
   void integrateGyro(double time_s, double dt_s, double rate_rad_s);
   void afterMotion(double time_s, const MotionStep& step);
+  /// One prediction over `step` (the smoother's recorder told), then afterMotion.
+  void predictStep(double time_s, const MotionStep& step);
+  /// After a step's measurements: the map epoch, the motion history, the frame's re-centring.
+  void afterMeasurements(double time_s);
   void feedMap(double time_s);
   void applyMapEpoch(const MapEpoch& epoch);
   template <int M>
