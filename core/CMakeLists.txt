@@ -15,7 +15,8 @@ add_library(nav_core
   src/output_file.cpp
   src/line_input.cpp
   src/track_reader.cpp
-  src/key_value_file.cpp)
+  src/key_value_file.cpp
+  src/spooled_input.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(ZLIB REQUIRED)

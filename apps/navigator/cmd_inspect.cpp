@@ -10,10 +10,12 @@
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_summary.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/line_input.hpp"
 #include "nav/core/local_frame.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/maps/geopackage.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -67,7 +69,11 @@ void printSummary(const std::string& path, const DriveLogReader& reader, const D
   }
 }
 
+/// True for an SQLite file (a map). Reads 16 bytes of a regular file only: a pipe or FIFO is
+/// read once, by the trace or drive-log reader.
 bool isSqlite(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   char head[16] = {};
   in.read(head, 16);
@@ -97,23 +103,11 @@ void printMap(const std::string& path) {
   std::printf("attribution: %s\n", m.attribution.c_str());
 }
 
-/// '<' starts GPX and '$' NMEA (after any spaces or a byte order mark); else not a trace.
-char traceKind(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char c = 0;
-  while (in.get(c)) {
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || static_cast<unsigned char>(c) >= 0xEF)
-      continue;
-    return c == '<' || c == '$' ? c : 0;
-  }
-  return 0;
-}
-
 std::string timeText(double t) {
   if (!std::isfinite(t)) return "-";
-  if (t < 86400.0 * 2) {  // NMEA without dates: seconds of the day
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.2f s of the day", t);
+  if (t < 86400.0 * 2) {  // NMEA without any date: seconds after the first midnight
+    char buf[48];
+    std::snprintf(buf, sizeof(buf), "%.2f s after midnight (no date)", t);
     return buf;
   }
   const std::time_t secs = static_cast<std::time_t>(std::floor(t));
@@ -130,6 +124,13 @@ void printTrace(const std::string& path, const gps::GpsTrace& tr, double gap_s) 
   std::printf("fixes: %zu (skipped: %zu implausible, %zu bad checksum, %zu without a fix)\n",
               f.size(), tr.counts.skipped_invalid, tr.counts.skipped_checksum,
               tr.counts.skipped_no_fix);
+  if (tr.format == "nmea") {
+    const gps::NmeaCounts& n = tr.nmea;
+    std::printf(
+        "nmea: %zu sentences in %zu epochs; %zu without a checksum (kept), %zu lines not NMEA "
+        "(skipped), %zu fixes without a date\n",
+        n.sentences, n.epochs, n.no_checksum, n.not_nmea, n.undated);
+  }
   if (f.empty()) return;
   std::size_t timed = 0, gaps = 0, with_speed = 0, with_course = 0;
   double longest = 0.0, distance_m = 0.0;
@@ -192,15 +193,18 @@ int runInspect(const Argv& argv) {
   const double gap_s = args.number("gap-s").value_or(1.0);
   if (gap_s <= 0.0) throw UsageError("option --gap-s must be positive");
 
-  if (isSqlite(path)) {
+  if (!isStdStream(path) && isSqlite(path)) {
     printMap(path);
     return 0;
   }
-  if (const char kind = traceKind(path)) {
-    printTrace(path, kind == '<' ? gps::readGpx(path) : gps::readNmea(path), gap_s);
+  LineInput in(path);  // read once: standard input and pipes work
+  const gps::TraceFormat format = gps::sniffTraceFormat(in);
+  if (format != gps::TraceFormat::kDriveLog) {
+    printTrace(path, format == gps::TraceFormat::kGpx ? gps::readGpx(in) : gps::readNmea(in),
+               gap_s);
     return 0;
   }
-  DriveLogReader reader(path);
+  DriveLogReader reader(std::move(in));
   if (!reader.unknownColumns().empty()) {
     std::cerr << "navigator: " << path << ": ignoring unknown columns:";
     for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;

@@ -122,6 +122,10 @@ void printSummary(const MatchOptions& opt, const gps::GpsTrace& trace,
       "without a fix\n",
       trace.format.c_str(), kept, trace.fixes.size(), trace.counts.skipped_invalid,
       trace.counts.skipped_checksum, trace.counts.skipped_no_fix);
+  if (trace.format == "nmea" && (trace.nmea.no_checksum > 0 || trace.nmea.not_nmea > 0)) {
+    std::printf("nmea: %zu sentences without a checksum (kept), %zu lines not NMEA (skipped)\n",
+                trace.nmea.no_checksum, trace.nmea.not_nmea);
+  }
   std::printf("matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road)\n",
               matched, kept, res.pieces.size(), res.breaks, res.unmatched);
   std::printf("map load %.3f s, reading and matching %.3f s (%.0f fixes/s)\n", load_s, match_s,
@@ -159,20 +163,23 @@ int runMatch(const Argv& argv) {
   const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, opt.cfg);
   const auto t2 = std::chrono::steady_clock::now();
   if (interrupted()) return interruptedExitStatus();
-  printSummary(opt, trace, res, obs.size(), std::chrono::duration<double>(t1 - t0).count(),
-               std::chrono::duration<double>(t2 - t1).count());
   const bool any = std::any_of(res.epochs.begin(), res.epochs.end(),
                                [](const mapmatch::MatchedEpoch& e) { return e.matched; });
+  if (any) {
+    OutputSet files;
+    mapmatch::writeRouteCsv(files.add(opt.route_path).stream(),
+                            mapmatch::routeNodes(net, res.pieces));
+    if (opt.points_path)
+      writePoints(files.add(*opt.points_path).stream(), trace, net, res, fix_index);
+    files.commitAll();
+    summaryToStandardErrorIfStreamed(outputs);
+  }
+  printSummary(opt, trace, res, obs.size(), std::chrono::duration<double>(t1 - t0).count(),
+               std::chrono::duration<double>(t2 - t1).count());
   if (!any) {
     std::cerr << "navigator match: nothing matched: no output written\n";
     return 1;
   }
-  OutputSet files;
-  mapmatch::writeRouteCsv(files.add(opt.route_path).stream(),
-                          mapmatch::routeNodes(net, res.pieces));
-  if (opt.points_path)
-    writePoints(files.add(*opt.points_path).stream(), trace, net, res, fix_index);
-  files.commitAll();
   return 0;
 }
 

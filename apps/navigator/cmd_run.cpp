@@ -1,7 +1,6 @@
 // navigator run: replays a recorded drive through the engine (one coupled filter over heading,
 // gyro, compass calibration, position and scales; GPS; the map when given) and writes
 // TRACK.csv, one row per gyro sample.
-#include <unistd.h>
 
 #include <cstdio>
 #include <iostream>
@@ -9,6 +8,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "nav/core/output_file.hpp"
+#include "nav/core/spooled_input.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "run_options.hpp"
 #include "run_replay.hpp"
@@ -87,6 +87,9 @@ int runRun(const Argv& argv) {
     return 0;
   }
   refuseClobbering(opt);
+  // run reads the drive twice (the first fix, then the replay): a pipe is copied first.
+  const SpooledInput drive_input(opt.drive_path);
+  opt.drive_read_path = drive_input.readPath();
   RunSetup setup;
   prepareRun(opt, setup);
   fusion::Engine engine(opt.engine, setup.map ? &*setup.map : nullptr);
@@ -99,12 +102,10 @@ int runRun(const Argv& argv) {
   if (replay.interrupted) return interruptedExitStatus();
   writeOutputs(opt, setup, replay, engine, sink.exported(), outputs);
   outputs.commitAll();
-  if (opt.out_path == "-") {
-    // Standard output carried the track: the summary goes to standard error.
-    std::cout.flush();
-    std::fflush(stdout);
-    ::dup2(STDERR_FILENO, STDOUT_FILENO);
-  }
+  // Standard output carried an output: the summary goes to standard error.
+  summaryToStandardErrorIfStreamed({opt.out_path, opt.route_out.value_or(""),
+                                    opt.geojson_path.value_or(""), opt.gpx_path.value_or(""),
+                                    opt.state_path.value_or("")});
 
   const RunReport report{
       opt, setup, replay, sink.scorer(), sink.trackRows(), engine.diagnostics(), engine.estimate()};

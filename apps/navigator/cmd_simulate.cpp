@@ -130,6 +130,7 @@ int runSimulate(const Argv& argv) {
   }
   if (truth_path) writeTruthRoute(files.add(*truth_path).stream(), net, drive);
   files.commitAll();
+  summaryToStandardErrorIfStreamed(outputs);
   std::printf("navigator simulate: %s on %s, scenario %s, seed %llu (simulated data)\n",
               out_path.c_str(), map_path.c_str(), name.c_str(),
               static_cast<unsigned long long>(cfg.seed));

@@ -23,6 +23,11 @@ int runSimulate(const Argv& args);
 /// and ends the process with interruptedExitStatus().
 void installInterruptHandler();
 bool interrupted();
+/// When one of `outputs` is `-` (standard output), the summary a command prints afterwards must
+/// not mix with that data: flushes standard output and points it at standard error from now on.
+/// Call it after the outputs are committed.
+void summaryToStandardErrorIfStreamed(const std::vector<std::string>& outputs);
+
 /// 128 + the signal's number: 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP.
 int interruptedExitStatus();
 

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -46,6 +47,16 @@ constexpr const char* kMainHelp =
     "interrupted by SIGINT (Ctrl-C) / SIGTERM / SIGHUP (no output is left half-written).\n";
 
 }  // namespace
+
+void summaryToStandardErrorIfStreamed(const std::vector<std::string>& outputs) {
+  for (const std::string& o : outputs) {
+    if (o != "-") continue;
+    std::cout.flush();
+    std::fflush(stdout);
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    return;
+  }
+}
 
 void installInterruptHandler() {
   struct sigaction sa {};

@@ -142,6 +142,7 @@ namespace {
 void readPaths(const Args& args, RunOptions& o) {
   const bool print_only = args.has("print-config");
   o.drive_path = print_only ? args.value("drive").value_or("") : args.required("drive");
+  o.drive_read_path = o.drive_path;
   o.out_path = print_only ? args.value("out").value_or("") : args.required("out");
   o.map_path = args.value("map");
   o.geojson_path = args.value("geojson");

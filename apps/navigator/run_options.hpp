@@ -26,6 +26,8 @@ std::optional<CompassAxes> parseCompassAxes(const std::string& text);
 
 struct RunOptions {
   std::string drive_path;
+  /// The file the readers open: drive_path, or its spooled copy when it is a pipe (cmd_run).
+  std::string drive_read_path;
   std::string out_path;
   std::optional<std::string> map_path;
   std::optional<std::string> config_path;

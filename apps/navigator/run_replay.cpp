@@ -73,7 +73,7 @@ class Replay {
 };
 
 ReplayResult Replay::run() {
-  DriveLogReader reader(opt_.drive_path);
+  DriveLogReader reader(LineInput(opt_.drive_read_path, opt_.drive_path));
   if (!reader.unknownColumns().empty()) {
     std::cerr << "navigator run: " << opt_.drive_path << ": ignoring unknown columns:";
     for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;

@@ -17,7 +17,7 @@ namespace {
 /// The first GPS fix of the log, for the magnetic model's position (reads until one is found).
 std::optional<GpsFix> firstFix(const RunOptions& o) {
   if (o.gps_off) return std::nullopt;
-  DriveLogReader r(o.drive_path);
+  DriveLogReader r(LineInput(o.drive_read_path, o.drive_path));
   DriveLogRow row;
   while (r.next(row)) {
     auto f = gpsFromRow(row);

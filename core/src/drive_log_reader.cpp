@@ -38,7 +38,9 @@ std::optional<DriveColumn> driveLogColumnFromName(std::string_view name) {
   return std::nullopt;
 }
 
-DriveLogReader::DriveLogReader(const std::string& path) : path_(path), in_(path) {
+DriveLogReader::DriveLogReader(const std::string& path) : DriveLogReader(LineInput(path)) {}
+
+DriveLogReader::DriveLogReader(LineInput in) : path_(in.path()), in_(std::move(in)) {
   file_size_ = in_.fileSize();
   if (!readLine(line_)) fail("the file is empty: no header row with time_s");
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
@@ -85,7 +87,7 @@ void DriveLogReader::fail(const std::string& problem) const {
 bool DriveLogReader::readLine(std::string& line) {
   while (true) {
     if (!in_.getline(line)) return false;  // its errors name the file and the line
-    ++line_number_;
+    line_number_ = in_.lineNumber();
     if (line_number_ == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
       line.erase(0, 3);  // UTF-8 byte order mark
     }

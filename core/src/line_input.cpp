@@ -1,5 +1,6 @@
 #include "nav/core/line_input.hpp"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cerrno>
@@ -10,26 +11,49 @@
 
 namespace nav {
 
-LineInput::LineInput(const std::string& path) : path_(path) {
-  gzFile f = gzopen(path.c_str(), "rb");
+LineInput::LineInput(const std::string& path) : LineInput(path, path) {}
+
+LineInput::LineInput(const std::string& path, const std::string& display_name)
+    : path_(display_name) {
+  gzFile f = nullptr;
+  if (isStdStream(path)) {
+    // A duplicate, so that gzclose leaves the process's standard input open.
+    const int fd = ::dup(STDIN_FILENO);
+    if (fd >= 0) f = gzdopen(fd, "rb");
+    if (!f && fd >= 0) ::close(fd);
+  } else {
+    f = gzopen(path.c_str(), "rb");
+  }
   if (!f) {
-    throw InputError(path, 0, "cannot open the file: " + std::string(std::strerror(errno)));
+    throw InputError(display_name, 0, "cannot open the file: " + std::string(std::strerror(errno)));
   }
   gzbuffer(f, 1 << 17);
-  file_ = f;
+  file_.reset(f);
   std::error_code ec;
-  file_size_ = std::filesystem::file_size(path, ec);
-  if (ec) file_size_ = 0;
+  if (!isStdStream(path) && std::filesystem::is_regular_file(path, ec)) {
+    file_size_ = std::filesystem::file_size(path, ec);
+    if (ec) file_size_ = 0;
+  }
 }
 
-LineInput::~LineInput() {
-  if (file_) gzclose(static_cast<gzFile>(file_));
+void LineInput::GzClose::operator()(void* gz_file) const { gzclose(static_cast<gzFile>(gz_file)); }
+
+LineInput::~LineInput() = default;
+
+void LineInput::ungetLine(std::string line) {
+  pushed_back_ = std::move(line);
+  --line_number_;
 }
 
 bool LineInput::getline(std::string& line) {
   line.clear();
   ++line_number_;
-  auto* f = static_cast<gzFile>(file_);
+  if (pushed_back_) {
+    line = std::move(*pushed_back_);
+    pushed_back_.reset();
+    return true;
+  }
+  auto* f = static_cast<gzFile>(file_.get());
   while (true) {
     if (!gzgets(f, buffer_, sizeof(buffer_))) {
       int err = Z_OK;
@@ -54,7 +78,7 @@ bool LineInput::getline(std::string& line) {
 }
 
 std::uint64_t LineInput::bytesRead() const {
-  const auto off = gzoffset(static_cast<gzFile>(file_));
+  const auto off = gzoffset(static_cast<gzFile>(file_.get()));
   return off < 0 ? file_size_ : static_cast<std::uint64_t>(off);
 }
 

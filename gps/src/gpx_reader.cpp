@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -97,8 +96,11 @@ void XMLCALL onEnd(void* data, const char* name) {
 }  // namespace
 
 GpsTrace readGpx(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open the file");
+  LineInput in(path);
+  return readGpx(in);
+}
+
+GpsTrace readGpx(LineInput& in) {
   GpsTrace trace;
   trace.format = "gpx";
   GpxState state;
@@ -107,21 +109,21 @@ GpsTrace readGpx(const std::string& path) {
   XML_SetUserData(p, &state);
   XML_SetElementHandler(p, onStart, onEnd);
   XML_SetCharacterDataHandler(p, onText);
-  char buf[1 << 16];
-  bool done = false;
-  while (!done) {
-    in.read(buf, sizeof(buf));
-    const auto n = static_cast<int>(in.gcount());
-    done = n < static_cast<int>(sizeof(buf));
-    if (XML_Parse(p, buf, n, done) == XML_STATUS_ERROR) {
-      const std::size_t line = XML_GetCurrentLineNumber(p);
+  std::string line;
+  const std::size_t lines_before = in.lineNumber();  // blank lines a format sniff read
+  bool more = true;
+  while (more) {
+    more = in.getline(line);
+    if (more) line.push_back('\n');
+    if (XML_Parse(p, line.data(), static_cast<int>(line.size()), !more) == XML_STATUS_ERROR) {
+      const std::size_t line_no = lines_before + XML_GetCurrentLineNumber(p);
       const std::string why = XML_ErrorString(XML_GetErrorCode(p));
       XML_ParserFree(p);
-      throw InputError(path, line, "broken XML: " + why);
+      throw InputError(in.path(), line_no, "broken XML: " + why);
     }
   }
   XML_ParserFree(p);
-  if (!state.saw_gpx) throw InputError(path, 0, "not a GPX file (no <gpx> element)");
+  if (!state.saw_gpx) throw InputError(in.path(), 0, "not a GPX file (no <gpx> element)");
   return trace;
 }
 

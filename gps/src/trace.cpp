@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <ctime>
-#include <fstream>
 
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_samples.hpp"
@@ -83,8 +82,10 @@ class MotionBetweenFixes {
 
 }  // namespace
 
-GpsTrace readDriveLogTrace(const std::string& path) {
-  DriveLogReader reader(path);
+GpsTrace readDriveLogTrace(const std::string& path) { return readDriveLogTrace(LineInput(path)); }
+
+GpsTrace readDriveLogTrace(LineInput in) {
+  DriveLogReader reader(std::move(in));
   GpsTrace trace;
   trace.format = "drive-log";
   DriveLogRow row;
@@ -106,16 +107,34 @@ GpsTrace readDriveLogTrace(const std::string& path) {
   return trace;
 }
 
-GpsTrace readGpsTrace(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the file");
-  char c = 0;
-  while (in.get(c) && (c == ' ' || c == '\n' || c == '\r' || c == '\t' || c == '\xEF' ||
-                       c == '\xBB' || c == '\xBF')) {
+TraceFormat sniffTraceFormat(LineInput& in) {
+  std::string line;
+  while (in.getline(line)) {
+    std::size_t i = 0;
+    if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i == line.size()) continue;
+    const char c = line[i];
+    in.ungetLine(std::move(line));
+    if (c == '<') return TraceFormat::kGpx;
+    if (c == '$' || c == '{') return TraceFormat::kNmea;
+    return TraceFormat::kDriveLog;
   }
-  if (c == '<') return readGpx(path);
-  if (c == '$') return readNmea(path);
-  return readDriveLogTrace(path);
+  in.ungetLine(std::string());
+  return TraceFormat::kDriveLog;  // empty: the drive-log reader says so
+}
+
+GpsTrace readGpsTrace(const std::string& path) {
+  LineInput in(path);
+  switch (sniffTraceFormat(in)) {
+    case TraceFormat::kGpx:
+      return readGpx(in);
+    case TraceFormat::kNmea:
+      return readNmea(in);
+    case TraceFormat::kDriveLog:
+      break;
+  }
+  return readDriveLogTrace(std::move(in));
 }
 
 }  // namespace nav::gps

@@ -68,7 +68,7 @@ TEST(GpxReader, GivenBrokenXmlOrImpossibleFixesWhenReadThenLineNamedOrFixSkipped
 }
 
 TEST(NmeaReader,
-     GivenGgaAndRmcWhenReadThenFixesCarryTimeDateSpeedAndCourseAndBadChecksumsAreSkipped) {
+     GivenGgaAndRmcWhenReadThenEachEpochIsOneFixWithDateSpeedAndCourseAndBadChecksumsSkipped) {
   TempDir dir;
   std::string text;
   text += nmea("GPRMC,123519.00,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W");
@@ -80,26 +80,40 @@ TEST(NmeaReader,
   const auto path = dir.write("t.nmea", text);
   const GpsTrace t = readGpsTrace(path);
   EXPECT_EQ(t.format, "nmea");
-  ASSERT_EQ(t.fixes.size(), 2u);
+  // 12:35:19 (RMC alone), 12:35:20 (GGA + RMC), 12:35:22 (GN talker); 12:35:21's only sentence
+  // has a bad checksum and 12:35:23 has no fix.
+  ASSERT_EQ(t.fixes.size(), 3u);
   EXPECT_EQ(t.counts.skipped_checksum, 1u);
   EXPECT_EQ(t.counts.skipped_no_fix, 1u);
-  EXPECT_NEAR(t.fixes[0].lat_deg, 48.1173, 1e-4);
-  EXPECT_NEAR(t.fixes[0].lon_deg, 11.516667, 1e-5);
-  EXPECT_NEAR(t.fixes[0].speed_mps, 22.4 * 1852.0 / 3600.0, 1e-6);
-  EXPECT_DOUBLE_EQ(t.fixes[0].course_deg, 84.4);
-  EXPECT_DOUBLE_EQ(t.fixes[0].hdop, 0.9);
-  EXPECT_DOUBLE_EQ(t.fixes[0].time_s, parseIsoTime("1994-03-23T12:35:20Z"));
-  EXPECT_LT(t.fixes[1].lat_deg, 0.0);
-  EXPECT_LT(t.fixes[1].lon_deg, 0.0);
+  EXPECT_TRUE(std::isnan(t.fixes[0].hdop));  // RMC has none
+  const GpsFix& f = t.fixes[1];
+  EXPECT_NEAR(f.lat_deg, 48.1173, 1e-4);
+  EXPECT_NEAR(f.lon_deg, 11.516667, 1e-5);
+  EXPECT_NEAR(f.speed_mps, 22.4 * 1852.0 / 3600.0, 1e-6);
+  EXPECT_DOUBLE_EQ(f.course_deg, 84.4);
+  EXPECT_DOUBLE_EQ(f.hdop, 0.9);
+  EXPECT_DOUBLE_EQ(f.alt_m, 545.4);
+  EXPECT_DOUBLE_EQ(f.time_s, parseIsoTime("1994-03-23T12:35:20Z"));
+  EXPECT_LT(t.fixes[2].lat_deg, 0.0);
+  EXPECT_LT(t.fixes[2].lon_deg, 0.0);
+  EXPECT_DOUBLE_EQ(t.fixes[2].time_s, parseIsoTime("1994-03-23T12:35:22Z"));
 }
 
-TEST(NmeaReader, GivenALineThatIsNotASentenceWhenReadThenExit2WithItsLine) {
+TEST(NmeaReader, GivenALineThatIsNotASentenceWhenReadThenItIsCountedAndTheFixesKept) {
   TempDir dir;
   const auto path = dir.write(
       "t.nmea", nmea("GPGGA,123520,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,") +
-                    nmea("GPGGA,123521,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,") +
-                    "garbage here\n");
-  EXPECT_EQ(errorLine(path), 3u);
+                    "garbage here\n" +
+                    nmea("GPGGA,123521,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"));
+  const GpsTrace t = readGpsTrace(path);
+  EXPECT_EQ(t.fixes.size(), 2u);
+  EXPECT_EQ(t.nmea.not_nmea, 1u);
+}
+
+TEST(NmeaReader, GivenLinesButNoSentenceWhenReadThenExit2NamingTheFile) {
+  TempDir dir;
+  const auto path = dir.write("t.nmea", "{\"class\":\"VERSION\"}\n{\"class\":\"DEVICES\"}\n");
+  EXPECT_THROW(readGpsTrace(path), InputError);
 }
 
 TEST(TraceTime, GivenIsoTimesWhenParsedThenOffsetsAndFractionsCount) {

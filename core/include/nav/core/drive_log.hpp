@@ -80,6 +80,8 @@ class DriveLogReader {
  public:
   /// Opens `path` and reads its header. Throws InputError if it cannot be read or is invalid.
   explicit DriveLogReader(const std::string& path);
+  /// Reads from an input already open (its pushed-back line included), e.g. standard input.
+  explicit DriveLogReader(LineInput in);
 
   /// Reads the next data row into `row`. Returns false at the end of the file.
   bool next(DriveLogRow& row);

@@ -1,14 +1,17 @@
 #pragma once
 /// @file trace.hpp
-/// Plain GPS traces for `navigator match`: GPX 1.0 and 1.1, NMEA 0183 (GGA and RMC, checksums
-/// verified) and drive logs. A file that breaks its format throws nav::InputError with its line;
-/// a fix with impossible values is counted and skipped.
+/// Plain GPS traces for `navigator match`: GPX 1.0 and 1.1, NMEA 0183 (sentences grouped by
+/// epoch, nmea_stream.hpp) and drive logs, each plain or gzip-compressed, from a file, a pipe or
+/// standard input (`-`), read once. A file that breaks its format throws nav::InputError with its
+/// line; a fix with impossible values is counted and skipped.
 
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "nav/core/line_input.hpp"
 #include "nav/core/samples.hpp"
+#include "nav/gps/nmea_stream.hpp"
 
 namespace nav::gps {
 
@@ -20,8 +23,8 @@ struct TraceCounts {
 };
 
 /// A trace: fixes in file order. time_s is seconds since 1970 (UTC) for GPX and NMEA with a
-/// date, seconds of the day for NMEA without RMC dates, the log's own clock for drive logs,
-/// and NaN for GPX points without <time>.
+/// date, seconds since the first fix's midnight for NMEA without any date, the log's own clock for
+/// drive logs, and NaN for GPX points without <time>.
 struct GpsTrace {
   std::vector<GpsFix> fixes;
   /// Distance travelled since the previous fix by the car's odometer, when the trace came from a
@@ -31,13 +34,24 @@ struct GpsTrace {
   /// NaN otherwise).
   std::vector<double> turn_step_deg;
   TraceCounts counts;
+  NmeaCounts nmea;     ///< what the NMEA reader saw (zero for other formats)
   std::string format;  ///< "gpx", "nmea", "drive-log"
 };
 
 GpsTrace readGpx(const std::string& path);
+GpsTrace readGpx(LineInput& in);
 GpsTrace readNmea(const std::string& path);
+GpsTrace readNmea(LineInput& in);
 GpsTrace readDriveLogTrace(const std::string& path);
-/// Picks the reader by content: '<' starts GPX, '$' NMEA, anything else a drive log.
+GpsTrace readDriveLogTrace(LineInput in);
+
+/// The format of a trace, told by its first non-blank line.
+enum class TraceFormat { kGpx, kNmea, kDriveLog };
+/// Reads lines up to the first non-blank one, gives it back to `in` and names the format: '<'
+/// starts GPX, '$' NMEA, '{' a `gpspipe -r` capture (gpsd JSON among NMEA), anything else a
+/// drive log. A UTF-8 byte order mark is skipped.
+TraceFormat sniffTraceFormat(LineInput& in);
+/// Picks the reader by content (sniffTraceFormat) and reads the file once.
 GpsTrace readGpsTrace(const std::string& path);
 
 /// "2010-01-01T01:00:53Z" (fractions and offsets allowed) to seconds since 1970; NaN if bad.
