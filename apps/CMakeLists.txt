@@ -9,7 +9,6 @@ add_executable(navigator
   navigator/cmd_eval.cpp
   navigator/cmd_simulate.cpp
   navigator/run_options.cpp
-  navigator/config_keys.cpp
   navigator/run_setup.cpp
   navigator/run_replay.cpp
   navigator/run_summary.cpp

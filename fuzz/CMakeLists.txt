@@ -21,7 +21,6 @@ nav_fuzzer(route_csv SOURCES fuzz_route_csv.cpp LIBS nav::core)
 nav_fuzzer(state SOURCES fuzz_state.cpp LIBS nav::fusion)
 nav_fuzzer(config
   SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/run_options.cpp
-          ${PROJECT_SOURCE_DIR}/apps/navigator/config_keys.cpp
           ${PROJECT_SOURCE_DIR}/apps/navigator/args.cpp
   LIBS nav::fusion)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)

@@ -3,7 +3,7 @@
 
 Walks the EngineConfig struct tree in the project's headers (members with a scalar type:
 double, int, bool, std::size_t, ...), builds each field's path ("compass.fit.grid_step_deg")
-and compares with the NAV_CONFIG_KEY entries of apps/navigator/config_keys.cpp. Prints the
+and compares with the NAV_CONFIG_KEY entries of fusion/src/config_keys.cpp. Prints the
 fields without a key and the keys without a field; exit status 1 when there are any.
 Usage: check_config_keys.py [PROJECT_DIR]
 """
@@ -77,7 +77,7 @@ def main():
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".").resolve()
     bodies = struct_bodies(root)
     fields = {p for p in paths(bodies, "EngineConfig") if p not in NOT_KEYS}
-    keys_text = (root / "apps/navigator/config_keys.cpp").read_text()
+    keys_text = (root / "fusion/src/config_keys.cpp").read_text()
     keys = set(re.findall(r"^\s*NAV_CONFIG_KEY\(([\w.]+)\)", keys_text, re.M))
     missing, extra = sorted(fields - keys), sorted(keys - fields)
     for f in missing:

@@ -4,7 +4,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "config_keys.hpp"
+#include "nav/fusion/config_file.hpp"
+#include "nav/fusion/config_keys.hpp"
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -36,71 +37,16 @@ double gyroSign(const std::string& text, const std::string& where) {
   throw UsageError(where + ": gyro sign must be 1 or -1, not '" + text + "'");
 }
 
-/// One `key = value` line of a config file; `where` is "path:line" for messages.
-void applyConfigLine(const std::string& key, const std::string& val, const std::string& path,
-                     std::size_t n, RunOptions& o) {
-  if (key == "compass_axes") {
-    auto ax = parseCompassAxes(val);
-    if (!ax) throw InputError(path, n, "compass_axes: '" + val + "' is not like x,-y");
-    o.compass_axes = *ax;
-  } else if (key == "date") {
-    o.date = val;
-  } else if (key == "declination_deg") {
-    auto d = parseFiniteDouble(val);
-    if (!d) throw InputError(path, n, "declination_deg: '" + val + "' is not a number");
-    o.declination_deg = d;
-  } else if (key == "gyro_sign") {
-    o.engine.gyro_sign = gyroSign(val, path + ":" + std::to_string(n));
-  } else {
-    bool deprecated = false;
-    const ConfigKey* k = findConfigKey(key, deprecated);
-    if (!k) throw InputError(path, n, "unknown setting '" + key + "'");
-    if (deprecated) {
-      std::cerr << "navigator run: warning: " << path << ":" << n << ": '" << key
-                << "' is deprecated; its name is now '" << k->key << "'\n";
-    }
-    const std::string err = setConfigValue(o.engine, *k, val);
-    if (!err.empty()) throw InputError(path, n, std::string(k->key) + ": " + err);
-  }
-}
-
 }  // namespace
 
 void readConfigFile(const std::string& path, RunOptions& o) {
-  for (const KeyValueEntry& e : readKeyValueFile(path).entries) {
-    try {
-      applyConfigLine(e.key, e.value, path, e.line, o);
-    } catch (const UsageError& err) {
-      throw InputError(path, e.line, err.what());
-    }
-  }
-}
-
-std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
-  std::vector<std::string> parts;
-  splitCsvLine(text, parts);
-  if (parts.size() != 2) return std::nullopt;
-  CompassAxes a;
-  auto one = [](std::string p, int& src, double& sign) {
-    p = trimSpaces(p);
-    sign = 1.0;
-    if (!p.empty() && (p[0] == '-' || p[0] == '+')) {
-      sign = p[0] == '-' ? -1.0 : 1.0;
-      p.erase(0, 1);
-    }
-    if (p == "x")
-      src = 0;
-    else if (p == "y")
-      src = 1;
-    else
-      return false;
-    return true;
-  };
-  if (!one(parts[0], a.forward_src, a.forward_sign) || !one(parts[1], a.left_src, a.left_sign) ||
-      a.forward_src == a.left_src) {
-    return std::nullopt;
-  }
-  return a;
+  fusion::ConfigFileSettings settings;
+  fusion::readConfigFile(path, o.engine, settings, [](const std::string& message) {
+    std::cerr << "navigator run: warning: " << message << '\n';
+  });
+  if (settings.compass_axes) o.compass_axes = *settings.compass_axes;
+  if (settings.date) o.date = settings.date;
+  if (settings.declination_deg) o.declination_deg = settings.declination_deg;
 }
 
 std::vector<FlagSpec> runFlagSpecs() {
@@ -170,7 +116,7 @@ void readSensors(const Args& args, RunOptions& o) {
   if (auto d = args.value("date")) o.date = d;
   if (auto g = args.value("gyro-sign")) o.engine.gyro_sign = gyroSign(*g, "option --gyro-sign");
   if (auto a = args.value("compass-axes")) {
-    auto ax = parseCompassAxes(*a);
+    auto ax = fusion::parseCompassAxes(*a);
     if (!ax) throw UsageError("option --compass-axes: '" + *a + "' is not like x,-y");
     o.compass_axes = *ax;
   }
@@ -210,8 +156,8 @@ RunOptions buildRunOptions(const Args& args) {
 
 std::string printConfig(fusion::EngineConfig cfg) {
   std::string out;
-  for (const ConfigKey& k : configKeys())
-    out += std::string(k.key) + " = " + configValue(cfg, k) + "\n";
+  for (const fusion::ConfigKey& k : fusion::configKeys())
+    out += std::string(k.key) + " = " + fusion::configValue(cfg, k) + "\n";
   return out;
 }
 

@@ -15,14 +15,7 @@ namespace nav::cli {
 
 /// How the compass's file axes map to the vehicle's forward and left axes ("x,y" is identity,
 /// "x,-y" flips a right-pointing y axis, "y,x" swaps them).
-struct CompassAxes {
-  int forward_src = 0;  ///< 0: file x, 1: file y
-  double forward_sign = 1.0;
-  int left_src = 1;
-  double left_sign = 1.0;
-};
-/// Parses "x,-y" style text; nullopt if invalid.
-std::optional<CompassAxes> parseCompassAxes(const std::string& text);
+using fusion::CompassAxes;
 
 struct RunOptions {
   std::string drive_path;

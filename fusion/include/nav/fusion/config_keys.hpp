@@ -1,7 +1,7 @@
 #pragma once
 /// @file config_keys.hpp
 /// Every engine setting a `--config` file can set, keyed by its field's path in
-/// fusion::EngineConfig (`gyro.noise_dps`, `map.road_heading.straight_window_m`, ...), and the
+/// EngineConfig (`gyro.noise_dps`, `map.road_heading.straight_window_m`, ...), and the
 /// keys of earlier versions, still accepted with a deprecation warning.
 
 #include <cstddef>
@@ -11,14 +11,14 @@
 
 #include "nav/fusion/engine_config.hpp"
 
-namespace nav::cli {
+namespace nav::fusion {
 
 /// A setting's field in a config.
 using ConfigField = std::variant<double*, bool*, int*, std::size_t*>;
 
 struct ConfigKey {
   const char* key;  ///< the field's path, e.g. "gyro.noise_dps"
-  ConfigField (*field)(fusion::EngineConfig&);
+  ConfigField (*field)(EngineConfig&);
 };
 
 /// Every key, in the order of EngineConfig.
@@ -42,11 +42,11 @@ ValueRange configRange(const ConfigKey& key);
 /// Sets `key` to the text `value` in `cfg`. Returns an error message, empty on success.
 /// Booleans take 0/1/true/false; integers must be whole and not negative where unsigned;
 /// numbers must lie in configRange(key).
-std::string setConfigValue(fusion::EngineConfig& cfg, const ConfigKey& key,
+std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key,
                            const std::string& value);
 /// The value of `key` in `cfg` as text.
-std::string configValue(fusion::EngineConfig& cfg, const ConfigKey& key);
+std::string configValue(EngineConfig& cfg, const ConfigKey& key);
 /// The key named `name` (a current or deprecated key); null if none. `deprecated` tells which.
 const ConfigKey* findConfigKey(const std::string& name, bool& deprecated);
 
-}  // namespace nav::cli
+}  // namespace nav::fusion

@@ -1,4 +1,4 @@
-#include "config_keys.hpp"
+#include "nav/fusion/config_keys.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,12 +7,12 @@
 
 #include "nav/core/csv_line.hpp"
 
-namespace nav::cli {
+namespace nav::fusion {
 namespace {
 // The key is the field's path itself: the two cannot drift apart.
 #define NAV_CONFIG_KEY(path)                                               \
   ConfigKey {                                                              \
-#path, [](fusion::EngineConfig & c) -> ConfigField { return &c.path; } \
+#path, [](EngineConfig & c) -> ConfigField { return &c.path; } \
   }
 }  // namespace
 
@@ -426,13 +426,13 @@ struct Printer {
 };
 }  // namespace
 
-std::string setConfigValue(fusion::EngineConfig& cfg, const ConfigKey& key,
+std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key,
                            const std::string& value) {
   return std::visit(Setter{value, configRange(key)}, key.field(cfg));
 }
 
-std::string configValue(fusion::EngineConfig& cfg, const ConfigKey& key) {
+std::string configValue(EngineConfig& cfg, const ConfigKey& key) {
   return std::visit(Printer{}, key.field(cfg));
 }
 
-}  // namespace nav::cli
+}  // namespace nav::fusion
