@@ -19,6 +19,10 @@ if(NAV_BUILD_FUZZERS)
   set(NAV_BUILD_BENCH OFF)
 endif()
 
+include(GNUInstallDirs)
+# Every library is built position-independent: they are linked into libnavigator.so too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake" "/usr/share/cmake/geographiclib")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -47,6 +51,8 @@ if(NAV_BUILD_FUZZERS)
 else()
   add_subdirectory(sim)
   add_subdirectory(apps)
+  add_subdirectory(capi)
+  include(NavInstall)  # install(), the CMake package and navigator.pc
 endif()
 
 if(NAV_BUILD_TESTS)

@@ -22,4 +22,11 @@ target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(ZLIB REQUIRED)
 target_link_libraries(nav_core PUBLIC GeographicLib::GeographicLib PRIVATE ZLIB::ZLIB)
 nav_set_warnings(nav_core)
-target_compile_definitions(nav_core PRIVATE NAV_MAGNETIC_DIR="${PROJECT_SOURCE_DIR}/data/magnetic")
+# The World Magnetic Model: found relative to the program or library (magnetic_declination.hpp).
+# The build tree gets a copy where the installed layout has it.
+file(RELATIVE_PATH nav_magnetic_from_libdir "${CMAKE_INSTALL_FULL_LIBDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/navigator/magnetic")
+target_compile_definitions(nav_core PRIVATE NAV_MAGNETIC_FROM_LIBDIR="${nav_magnetic_from_libdir}")
+file(COPY ${PROJECT_SOURCE_DIR}/data/magnetic/ DESTINATION ${PROJECT_BINARY_DIR}/share/navigator/magnetic
+     FILES_MATCHING PATTERN "*.wmm*")
+target_link_libraries(nav_core PRIVATE ${CMAKE_DL_LIBS})

@@ -63,3 +63,18 @@ if(NAV_FUZZ_TESTS)
     set_tests_properties(Fuzz.${target}.SeedCorpusAndFiveSeconds PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+
+# The C ABI: a replay program compiled as C99 (not C++), and the tests that compare it, the
+# Python binding and `navigator run`.
+enable_language(C)
+add_executable(capi_replay_drive capi/replay_drive.c)
+set_target_properties(capi_replay_drive PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                   C_EXTENSIONS OFF)
+target_compile_options(capi_replay_drive PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(capi_replay_drive PRIVATE navigator::navigator m)
+nav_add_test(test_capi SOURCES capi/capi_test.cpp LIBS navigator::navigator)
+add_dependencies(test_capi navigator capi_replay_drive)
+target_compile_definitions(test_capi PRIVATE
+  NAV_CAPI_REPLAY_EXE="$<TARGET_FILE:capi_replay_drive>"
+  NAV_LIBNAVIGATOR="$<TARGET_FILE:navigator_shared>"
+  NAV_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

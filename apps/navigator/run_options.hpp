@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "nav/fusion/config_file.hpp"
 #include "nav/fusion/engine.hpp"
 
 namespace nav::cli {

@@ -2,14 +2,21 @@
 
 #include <GeographicLib/MagneticModel.hpp>
 
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <vector>
 
 #include "nav/core/input_error.hpp"
 
-#ifndef NAV_MAGNETIC_DIR
-#define NAV_MAGNETIC_DIR "data/magnetic"
+// Where the models lie relative to the folder of the program or library holding this code:
+// <prefix>/bin -> <prefix>/share/navigator/magnetic, and <prefix>/<libdir> -> the same. The
+// build tree copies the models to <build>/share/navigator/magnetic, beside apps/, tests/, ...
+#ifndef NAV_MAGNETIC_FROM_LIBDIR
+#define NAV_MAGNETIC_FROM_LIBDIR "../share/navigator/magnetic"
 #endif
 
 namespace nav {
@@ -25,9 +32,36 @@ double decimalYear(int y, unsigned m, unsigned d) {
 
 }  // namespace
 
+std::vector<std::string> magneticDirCandidates() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("NAVIGATOR_MAGNETIC_PATH"); env && *env) {
+    dirs.emplace_back(env);
+    return dirs;  // the user's choice: no fallback that would hide a wrong path
+  }
+  if (const char* env = std::getenv("GEOGRAPHICLIB_MAGNETIC_PATH"); env && *env) {
+    dirs.emplace_back(env);
+  }
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&magneticDirCandidates), &info) != 0 && info.dli_fname) {
+    std::error_code ec;
+    const std::filesystem::path module = std::filesystem::canonical(info.dli_fname, ec);
+    if (!ec) {
+      const std::filesystem::path dir = module.parent_path();
+      dirs.push_back((dir / "../share/navigator/magnetic").lexically_normal().string());
+      dirs.push_back((dir / NAV_MAGNETIC_FROM_LIBDIR).lexically_normal().string());
+    }
+  }
+  dirs.push_back(GeographicLib::MagneticModel::DefaultMagneticPath());
+  return dirs;
+}
+
 std::string defaultMagneticDir() {
-  const char* env = std::getenv("NAVIGATOR_MAGNETIC_PATH");
-  return env && *env ? std::string(env) : std::string(NAV_MAGNETIC_DIR);
+  const std::vector<std::string> dirs = magneticDirCandidates();
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (std::filesystem::exists(std::filesystem::path(d) / "wmm2025.wmm", ec)) return d;
+  }
+  return dirs.front();  // none holds the models: the error names the first place looked
 }
 
 Declination worldMagneticDeclination(double lat_deg, double lon_deg, double decimal_year,

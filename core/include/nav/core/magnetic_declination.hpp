@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace nav {
 
@@ -16,7 +17,13 @@ struct Declination {
   bool extrapolated = false;     ///< the date is outside the model's valid span
 };
 
-/// The folder holding the .wmm files: $NAVIGATOR_MAGNETIC_PATH if set, else the one built in.
+/// The places looked for the .wmm files, in order: $NAVIGATOR_MAGNETIC_PATH alone when it is
+/// set; else $GEOGRAPHICLIB_MAGNETIC_PATH, then `share/navigator/magnetic` beside the folder of
+/// the program or library that holds this code (an install prefix, or the build tree), then
+/// GeographicLib's own default folder.
+std::vector<std::string> magneticDirCandidates();
+/// The first of magneticDirCandidates() that holds wmm2025.wmm (else the first candidate, so
+/// that the error names it). No path of the source tree is built in.
 std::string defaultMagneticDir();
 
 /// Declination at a position (height 0) and decimal year. Throws InputError naming the file if

@@ -1,0 +1,225 @@
+"""The navigator engine from Python, through its C ABI (libnavigator.so) with ctypes.
+
+Pure Python, no compiled extension. The library is looked for, in order: $NAVIGATOR_LIBRARY,
+the install prefix this package sits in (<prefix>/share/navigator/python/navigator ->
+<prefix>/lib*/libnavigator.so), then the system's loader path.
+
+    import navigator
+    with navigator.Engine(map_path="map.gpkg") as eng:
+        eng.push_gyro(0.1, 0.5)
+        eng.push_gps(navigator.GpsFix(time_s=1.0, lat_deg=43.73, lon_deg=7.42))
+        print(eng.estimate().heading_deg)
+
+`replay_drive_log(path)` runs a recorded drive log (docs/INTERFACES.md) through an engine and
+yields the estimate after every gyro row, as `navigator run` writes its TRACK rows.
+"""
+import csv
+import ctypes
+import glob
+import gzip
+import math
+import os
+
+__all__ = ["Engine", "GpsFix", "Estimate", "NavigatorError", "replay_drive_log", "library_path"]
+
+NAN = float("nan")
+ABI_VERSION = 1
+
+
+class NavigatorError(RuntimeError):
+    """A failed call: the message is the library's nav_last_error() text."""
+
+
+class GpsFix(ctypes.Structure):
+    """nav_gps_fix: optional fields NaN when absent."""
+
+    _fields_ = [(name, ctypes.c_double) for name in
+                ("time_s", "lat_deg", "lon_deg", "acc_m", "speed_mps", "course_deg", "hdop",
+                 "alt_m")]
+
+    def __init__(self, time_s=0.0, lat_deg=0.0, lon_deg=0.0, acc_m=NAN, speed_mps=NAN,
+                 course_deg=NAN, hdop=NAN, alt_m=NAN):
+        super().__init__(time_s, lat_deg, lon_deg, acc_m, speed_mps, course_deg, hdop, alt_m)
+
+
+class Estimate(ctypes.Structure):
+    """nav_estimate: the engine's estimate (position NaN until known; way_id 0 unmatched)."""
+
+    _fields_ = [("time_s", ctypes.c_double), ("lat_deg", ctypes.c_double),
+                ("lon_deg", ctypes.c_double), ("heading_deg", ctypes.c_double),
+                ("heading_sd_deg", ctypes.c_double), ("pos_sd_m", ctypes.c_double),
+                ("speed_mps", ctypes.c_double), ("way_id", ctypes.c_longlong),
+                ("match_conf", ctypes.c_double), ("source", ctypes.c_int),
+                ("gyro_bias_dps", ctypes.c_double), ("gyro_scale", ctypes.c_double),
+                ("mag_off_x", ctypes.c_double), ("mag_off_y", ctypes.c_double),
+                ("mag_amp_x", ctypes.c_double), ("mag_amp_y", ctypes.c_double),
+                ("odo_scale", ctypes.c_double)]
+
+
+def library_path():
+    """Where libnavigator.so is taken from (see the module's doc)."""
+    env = os.environ.get("NAVIGATOR_LIBRARY")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    prefix = os.path.normpath(os.path.join(here, "..", "..", "..", ".."))
+    for pattern in ("lib/libnavigator.so", "lib/*/libnavigator.so", "lib64/libnavigator.so"):
+        found = sorted(glob.glob(os.path.join(prefix, pattern)))
+        if found:
+            return found[0]
+    return "libnavigator.so"
+
+
+_lib = None
+
+
+def _library():
+    global _lib
+    if _lib is not None:
+        return _lib
+    lib = ctypes.CDLL(library_path())
+    d, i, p = ctypes.c_double, ctypes.c_int, ctypes.c_void_p
+    lib.nav_abi_version.restype = i
+    lib.nav_version.restype = ctypes.c_char_p
+    lib.nav_engine_create.restype = p
+    lib.nav_engine_create.argtypes = [ctypes.c_char_p, ctypes.c_char_p]
+    lib.nav_engine_destroy.argtypes = [p]
+    lib.nav_last_error.restype = ctypes.c_char_p
+    lib.nav_last_error.argtypes = [p]
+    for name, args in (("nav_push_gyro", [p, d, d]), ("nav_push_compass", [p, d, d, d]),
+                       ("nav_push_speed", [p, d, d, i]), ("nav_push_odometer", [p, d, d, i]),
+                       ("nav_push_gps", [p, ctypes.POINTER(GpsFix)]),
+                       ("nav_get_estimate", [p, ctypes.POINTER(Estimate)]),
+                       ("nav_set_start", [p, d, d, d]), ("nav_set_declination", [p, d]),
+                       ("nav_save_state", [p, ctypes.c_char_p]),
+                       ("nav_restore_state", [p, ctypes.c_char_p])):
+        f = getattr(lib, name)
+        f.restype, f.argtypes = i, args
+    if lib.nav_abi_version() != ABI_VERSION:
+        raise NavigatorError("libnavigator ABI %d, this binding needs %d"
+                             % (lib.nav_abi_version(), ABI_VERSION))
+    _lib = lib
+    return lib
+
+
+def version():
+    """The library's version text."""
+    return _library().nav_version().decode()
+
+
+def _path(p):
+    return None if p is None else os.fsencode(p)
+
+
+class Engine:
+    """One engine (not thread-safe). Use it as a context manager, or call close()."""
+
+    def __init__(self, map_path=None, config_path=None):
+        self._lib = _library()
+        self._h = self._lib.nav_engine_create(_path(map_path), _path(config_path))
+        if not self._h:
+            raise NavigatorError(self._lib.nav_last_error(None).decode())
+        self._est = Estimate()
+
+    def close(self):
+        if self._h:
+            self._lib.nav_engine_destroy(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+    def _check(self, status):
+        if status != 0:
+            raise NavigatorError(self._lib.nav_last_error(self._h).decode() or
+                                 "status %d" % status)
+
+    def push_gyro(self, time_s, yaw_rate_dps):
+        self._check(self._lib.nav_push_gyro(self._h, time_s, yaw_rate_dps))
+
+    def push_compass(self, time_s, mag_x, mag_y):
+        self._check(self._lib.nav_push_compass(self._h, time_s, mag_x, mag_y))
+
+    def push_speed(self, time_s, speed_mps, reverse=False):
+        self._check(self._lib.nav_push_speed(self._h, time_s, speed_mps, int(bool(reverse))))
+
+    def push_odometer(self, time_s, odometer_m, reverse=False):
+        self._check(self._lib.nav_push_odometer(self._h, time_s, odometer_m, int(bool(reverse))))
+
+    def push_gps(self, fix):
+        self._check(self._lib.nav_push_gps(self._h, ctypes.byref(fix)))
+
+    def set_start(self, lat_deg, lon_deg, heading_deg=NAN):
+        self._check(self._lib.nav_set_start(self._h, lat_deg, lon_deg, heading_deg))
+
+    def set_declination(self, declination_deg):
+        self._check(self._lib.nav_set_declination(self._h, declination_deg))
+
+    def save_state(self, path):
+        self._check(self._lib.nav_save_state(self._h, _path(path)))
+
+    def restore_state(self, path):
+        self._check(self._lib.nav_restore_state(self._h, _path(path)))
+
+    def estimate(self):
+        """A fresh Estimate (a copy: later pushes do not change it)."""
+        e = Estimate()
+        self._check(self._lib.nav_get_estimate(self._h, ctypes.byref(e)))
+        return e
+
+
+def _cell(row, col, name):
+    i = col.get(name)
+    if i is None or i >= len(row) or row[i].strip() == "":
+        return None
+    return float(row[i])
+
+
+def replay_drive_log(path, map_path=None, config_path=None):
+    """Runs a drive log (plain or gzip) through a new engine; yields (row time, Estimate) after
+    every row with a yaw rate, in the order `navigator run` pushes a row's samples."""
+    opener = gzip.open if open(path, "rb").read(2) == b"\x1f\x8b" else open
+    with opener(path, "rt", newline="") as f, Engine(map_path, config_path) as eng:
+        lines = (line for line in f if line.strip() and not line.startswith("#"))
+        reader = csv.reader(lines)
+        col = {name.strip(): k for k, name in enumerate(next(reader))}
+        reverse = False
+        for row in reader:
+            t = _cell(row, col, "time_s")
+            w = _cell(row, col, "yaw_rate_dps")
+            if w is not None:
+                eng.push_gyro(t, w)
+            r = _cell(row, col, "reverse")
+            if r is not None:
+                reverse = r != 0.0
+            odo = _cell(row, col, "odometer_m")
+            if odo is not None:
+                eng.push_odometer(t, odo, reverse)
+            v = _cell(row, col, "speed_mps")
+            if v is not None:
+                eng.push_speed(t, v, reverse)
+            mx, my = _cell(row, col, "mag_x"), _cell(row, col, "mag_y")
+            if mx is not None and my is not None:
+                eng.push_compass(t, mx, my)
+            lat, lon = _cell(row, col, "gps_lat_deg"), _cell(row, col, "gps_lon_deg")
+            if lat is not None and lon is not None:
+                fix = GpsFix(t, lat, lon)
+                for field, name in (("hdop", "gps_hdop"), ("acc_m", "gps_acc_m"),
+                                    ("speed_mps", "gps_speed_mps"),
+                                    ("course_deg", "gps_course_deg"), ("alt_m", "gps_alt_m")):
+                    value = _cell(row, col, name)
+                    if value is not None:
+                        setattr(fix, field, value)
+                eng.push_gps(fix)
+            if w is not None:
+                yield t, eng.estimate()
+
+
+def _isnan(x):
+    return isinstance(x, float) and math.isnan(x)

@@ -1,0 +1,202 @@
+// The C ABI (navigator/navigator.h): the C replay program and the Python binding give the track
+// `navigator run` gives; errors come back as statuses and text, never as exceptions.
+#include "navigator/navigator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_command.hpp"
+
+namespace nav::test {
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+
+/// A CSV file's data rows as cells (the header dropped).
+Rows csvRows(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::string line;
+  Rows rows;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+double num(const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); }
+
+/// Digits after the point of a TRACK.csv cell ("12.345" -> 3).
+int decimals(const std::string& s) {
+  const auto dot = s.find('.');
+  return dot == std::string::npos ? 0 : static_cast<int>(s.size() - dot - 1);
+}
+
+/// The C ABI's full-precision value equals TRACK.csv's rounded one: within half its last digit.
+void expectSameAsTrack(const std::string& c_cell, const std::string& track_cell, const char* what,
+                       std::size_t row) {
+  const double c = num(c_cell), t = num(track_cell);
+  if (std::isnan(t)) {
+    EXPECT_TRUE(std::isnan(c)) << what << " row " << row << ": " << c_cell << " vs empty";
+    return;
+  }
+  const double half_unit = 0.5 * std::pow(10.0, -decimals(track_cell)) + 1e-9;
+  EXPECT_NEAR(c, t, half_unit) << what << " row " << row;
+}
+
+class CApi : public ::testing::Test {
+ protected:
+  TempDir dir_;
+};
+
+TEST_F(CApi, GivenTheRav4LogWhenReplayedByTheCProgramThenItsTrackIsNavigatorRunsTrack) {
+  // GIVEN the track of `navigator run` and the C program's on the real RAV4 log, with one
+  // config file for both (the declination: `run` reads ahead to the first fix, the C ABI
+  // cannot; the log's compass speaks before its first fix)
+  const std::string drive = dataPath("rav4_i280.csv");
+  const std::string cfg = dir_.write("rav4.conf", "declination_deg = 12.81\n");
+  ASSERT_EQ(runCommand(navigator() + " run --drive " + drive + " --config " + cfg + " --out " +
+                       dir_.file("run.csv"))
+                .exit_code,
+            0);
+  const CommandResult c = runCommand(std::string(NAV_CAPI_REPLAY_EXE) + " " + drive + " " +
+                                     dir_.file("c.csv") + " - " + cfg);
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  // THEN row for row, every value of the C ABI is the run's (TRACK.csv rounds them)
+  const Rows run = csvRows(dir_.file("run.csv")), capi = csvRows(dir_.file("c.csv"));
+  ASSERT_EQ(run.size(), 6256u);
+  ASSERT_EQ(capi.size(), run.size());
+  // TRACK columns: time 0, lat 1, lon 2, heading 3, heading_sd 4, pos_sd 5, speed 6, way_id 14
+  const int track_col[] = {0, 1, 2, 3, 4, 5, 6};
+  const char* names[] = {"time", "lat", "lon", "heading", "heading_sd", "pos_sd", "speed"};
+  std::size_t positioned = 0;
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    for (int k = 0; k < 7; ++k) expectSameAsTrack(capi[i][k], run[i][track_col[k]], names[k], i);
+    if (!run[i][1].empty()) ++positioned;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(positioned, 6000u);  // the comparison covers positions, not only NaNs
+}
+
+TEST_F(CApi, GivenThePythonExampleWhenItReplaysTheRav4LogThenItIsBitIdenticalToTheCProgram) {
+  const std::string drive = dataPath("rav4_i280.csv");
+  const std::string cfg = dir_.write("rav4.conf", "declination_deg = 12.81\n");
+  ASSERT_EQ(runCommand(std::string(NAV_CAPI_REPLAY_EXE) + " " + drive + " " + dir_.file("c.csv") +
+                       " - " + cfg)
+                .exit_code,
+            0);
+  const CommandResult py = runCommand("(NAVIGATOR_LIBRARY=" + std::string(NAV_LIBNAVIGATOR) +
+                                      " PYTHONPATH=" NAV_PYTHON_DIR " python3 " NAV_PYTHON_DIR
+                                      "/examples/replay_drive.py " +
+                                      drive + " " + dir_.file("py.csv") + " --config " + cfg + ")");
+  ASSERT_EQ(py.exit_code, 0) << py.output;
+  // %.17g both sides: equal text is equal bits (and the C track is the run's, test above)
+  const std::string c_text = readFile(dir_.file("c.csv"));
+  EXPECT_GT(c_text.size(), 500000u);
+  EXPECT_EQ(readFile(dir_.file("py.csv")), c_text);
+}
+
+TEST_F(CApi, GivenTheMonacoSampleAndMapWhenReplayedByTheCProgramThenTrackAndMatchedWaysAreRuns) {
+  const std::string map = dir_.file("monaco.gpkg"), drive = dir_.file("monaco.csv");
+  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
+                       " --out " + map)
+                .exit_code,
+            0);
+  ASSERT_EQ(runCommand("gunzip -c " NAV_SOURCE_DIR "/data/sample/monaco_drive.csv.gz > " + drive)
+                .exit_code,
+            0);
+  const std::string cfg = dir_.write("m.conf", "declination_deg = 1.5\n");
+  ASSERT_EQ(runCommand(navigator() + " run --drive " + drive + " --map " + map + " --config " +
+                       cfg + " --out " + dir_.file("run.csv"))
+                .exit_code,
+            0);
+  ASSERT_EQ(runCommand(std::string(NAV_CAPI_REPLAY_EXE) + " " + drive + " " + dir_.file("c.csv") +
+                       " " + map + " " + cfg)
+                .exit_code,
+            0);
+  const Rows run = csvRows(dir_.file("run.csv")), capi = csvRows(dir_.file("c.csv"));
+  ASSERT_EQ(run.size(), 18000u);
+  ASSERT_EQ(capi.size(), run.size());
+  std::size_t matched = 0;
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    for (int k = 0; k < 7; ++k) expectSameAsTrack(capi[i][k], run[i][k], "column", i);
+    const std::string way = capi[i][7] == "0" ? "" : capi[i][7];
+    EXPECT_EQ(way, run[i][14]) << "way_id row " << i;
+    if (!way.empty()) ++matched;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(matched, 17000u);
+}
+
+TEST_F(CApi, GivenAMissingMapWhenCreatedThenNullAndTheErrorNamesTheFile) {
+  nav_engine* h = nav_engine_create("/nonexistent/map.gpkg", nullptr);
+  EXPECT_EQ(h, nullptr);
+  EXPECT_NE(std::string(nav_last_error(nullptr)).find("/nonexistent/map.gpkg"), std::string::npos)
+      << nav_last_error(nullptr);
+}
+
+TEST_F(CApi, GivenABadConfigWhenCreatedThenNullAndTheErrorNamesTheLine) {
+  const std::string cfg = dir_.write("bad.conf", "gyro.noise_dps = 0.1\nno.such_key = 1\n");
+  EXPECT_EQ(nav_engine_create(nullptr, cfg.c_str()), nullptr);
+  EXPECT_NE(std::string(nav_last_error(nullptr)).find(cfg + ":2:"), std::string::npos)
+      << nav_last_error(nullptr);
+}
+
+TEST_F(CApi, GivenNullArgumentsWhenCalledThenEinvalAndNothingCrashes) {
+  EXPECT_EQ(nav_push_gyro(nullptr, 0.0, 0.0), NAV_EINVAL);
+  EXPECT_EQ(nav_push_gps(nullptr, nullptr), NAV_EINVAL);
+  nav_engine* h = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(h, nullptr) << nav_last_error(nullptr);
+  EXPECT_EQ(nav_push_gps(h, nullptr), NAV_EINVAL);
+  EXPECT_EQ(nav_get_estimate(h, nullptr), NAV_EINVAL);
+  EXPECT_EQ(nav_set_start(h, 91.0, 0.0, NAN), NAV_EINVAL);
+  // An impossible sample is counted and skipped by the engine, not an error of the API.
+  EXPECT_EQ(nav_push_gyro(h, NAN, 1.0), NAV_OK);
+  nav_engine_destroy(h);
+  nav_engine_destroy(nullptr);
+  EXPECT_EQ(nav_abi_version(), NAV_ABI_VERSION);
+}
+
+TEST_F(CApi, GivenAStartedEngineWhenItsStateIsSavedAndRestoredThenTheNewEngineStartsThere) {
+  nav_engine* a = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(a, nullptr);
+  ASSERT_EQ(nav_set_declination(a, 2.0), NAV_OK);
+  ASSERT_EQ(nav_set_start(a, 43.7384, 7.4246, 90.0), NAV_OK);
+  for (int i = 1; i <= 50; ++i) {
+    ASSERT_EQ(nav_push_gyro(a, 0.1 * i, 0.0), NAV_OK);
+    ASSERT_EQ(nav_push_speed(a, 0.1 * i, 10.0, 0), NAV_OK);
+  }
+  nav_estimate ea;
+  ASSERT_EQ(nav_get_estimate(a, &ea), NAV_OK);
+  const std::string state = dir_.file("car.state");
+  ASSERT_EQ(nav_save_state(a, state.c_str()), NAV_OK) << nav_last_error(a);
+  EXPECT_EQ(nav_save_state(a, "/nonexistent/dir/car.state"), NAV_EIO);
+  EXPECT_NE(std::string(nav_last_error(a)).find("/nonexistent/dir/car.state"), std::string::npos);
+  nav_engine_destroy(a);
+
+  nav_engine* b = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(nav_restore_state(b, dir_.file("missing.state").c_str()), NAV_EIO);
+  ASSERT_EQ(nav_restore_state(b, state.c_str()), NAV_OK) << nav_last_error(b);
+  nav_estimate eb;
+  ASSERT_EQ(nav_get_estimate(b, &eb), NAV_OK);
+  EXPECT_NEAR(eb.lat_deg, ea.lat_deg, 1e-7);
+  EXPECT_NEAR(eb.lon_deg, ea.lon_deg, 1e-7);
+  EXPECT_NEAR(eb.heading_deg, 90.0, 1.0);
+  EXPECT_GT(ea.lon_deg, 7.4246 + 0.0005);  // it drove ~50 m east (0.0006 deg)
+  EXPECT_EQ(eb.way_id, 0);
+  nav_engine_destroy(b);
+}
+
+}  // namespace
+}  // namespace nav::test
