@@ -78,3 +78,8 @@ target_compile_definitions(test_capi PRIVATE
   NAV_CAPI_REPLAY_EXE="$<TARGET_FILE:capi_replay_drive>"
   NAV_LIBNAVIGATOR="$<TARGET_FILE:navigator_shared>"
   NAV_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+
+# The install: a consumer project against a moved prefix (tests/install/install_test.sh).
+nav_add_test(test_install SOURCES install/install_test.cpp)
+add_dependencies(test_install navigator navigator_shared)
+target_compile_definitions(test_install PRIVATE NAV_BUILD_DIR="${PROJECT_BINARY_DIR}")

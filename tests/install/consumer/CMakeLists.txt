@@ -1,0 +1,10 @@
+# A program built against an installed navigator only (tests/install/install_test.sh).
+cmake_minimum_required(VERSION 3.25)
+project(navigator_consumer LANGUAGES C CXX)
+find_package(navigator 0.1 CONFIG REQUIRED)
+add_executable(consumer_cpp consumer.cpp)
+target_compile_features(consumer_cpp PRIVATE cxx_std_20)
+target_link_libraries(consumer_cpp PRIVATE navigator::navigator)
+add_executable(consumer_c consumer.c)
+set_target_properties(consumer_c PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_link_libraries(consumer_c PRIVATE navigator::navigator)
