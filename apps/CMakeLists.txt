@@ -13,10 +13,13 @@ add_executable(navigator
   navigator/run_replay.cpp
   navigator/run_summary.cpp
   navigator/score_print.cpp
-  navigator/track_export.cpp)
+  navigator/track_export.cpp
+  navigator/cmd_live.cpp
+  navigator/live_sources.cpp
+  navigator/live_session.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json Threads::Threads)
 nav_set_warnings(navigator)
 
 # The push API in a dozen lines, built so that it stays right (docs/ENGINE.md).

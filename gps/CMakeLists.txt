@@ -1,5 +1,5 @@
 find_package(EXPAT REQUIRED)
-add_library(nav_gps src/fix_quality.cpp src/trace.cpp src/gpx_reader.cpp src/nmea_reader.cpp src/nmea_stream.cpp)
+add_library(nav_gps src/fix_quality.cpp src/trace.cpp src/gpx_reader.cpp src/nmea_reader.cpp src/nmea_stream.cpp src/nmea_writer.cpp)
 add_library(nav::gps ALIAS nav_gps)
 target_include_directories(nav_gps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_gps PUBLIC nav::core PRIVATE EXPAT::EXPAT)

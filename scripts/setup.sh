@@ -11,6 +11,7 @@ PACKAGES=(
   gdal-bin sqlite3 osmium-tool python3 bzip2 gzip
   nlohmann-json3-dev pmccabe
   clang libclang-rt-14-dev
+  gpsd gpsd-clients
 )
 
 missing=()

@@ -16,6 +16,7 @@ int runImport(const Argv& args);
 int runMatch(const Argv& args);
 int runEval(const Argv& args);
 int runSimulate(const Argv& args);
+int runLive(const Argv& args);
 
 /// Installs the handler of SIGINT, SIGTERM and SIGHUP: the first one sets interrupted(), which
 /// long loops poll (they stop at the next sample, and the uncommitted outputs remove their

@@ -40,6 +40,7 @@ constexpr const char* kMainHelp =
     "  match     map-match a plain GPS trace\n"
     "  eval      score results against ground truth\n"
     "  simulate  make a drive log with ground truth\n"
+    "  live      run the engine on live input: gpsd, an NMEA stream, sensor rows\n"
     "\n"
     "Run 'navigator COMMAND --help' for a command's options.\n"
     "Options: --help, --version\n"
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
     if (cmd == "match") return runMatch(rest);
     if (cmd == "eval") return runEval(rest);
     if (cmd == "simulate") return runSimulate(rest);
+    if (cmd == "live") return runLive(rest);
     std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
     return 2;
   } catch (const UsageError& e) {

@@ -9,6 +9,7 @@
 #include "nav/core/drive_log_samples.hpp"
 #include "nav/core/plausibility.hpp"
 #include "nav/fusion/rts_smoother.hpp"
+#include "nav/fusion/speed_from_fixes.hpp"
 #include "progress.hpp"
 #include "run_summary.hpp"
 
@@ -57,6 +58,10 @@ class Replay {
 
  private:
   void pushRow(const DriveLogRow& row);
+  /// A log without yaw_rate_dps: every row is a step with the turn unknown, one TRACK row per
+  /// GPS fix; without speed and odometer columns the fixes' speed moves the car.
+  void pushRowWithoutGyro(const DriveLogRow& row);
+  void pushGpsOf(const DriveLogRow& row);
   ReplayRow rowOut(const DriveLogRow& row, bool gyro) const;
   void noteRoute();
   void flushSmoothed();
@@ -70,6 +75,9 @@ class Replay {
   std::vector<ReplayRow> buffered_;  ///< --smooth: the rows, until the backward pass
   std::size_t last_epoch_ = 0;
   bool reverse_ = false;
+  bool no_gyro_ = false;      ///< the log has no yaw_rate_dps column
+  bool no_distance_ = false;  ///< nor speed_mps nor odometer_m
+  fusion::SpeedFromFixes gps_speed_;
 };
 
 ReplayResult Replay::run() {
@@ -79,6 +87,9 @@ ReplayResult Replay::run() {
     for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;
     std::cerr << '\n';
   }
+  no_gyro_ = !reader.hasColumn(DriveColumn::kYawRate);
+  no_distance_ =
+      !reader.hasColumn(DriveColumn::kSpeed) && !reader.hasColumn(DriveColumn::kOdometer);
   Progress progress("navigator run", opt_.quiet);
   DriveLogRow row;
   while (reader.next(row)) {
@@ -92,7 +103,11 @@ ReplayResult Replay::run() {
       progress.update(static_cast<double>(reader.bytesRead()) /
                       static_cast<double>(std::max<std::uint64_t>(reader.fileSize(), 1)));
     }
-    pushRow(row);
+    if (no_gyro_) {
+      pushRowWithoutGyro(row);
+    } else {
+      pushRow(row);
+    }
     if ((result_.rows & 0x3F) == 0) warnings_.check(engine_.diagnostics(), opt_);
   }
   progress.done();
@@ -116,17 +131,41 @@ void Replay::pushRow(const DriveLogRow& row) {
   if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
   if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
   if (auto c = compassFromRow(row)) engine_.pushCompass(mapAxes(*c, opt_.compass_axes));
-  if (auto f = gpsFromRow(row)) {
-    if (gpsWithheld(opt_, row.time_s())) {
-      ++result_.gps_withheld;
-    } else {
-      engine_.pushGps(*f);
-      if (checkGpsFix(*f) == SampleCheck::kOk)
-        sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
-    }
-  }
+  pushGpsOf(row);
   noteRoute();
   ReplayRow out = rowOut(row, gyro.has_value() || bridged);
+  if (opt_.smooth) {
+    buffered_.push_back(out);
+  } else {
+    sink_.add(out);
+  }
+}
+
+void Replay::pushGpsOf(const DriveLogRow& row) {
+  auto f = gpsFromRow(row);
+  if (!f) return;
+  if (gpsWithheld(opt_, row.time_s())) {
+    ++result_.gps_withheld;
+    return;
+  }
+  if (no_distance_) {
+    if (auto v = gps_speed_.at(*f)) engine_.pushSpeed({f->time_s, *v, false});
+  }
+  engine_.pushGps(*f);
+  if (checkGpsFix(*f) == SampleCheck::kOk)
+    sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
+}
+
+void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
+  if (!engine_.predictWithoutGyro(row.time_s())) return;
+  if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
+  if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
+  if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
+  if (auto c = compassFromRow(row)) engine_.pushCompass(mapAxes(*c, opt_.compass_axes));
+  pushGpsOf(row);
+  engine_.afterSamplesWithoutGyro(row.time_s());
+  noteRoute();
+  ReplayRow out = rowOut(row, row.has(DriveColumn::kGpsLat));  // one TRACK row per fix
   if (opt_.smooth) {
     buffered_.push_back(out);
   } else {

@@ -220,7 +220,8 @@ nlohmann::json engineJson(const RunReport& r) {
             {"stale", d.samples.stale},
             {"time_jumps", d.samples.time_jumps},
             {"gyro_gaps_bridged", d.samples.gyro_gaps_bridged},
-            {"gyro_bridged_rows", d.samples.gyro_bridged_steps}}},
+            {"gyro_bridged_rows", d.samples.gyro_bridged_steps},
+            {"steps_without_gyro", d.samples.steps_without_gyro}}},
           {"filter", {{"recoveries", d.filter_recoveries}}},
           {"distance",
            {{"sensor_stuck", d.distance_sensor_stuck}, {"from_gps_s", d.distance_from_gps_s}}},
@@ -273,7 +274,9 @@ void printRunSummary(const RunReport& r) {
   const ReplayResult& p = r.replay;
   std::printf("navigator run: %s -> %s\n", r.options.drive_path.c_str(),
               r.options.out_path.c_str());
-  std::printf("track rows: %zu (one per gyro sample), %.1f s, %.1f m driven%s%s\n", r.track_rows,
+  std::printf("track rows: %zu (%s), %.1f s, %.1f m driven%s%s\n", r.track_rows,
+              r.diagnostics.samples.steps_without_gyro > 0 ? "one per GPS fix: no gyro in the log"
+                                                           : "one per gyro sample",
               p.last_s - p.first_s, r.diagnostics.distance_m,
               r.setup.state ? "; warm start from the state file" : "",
               p.smoothed_steps > 0 ? "; smoothed (forward filter and backward pass)" : "");

@@ -80,7 +80,8 @@ std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
 
 void readConfigFile(const std::string& path, EngineConfig& cfg, ConfigFileSettings& settings,
                     const std::function<void(const std::string&)>& warn) {
-  for (const KeyValueEntry& e : readKeyValueFile(path).entries) applyLine(e, path, cfg, settings, warn);
+  for (const KeyValueEntry& e : readKeyValueFile(path).entries)
+    applyLine(e, path, cfg, settings, warn);
 }
 
 }  // namespace nav::fusion

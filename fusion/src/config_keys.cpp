@@ -10,8 +10,8 @@
 namespace nav::fusion {
 namespace {
 // The key is the field's path itself: the two cannot drift apart.
-#define NAV_CONFIG_KEY(path)                                               \
-  ConfigKey {                                                              \
+#define NAV_CONFIG_KEY(path)                                       \
+  ConfigKey {                                                      \
 #path, [](EngineConfig & c) -> ConfigField { return &c.path; } \
   }
 }  // namespace
@@ -426,8 +426,7 @@ struct Printer {
 };
 }  // namespace
 
-std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key,
-                           const std::string& value) {
+std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key, const std::string& value) {
   return std::visit(Setter{value, configRange(key)}, key.field(cfg));
 }
 

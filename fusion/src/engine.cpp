@@ -161,6 +161,12 @@ bool Engine::bridgeGyroGap(double time_s) {
   }
   ++counters_.gyro_bridged_steps;
   last_gyro_time_s_ = time_s;
+  predictTurnUnknown(time_s, dt);
+  afterMeasurements(time_s);
+  return true;
+}
+
+void Engine::predictTurnUnknown(double time_s, double dt) {
   if (filter_.headingKnown()) {
     filter_.widen(kTheta, std::pow(degToRad(cfg_.time.jump_turn_rate_dps) * dt, 2));
   }
@@ -169,9 +175,33 @@ bool Engine::bridgeGyroGap(double time_s) {
   step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // no turn: (Omega_o - b) / (1 + e) = 0
   step.distance_m = takeDistance(time_s, dt);
   predictStep(time_s, step);
-  afterMeasurements(time_s);
+}
+
+bool Engine::predictWithoutGyro(double time_s) {
+  if (!std::isfinite(time_s)) return false;
+  if (!last_gyro_time_s_) {
+    last_gyro_time_s_ = time_s;
+    ++counters_.steps_without_gyro;
+    return true;
+  }
+  const double dt = time_s - *last_gyro_time_s_;
+  if (dt < 0.0 && dt >= -cfg_.time.max_disorder_s) {
+    ++counters_.stale;
+    return false;
+  }
+  ++counters_.steps_without_gyro;
+  if (dt == 0.0) return true;
+  if (dt > cfg_.time.max_time_jump_s || dt < 0.0) {
+    onTimeJump(dt);  // nothing is integrated over it
+    last_gyro_time_s_ = time_s;
+    return true;
+  }
+  last_gyro_time_s_ = time_s;
+  predictTurnUnknown(time_s, dt);
   return true;
 }
+
+void Engine::afterSamplesWithoutGyro(double time_s) { afterMeasurements(time_s); }
 
 void Engine::predictStep(double time_s, const MotionStep& step) {
   if (step.dt_s > 0.0) {

@@ -305,6 +305,8 @@ void NmeaStream::release(bool all) {
   }
 }
 
+void NmeaStream::endOfBurst() { closeEpoch(); }
+
 void NmeaStream::finish() {
   closeEpoch();
   release(true);

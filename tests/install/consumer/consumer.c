@@ -6,7 +6,7 @@
 #include <navigator/navigator.h>
 
 int main(void) {
-  nav_engine *h = nav_engine_create(NULL, NULL);
+  nav_engine* h = nav_engine_create(NULL, NULL);
   if (!h) {
     fprintf(stderr, "consumer_c: %s\n", nav_last_error(NULL));
     return 2;

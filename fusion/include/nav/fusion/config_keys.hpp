@@ -42,8 +42,7 @@ ValueRange configRange(const ConfigKey& key);
 /// Sets `key` to the text `value` in `cfg`. Returns an error message, empty on success.
 /// Booleans take 0/1/true/false; integers must be whole and not negative where unsigned;
 /// numbers must lie in configRange(key).
-std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key,
-                           const std::string& value);
+std::string setConfigValue(EngineConfig& cfg, const ConfigKey& key, const std::string& value);
 /// The value of `key` in `cfg` as text.
 std::string configValue(EngineConfig& cfg, const ConfigKey& key);
 /// The key named `name` (a current or deprecated key); null if none. `deprecated` tells which.

@@ -20,6 +20,9 @@ struct EngineCounters {
   std::size_t gyro = 0, gyro_invalid = 0, gyro_out_of_order = 0, gyro_gaps = 0;
   /// Gaps of the gyro bridged by the other sensors (Engine::bridgeGyroGap), and their steps.
   std::size_t gyro_gaps_bridged = 0, gyro_bridged_steps = 0;
+  /// Steps of an input without any gyro (Engine::predictWithoutGyro: GPS-only live input, a
+  /// drive log without yaw_rate_dps).
+  std::size_t steps_without_gyro = 0;
   std::size_t time_jumps = 0;  ///< forward gaps over max_time_jump_s and clock resets backwards
   std::size_t compass = 0, compass_invalid = 0;
   std::size_t speed = 0, speed_invalid = 0;

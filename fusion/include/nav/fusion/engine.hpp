@@ -55,6 +55,15 @@ class Engine {
   /// again. Returns true while bridging (an estimate is due for this instant).
   bool bridgeGyroGap(double time_s);
 
+  /// For an input that has no gyro at all (a GPS receiver alone, a drive log without
+  /// yaw_rate_dps): moves the clock to `time_s` with the turn unknown, as a bridged gap does,
+  /// before that instant's samples are pushed; afterSamplesWithoutGyro() then closes the step
+  /// (the map epoch sees the instant's fix). Returns false for a sample out of order (older
+  /// than the clock by up to TimeConfig::max_disorder_s; push nothing for it). Do not mix with
+  /// pushGyro().
+  bool predictWithoutGyro(double time_s);
+  void afterSamplesWithoutGyro(double time_s);
+
   /// Initial position (and heading, if known) before any GPS, e.g. `--start`; the sds default
   /// to StartConfig's.
   void setStart(const LatLon& p, std::optional<double> heading_deg);
@@ -101,6 +110,8 @@ class Engine {
   void afterMotion(double time_s, const MotionStep& step);
   /// One prediction over `step` (the smoother's recorder told), then afterMotion.
   void predictStep(double time_s, const MotionStep& step);
+  /// A step with the turn unknown (a bridged gyro gap, an input without a gyro).
+  void predictTurnUnknown(double time_s, double dt);
   /// After a step's measurements: the map epoch, the motion history, the frame's re-centring.
   void afterMeasurements(double time_s);
   void feedMap(double time_s);

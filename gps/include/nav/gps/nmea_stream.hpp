@@ -48,6 +48,9 @@ class NmeaStream {
   void push(std::string_view line);
   /// Ends the input: emits the epoch being read and everything held back.
   void finish();
+  /// A live receiver went quiet after a burst: the epoch being read is complete (its fix is
+  /// emitted now instead of when the next epoch's first sentence arrives).
+  void endOfBurst();
   /// The next complete fix, in input order. False if none is ready.
   bool pop(GpsFix& fix);
 
