@@ -47,8 +47,11 @@ seeds() {
     -o "$w/tiny.osm.pbf" >/dev/null 2>&1
   osmium cat -O "$w/tiny.osm.pbf" -o "$w/tiny.osm" >/dev/null 2>&1
   "$nav" import --quiet --osm "$w/tiny.osm.pbf" --out "$w/tiny.gpkg" >/dev/null
-  # NMEA from the Kubicka GPX (gpsbabel when present; the GPX seeds stand on their own).
   head -c 20000 tests/data/kubicka/00000000.gpx >"$w/kubicka_head.gpx"
+  # The Kubicka drive as u-blox NMEA (RMC, VTG, GGA), and a gpspipe -r capture of it.
+  head -c 20000 tests/data/kubicka/00000000.nmea >"$w/kubicka_head.nmea"
+  { echo '{"class":"VERSION","release":"3.22","proto_major":3,"proto_minor":14}'
+    head -c 4000 tests/data/kubicka/00000000.nmea; } >"$w/gpspipe.nmea"
   # A few sentences as receivers write them, with their checksums.
   python3 - "$w/fixes.nmea" <<'PY'
 import functools, sys
@@ -62,9 +65,9 @@ with open(sys.argv[1], "w") as f:
 PY
   seed drive_log "$w/sample_drive.csv" "$w/rav4.csv" "$w/berlin.csv"
   seed drive_log_gzip "$w/sample_drive.csv" "$w/berlin.csv"
-  seed nmea "$w/fixes.nmea"
+  seed nmea "$w/fixes.nmea" "$w/kubicka_head.nmea" "$w/gpspipe.nmea"
   seed gpx "$w/kubicka_head.gpx" tests/data/graphhopper/issue-13.gpx
-  seed trace "$w/kubicka_head.gpx" "$w/fixes.nmea" "$w/berlin.csv"
+  seed trace "$w/kubicka_head.gpx" "$w/fixes.nmea" "$w/gpspipe.nmea" "$w/berlin.csv"
   seed track "$w/track.csv"
   seed route_csv data/sample/monaco_truth_route.csv tests/data/kubicka/gt_route_nodes.csv
   seed state "$w/car.state"

@@ -40,6 +40,11 @@ int runImport(const Argv& argv) {
     return 0;
   }
   const std::string in = args.required("osm");
+  if (in == "-") {
+    throw UsageError(
+        "--osm -: import reads a file, its format told by its name (.osm.pbf, .osm, .osm.gz, "
+        ".osm.bz2); save standard input to such a file first");
+  }
   const std::string out = args.required("out");
   refuseOutputOverInput({in}, {out});
   maps::OsmImportOptions opt;

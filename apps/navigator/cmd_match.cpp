@@ -25,8 +25,9 @@ namespace {
 constexpr const char* kHelp =
     "Usage: navigator match --map MAP.gpkg --gps TRACE --route-out ROUTE.csv [OPTIONS]\n"
     "\n"
-    "Map-matches a GPS trace: GPX 1.0/1.1, NMEA 0183 (GGA + RMC, checksums verified) or a drive\n"
-    "log (CSV v1; its speed or odometer then gives the distance the car moved between fixes).\n"
+    "Map-matches a GPS trace: GPX 1.0/1.1, NMEA 0183 (sentences grouped by epoch, any order and\n"
+    "talker; a gpspipe -r capture too) or a drive log (CSV v1; its speed or odometer then gives\n"
+    "the distance the car moved between fixes). TRACE may be - (standard input).\n"
     "A hidden Markov model (Newson & Krumm) decoded with Viterbi; the course, when known, is\n"
     "compared with the road's bearing. Writes ROUTE.csv (osm_node_id,piece) and, with --out,\n"
     "one row per fix. A bad file exits 2 with its line; a bad fix is skipped and counted.\n"
