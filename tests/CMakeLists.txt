@@ -17,7 +17,7 @@ endfunction()
 nav_add_test(test_core
   SOURCES core/angles_test.cpp core/local_frame_test.cpp core/csv_line_test.cpp
           core/drive_log_test.cpp core/drive_log_summary_test.cpp core/output_file_test.cpp
-          core/error_stats_test.cpp
+          core/error_stats_test.cpp core/magnetic_path_test.cpp
   LIBS nav::core)
 
 nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp gps/nmea_stream_test.cpp LIBS nav::gps)
