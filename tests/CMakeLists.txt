@@ -40,6 +40,7 @@ nav_add_test(test_fusion
 
 nav_add_test(test_maps
   SOURCES maps/road_network_test.cpp maps/osm_import_test.cpp maps/map_hardening_test.cpp
+          maps/gis_roundtrip_test.cpp
   LIBS nav::maps SQLite::SQLite3)
 
 nav_add_test(test_mapmatch

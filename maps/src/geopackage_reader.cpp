@@ -20,18 +20,10 @@ T get(const char* p) {
   return v;
 }
 
-/// Parses a GeoPackage-binary LineString (little-endian WKB) into points; false if it is not.
-bool parseLineString(std::string_view b, std::vector<LatLon>& out) {
-  out.clear();
-  if (b.size() < 8 || b[0] != 'G' || b[1] != 'P') return false;
-  const auto flags = static_cast<unsigned char>(b[3]);
-  const int env = (flags >> 1) & 0x7;
-  static constexpr std::size_t kEnvSize[] = {0, 32, 48, 48, 64};
-  if (env > 4) return false;
-  std::size_t pos = 8 + kEnvSize[env];
+/// Reads the points of a little-endian WKB LineString at `pos`; false if it is not one.
+bool parseWkbLineString(std::string_view b, std::size_t pos, std::vector<LatLon>& out) {
   if (b.size() < pos + 9 || b[pos] != 1) return false;  // little-endian WKB only
-  const auto type = get<std::uint32_t>(b.data() + pos + 1);
-  if (type != 2) return false;
+  if (get<std::uint32_t>(b.data() + pos + 1) != 2) return false;
   const auto n = get<std::uint32_t>(b.data() + pos + 5);
   pos += 9;
   if (b.size() < pos + 16ull * n) return false;
@@ -40,6 +32,42 @@ bool parseLineString(std::string_view b, std::vector<LatLon>& out) {
     out.push_back({get<double>(b.data() + pos + 8), get<double>(b.data() + pos)});
   }
   return true;
+}
+
+/// Parses a GeoPackage-binary LineString, or a MultiLineString of one part (what GIS tools
+/// write after promoting lines to multi, e.g. `ogr2ogr -nlt PROMOTE_TO_MULTI`), into points;
+/// false if it is neither.
+bool parseLineString(std::string_view b, std::vector<LatLon>& out) {
+  out.clear();
+  if (b.size() < 8 || b[0] != 'G' || b[1] != 'P') return false;
+  const auto flags = static_cast<unsigned char>(b[3]);
+  const int env = (flags >> 1) & 0x7;
+  static constexpr std::size_t kEnvSize[] = {0, 32, 48, 48, 64};
+  if (env > 4) return false;
+  const std::size_t pos = 8 + kEnvSize[env];
+  if (b.size() < pos + 9 || b[pos] != 1) return false;
+  const auto type = get<std::uint32_t>(b.data() + pos + 1);
+  if (type == 2) return parseWkbLineString(b, pos, out);
+  if (type != 5 || get<std::uint32_t>(b.data() + pos + 5) != 1) return false;
+  return parseWkbLineString(b, pos + 9, out);
+}
+
+/// A navigator map has these tables (a GIS tool's copy of only some layers loses the graph):
+/// exit 2 naming the missing ones.
+void requireNavigatorTables(Db& db, const std::string& path) {
+  static const char* const kTables[] = {
+      "gpkg_contents", "roads", "nodes", "edges", "turn_restrictions", "navigator_metadata"};
+  std::string missing;
+  for (const char* table : kTables) {
+    Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name=?");
+    t.bind(1, std::string(table));
+    if (t.row() && t.int64(0) == 1) continue;
+    missing += missing.empty() ? table : std::string(", ") + table;
+  }
+  if (missing.empty()) return;
+  throw InputError(path, 0,
+                   "not a whole navigator map: no " + missing +
+                       " (a copy of some layers only? copy every table: ogr2ogr -f GPKG NEW MAP)");
 }
 
 bool parseIds(std::string_view s, std::vector<OsmNodeId>& out) {
@@ -122,14 +150,7 @@ void checkMap(Db& db, MapInfo& info) {
     if (std::string(e.problem()).find("GeoPackage") != std::string::npos) throw;
     throw InputError(path, 0, "not a GeoPackage: " + e.problem());
   }
-  Stmt t(db,
-         "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN "
-         "('gpkg_contents','roads','navigator_metadata')");
-  if (!t.row() || t.int64(0) != 3) {
-    throw InputError(path, 0,
-                     "a GeoPackage, but not a navigator map (no roads or navigator_metadata table; "
-                     "make one with navigator import)");
-  }
+  requireNavigatorTables(db, path);
   Stmt m(db, "SELECT key, value FROM navigator_metadata");
   while (m.row()) {
     const std::string k(m.text(0)), v(m.text(1));

@@ -54,7 +54,8 @@ CREATE INDEX edges_from ON edges(from_node);
 CREATE TABLE turn_restrictions (
   id INTEGER PRIMARY KEY NOT NULL, from_way INTEGER NOT NULL, via_node INTEGER NOT NULL,
   to_way INTEGER NOT NULL, kind TEXT NOT NULL);
-CREATE TABLE navigator_metadata (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL);
+CREATE TABLE navigator_metadata (
+  id INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL, key TEXT UNIQUE NOT NULL, value TEXT NOT NULL);
 )SQL";
 
 constexpr const char* kRtree = R"SQL(
@@ -227,7 +228,7 @@ class MapTables {
   /// The navigator's own metadata: schema version, source, extent and counts.
   void metadata(const std::string& source, const RoadNetworkData& data) {
     const Extent e = fid_ > 0 ? extent_ : Extent{0.0, 0.0, 0.0, 0.0};
-    Stmt meta(db_, "INSERT INTO navigator_metadata VALUES (?,?)");
+    Stmt meta(db_, "INSERT INTO navigator_metadata (key, value) VALUES (?,?)");
     const auto kv = [&](const std::string& k, const std::string& v) {
       meta.bind(1, k).bind(2, v).step();
     };
