@@ -2,6 +2,7 @@
 // gyro, compass calibration, position and scales; GPS; the map when given) and writes
 // TRACK.csv, one row per gyro sample.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +10,7 @@
 #include "commands.hpp"
 #include "nav/core/output_file.hpp"
 #include "nav/core/spooled_input.hpp"
+#include "nav/gps/trace.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "run_options.hpp"
 #include "run_replay.hpp"
@@ -48,13 +50,25 @@ void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResu
                               mapmatch::routeNodes(*setup.map, pieces));
     }
     for (const auto& line : mapmatch::routeGeometry(*setup.map, pieces)) {
-      auto& ll = exported.route.emplace_back();
+      auto& ll = exported.route().emplace_back();
       ll.reserve(line.size());
       for (const EastNorth& p : line) ll.push_back(setup.map->frame().reverse(p));
     }
   }
-  if (opt.geojson_path) writeGeoJson(outputs.add(*opt.geojson_path).stream(), exported);
-  if (opt.gpx_path) writeGpx(outputs.add(*opt.gpx_path).stream(), exported);
+  // The drive's day, for the export's times when the log's clock is not UTC.
+  const double day_s = opt.date ? gps::parseIsoTime(*opt.date + "T00:00:00Z") : 0.0;
+  const double day_utc_s = std::isfinite(day_s) ? day_s : 0.0;
+  if (opt.geojson_path) {
+    writeGeoJsonTrack(outputs.add(*opt.geojson_path).stream(), exported, day_utc_s);
+    if (const std::string f = geoJsonSidePath(*opt.geojson_path, "fixes"); !f.empty()) {
+      writeGeoJsonFixes(outputs.add(f).stream(), exported, day_utc_s);
+    }
+    if (const std::string r = geoJsonSidePath(*opt.geojson_path, "route");
+        !r.empty() && setup.map) {
+      writeGeoJsonRoute(outputs.add(r).stream(), exported);
+    }
+  }
+  if (opt.gpx_path) writeGpx(outputs.add(*opt.gpx_path).stream(), exported, day_utc_s);
   if (opt.state_path) {
     fusion::writeEngineState(outputs.add(*opt.state_path, FileAccess::kPrivate).stream(),
                              engine.saveState());
@@ -69,6 +83,11 @@ void refuseClobbering(const RunOptions& opt) {
   std::vector<std::string> outputs{opt.out_path};
   for (const auto& o : {opt.route_out, opt.geojson_path, opt.gpx_path, opt.state_path}) {
     if (o) outputs.push_back(*o);
+  }
+  if (opt.geojson_path) {
+    for (const char* part : {"fixes", "route"}) {
+      if (auto p = geoJsonSidePath(*opt.geojson_path, part); !p.empty()) outputs.push_back(p);
+    }
   }
   refuseOutputOverInput(inputs, outputs);
 }

@@ -153,7 +153,7 @@ void Replay::pushGpsOf(const DriveLogRow& row) {
   }
   engine_.pushGps(*f);
   if (checkGpsFix(*f) == SampleCheck::kOk)
-    sink_.exported().fixes.push_back({f->lat_deg, f->lon_deg});
+    sink_.exported().addFix(f->time_s, {f->lat_deg, f->lon_deg});
 }
 
 void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
@@ -222,6 +222,7 @@ bool gpsWithheld(const RunOptions& o, double t) {
 TrackSink::TrackSink(const RunOptions& opt, std::ostream& out)
     : writer_(out),
       scorer_({opt.score_after_s, opt.min_speed_mps, opt.consistency_after_s, opt.gps_outages}),
+      exported_(opt.gps_outages),
       exporting_(opt.geojson_path || opt.gpx_path) {}
 
 void TrackSink::add(const ReplayRow& r) {
@@ -231,10 +232,7 @@ void TrackSink::add(const ReplayRow& r) {
   if (r.gyro) {
     writer_.write(e);
     ++track_rows_;
-    if (exporting_ && std::isfinite(e.lat_deg) && (!last_export_s_ || t - *last_export_s_ >= 1.0)) {
-      exported_.track.push_back({e.lat_deg, e.lon_deg});
-      last_export_s_ = t;
-    }
+    if (exporting_) exported_.addTrack(t, e);
   }
   if (std::isfinite(r.true_heading_deg)) {
     scorer_.addHeading(t, e.heading_deg, e.heading_sd_deg, r.true_heading_deg);

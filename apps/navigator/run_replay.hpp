@@ -45,7 +45,6 @@ class TrackSink {
   TrackScorer scorer_;
   TrackExport exported_;
   bool exporting_ = false;
-  std::optional<double> last_export_s_;  ///< of the last GeoJSON/GPX point
   std::size_t track_rows_ = 0;
 };
 

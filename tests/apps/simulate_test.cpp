@@ -35,7 +35,7 @@ std::string SimulateMonaco::map_;
 }  // namespace
 
 TEST_F(SimulateMonaco,
-       GivenADriveReplayedWithTheMapWhenExportedAsGeoJsonThenGdalReadsTrackFixesAndMatchedRoute) {
+       GivenADriveReplayedWithTheMapWhenExportedAsGeoJsonThenGdalReadsTrackFixesAndRouteFiles) {
   const std::string drive = dir_->file("gj.csv"), json = dir_->file("gj.json");
   ASSERT_EQ(runCommand(navigator() + " simulate --quiet --map " + map_ + " --out " + drive +
                        " --duration 300 --seed 3")
@@ -44,16 +44,19 @@ TEST_F(SimulateMonaco,
   const auto r = runCommand(navigator() + " run --quiet --map " + map_ + " --drive " + drive +
                             " --out " + dir_->file("gj_t.csv") + " --geojson " + json);
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // One geometry type per file: the track here, the fixes and the route beside it.
   const auto info = runCommand("ogrinfo -ro -al " + json);
   ASSERT_EQ(info.exit_code, 0) << info.output;
-  EXPECT_EQ(capturedNumber(info.output, "Feature Count: ([0-9]+)"), 3.0) << info.output;
+  EXPECT_EQ(capturedNumber(info.output, "Feature Count: ([0-9]+)"), 1.0) << info.output;
+  EXPECT_NE(info.output.find("Geometry: Line String"), std::string::npos) << info.output;
   EXPECT_NE(info.output.find("layer (String) = estimated track"), std::string::npos);
-  EXPECT_NE(info.output.find("layer (String) = GPS fixes"), std::string::npos);
-  EXPECT_NE(info.output.find("layer (String) = matched route"), std::string::npos);
-  EXPECT_NE(info.output.find("MULTILINESTRING (("), std::string::npos);
+  const auto fixes = runCommand("ogrinfo -ro -al -so " + dir_->file("gj.fixes.json"));
+  EXPECT_NE(fixes.output.find("Geometry: Point"), std::string::npos) << fixes.output;
+  EXPECT_EQ(capturedNumber(fixes.output, "Feature Count: ([0-9]+)"), 300.0) << fixes.output;
+  const auto route = runCommand("ogrinfo -ro -al " + dir_->file("gj.route.json"));
+  EXPECT_NE(route.output.find("layer (String) = matched route"), std::string::npos);
   // A 300 s drive is one route piece.
-  EXPECT_EQ(capturedNumber(info.output, "matched route\\s+count \\(Integer\\) = ([0-9]+)"), 1.0)
-      << info.output.substr(0, 3000);
+  EXPECT_EQ(capturedNumber(route.output, "Feature Count: ([0-9]+)"), 1.0) << route.output;
 }
 
 TEST_F(SimulateMonaco, GivenASeedWhenSimulatedTwiceThenTheDrivesAreIdentical) {
