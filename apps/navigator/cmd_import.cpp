@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -26,6 +27,39 @@ constexpr const char* kHelp =
 
 struct Interrupted {};
 
+/// The summary: text, or one JSON object with the same figures (--json).
+void printImportSummary(const std::string& in, const std::string& out,
+                        const maps::OsmImportStats& stats, const maps::RoadNetworkData& data,
+                        double read_s, double write_s, bool json) {
+  double length_km = 0.0;
+  for (const auto& r : data.roads) length_km += r.length_m / 1000.0;
+  if (json) {
+    const nlohmann::json j = {{"osm", in},
+                              {"out", out},
+                              {"nodes_read", stats.nodes_read},
+                              {"ways_read", stats.ways_read},
+                              {"drivable_ways", stats.drivable_ways},
+                              {"roads", stats.roads},
+                              {"length_km", length_km},
+                              {"turn_restrictions", stats.restrictions},
+                              {"turn_restrictions_skipped", stats.restrictions_skipped},
+                              {"missing_nodes", stats.missing_nodes},
+                              {"read_s", read_s},
+                              {"write_s", write_s}};
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("navigator import: %s -> %s\n", in.c_str(), out.c_str());
+  std::printf("read: %zu nodes, %zu ways (%zu drivable) in %.2f s: %.0f nodes/s\n",
+              stats.nodes_read, stats.ways_read, stats.drivable_ways, read_s,
+              static_cast<double>(stats.nodes_read) / std::max(read_s, 1e-9));
+  std::printf(
+      "roads: %zu (%.1f km), turn restrictions: %zu (%zu skipped: via ways or unknown "
+      "kinds), way nodes outside the extract: %zu\n",
+      stats.roads, length_km, stats.restrictions, stats.restrictions_skipped, stats.missing_nodes);
+  std::printf("written in %.2f s\n", write_s);
+}
+
 }  // namespace
 
 int runImport(const Argv& argv) {
@@ -33,7 +67,8 @@ int runImport(const Argv& argv) {
             {{"osm", "IN", "OpenStreetMap input; required"},
              {"out", "MAP.gpkg", "the map to write; required"},
              {"include-service", "", "also keep highway=service roads"},
-             {"quiet", "", "no progress line"}},
+             {"quiet", "", "no progress line"},
+             {"json", "", "print the summary as one JSON object"}},
             argv);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
@@ -77,17 +112,7 @@ int runImport(const Argv& argv) {
   const auto t2 = std::chrono::steady_clock::now();
   const double read_s = std::chrono::duration<double>(t1 - t0).count();
   const double write_s = std::chrono::duration<double>(t2 - t1).count();
-  double length_km = 0.0;
-  for (const auto& r : data.roads) length_km += r.length_m / 1000.0;
-  std::printf("navigator import: %s -> %s\n", in.c_str(), out.c_str());
-  std::printf("read: %zu nodes, %zu ways (%zu drivable) in %.2f s: %.0f nodes/s\n",
-              stats.nodes_read, stats.ways_read, stats.drivable_ways, read_s,
-              static_cast<double>(stats.nodes_read) / std::max(read_s, 1e-9));
-  std::printf(
-      "roads: %zu (%.1f km), turn restrictions: %zu (%zu skipped: via ways or unknown "
-      "kinds), way nodes outside the extract: %zu\n",
-      stats.roads, length_km, stats.restrictions, stats.restrictions_skipped, stats.missing_nodes);
-  std::printf("written in %.2f s\n", write_s);
+  printImportSummary(in, out, stats, data, read_s, write_s, args.has("json"));
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,7 @@ struct MatchOptions {
   std::optional<std::string> points_path;
   std::size_t every = 1;
   bool use_heading = true;
+  bool json = false;  ///< --json: the summary as one JSON object
   mapmatch::MatchConfig cfg;
   gps::FixQualityConfig quality;
 };
@@ -52,6 +54,7 @@ MatchOptions readOptions(const Args& args) {
   if (every < 1.0) throw UsageError("option --every must be at least 1");
   o.every = static_cast<std::size_t>(every);
   o.use_heading = !args.has("no-heading");
+  o.json = args.has("json");
   if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
@@ -111,11 +114,42 @@ void writePoints(std::ostream& o, const gps::GpsTrace& trace, const maps::RoadNe
   }
 }
 
+/// The summary's figures as one JSON object (`match --json`).
+void printSummaryJson(const MatchOptions& opt, const gps::GpsTrace& trace,
+                      const mapmatch::MatchResult& res, std::size_t kept, std::size_t matched,
+                      double load_s, double match_s) {
+  const gps::NmeaCounts& n = trace.nmea;
+  const nlohmann::json j = {{"gps", opt.gps_path},
+                            {"map", opt.map_path},
+                            {"route_out", opt.route_path},
+                            {"trace",
+                             {{"format", trace.format},
+                              {"fixes", trace.fixes.size()},
+                              {"kept", kept},
+                              {"skipped_invalid", trace.counts.skipped_invalid},
+                              {"skipped_checksum", trace.counts.skipped_checksum},
+                              {"skipped_no_fix", trace.counts.skipped_no_fix},
+                              {"nmea_no_checksum", n.no_checksum},
+                              {"nmea_not_nmea", n.not_nmea}}},
+                            {"matched", matched},
+                            {"pieces", res.pieces.size()},
+                            {"breaks", res.breaks},
+                            {"far_from_roads", res.unmatched},
+                            {"map_load_s", load_s},
+                            {"match_s", match_s},
+                            {"fixes_per_s", static_cast<double>(kept) / std::max(match_s, 1e-9)}};
+  std::cout << j.dump(2) << '\n';
+}
+
 void printSummary(const MatchOptions& opt, const gps::GpsTrace& trace,
                   const mapmatch::MatchResult& res, std::size_t kept, double load_s,
                   double match_s) {
   std::size_t matched = 0;
   for (const auto& e : res.epochs) matched += e.matched ? 1 : 0;
+  if (opt.json) {
+    printSummaryJson(opt, trace, res, kept, matched, load_s, match_s);
+    return;
+  }
   std::printf("navigator match: %s on %s -> %s\n", opt.gps_path.c_str(), opt.map_path.c_str(),
               opt.route_path.c_str());
   std::printf(
@@ -145,7 +179,8 @@ int runMatch(const Argv& argv) {
              {"radius", "M", "candidate search radius, metres (default 50)"},
              {"sigma", "M", "GPS 1-sigma when the trace gives no quality (default 5)"},
              {"no-heading", "", "do not compare the course with the road's bearing"},
-             {"quiet", "", "no progress"}},
+             {"quiet", "", "no progress"},
+             {"json", "", "print the summary as one JSON object"}},
             argv);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
