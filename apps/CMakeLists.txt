@@ -17,7 +17,11 @@ add_executable(navigator
   navigator/cmd_live.cpp
   navigator/live_sources.cpp
   navigator/live_session.cpp
-  navigator/inspect_report.cpp)
+  navigator/inspect_report.cpp
+  navigator/cmd_report.cpp
+  navigator/report_model.cpp
+  navigator/report_svg.cpp
+  navigator/report_page.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim
   nlohmann_json::nlohmann_json Threads::Threads)

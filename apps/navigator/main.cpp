@@ -41,6 +41,7 @@ constexpr const char* kMainHelp =
     "  eval      score results against ground truth\n"
     "  simulate  make a drive log with ground truth\n"
     "  live      run the engine on live input: gpsd, an NMEA stream, sensor rows\n"
+    "  report    one offline HTML page of a run: map, errors, compass, calibration, scores\n"
     "\n"
     "Run 'navigator COMMAND --help' for a command's options.\n"
     "Options: --help, --version\n"
@@ -101,6 +102,7 @@ int main(int argc, char** argv) {
     if (cmd == "eval") return runEval(rest);
     if (cmd == "simulate") return runSimulate(rest);
     if (cmd == "live") return runLive(rest);
+    if (cmd == "report") return runReport(rest);
     std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
     return 2;
   } catch (const UsageError& e) {

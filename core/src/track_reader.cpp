@@ -1,17 +1,27 @@
 #include "nav/core/track_reader.hpp"
 
 #include <cmath>
+#include <iterator>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
 
 namespace nav {
+namespace {
+
+constexpr const char* kExtraNames[] = {"heading_sd_deg", "pos_sd_m",  "speed_mps", "gyro_bias_dps",
+                                       "mag_off_x",      "mag_off_y", "mag_amp_x", "mag_amp_y",
+                                       "odo_scale",      "match_conf"};
+static_assert(std::size(kExtraNames) == static_cast<std::size_t>(TrackColumn::kCount));
+
+}  // namespace
 
 TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path) {
   if (!in_.getline(line_)) fail("the file is empty: no header row");
   ++line_number_;
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
   columns_ = cells_.size();
+  for (int& c : extra_col_) c = -1;
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     const std::string& c = cells_[i];
     const int k = static_cast<int>(i);
@@ -21,6 +31,11 @@ TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path)
     if (c == "heading_deg") heading_col_ = k;
     if (c == "heading_sd_deg") heading_sd_col_ = k;
     if (c == "pos_sd_m") pos_sd_col_ = k;
+    if (c == "source") source_col_ = k;
+    if (c == "way_id") way_col_ = k;
+    for (std::size_t e = 0; e < std::size(kExtraNames); ++e) {
+      if (c == kExtraNames[e]) extra_col_[e] = k;
+    }
   }
   if (time_col_ < 0 || lat_col_ < 0 || lon_col_ < 0 || heading_col_ < 0) {
     fail("the header lacks one of time_s, lat_deg, lon_deg, heading_deg: not a TRACK.csv");
@@ -60,6 +75,16 @@ bool TrackCsvReader::next(TrackRow& row) {
   row.heading_deg = number(heading_col_, false);
   row.heading_sd_deg = heading_sd_col_ >= 0 ? number(heading_sd_col_, false) : std::nan("");
   row.pos_sd_m = pos_sd_col_ >= 0 ? number(pos_sd_col_, false) : std::nan("");
+  for (std::size_t e = 0; e < std::size(kExtraNames); ++e) {
+    row.extra[e] = extra_col_[e] >= 0 ? number(extra_col_[e], false) : std::nan("");
+  }
+  row.source = source_col_ >= 0 ? cells_[static_cast<std::size_t>(source_col_)] : std::string();
+  row.way_id = 0;
+  if (way_col_ >= 0 && !cells_[static_cast<std::size_t>(way_col_)].empty()) {
+    const auto w = parseInt64(cells_[static_cast<std::size_t>(way_col_)]);
+    if (!w) fail("way_id '" + cells_[static_cast<std::size_t>(way_col_)] + "' is not an OSM id");
+    row.way_id = *w;
+  }
   row.line = line_number_;
   return true;
 }

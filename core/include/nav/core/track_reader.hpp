@@ -4,6 +4,7 @@
 /// heading of each row (empty cells are NaN). Plain or gzip. Throws InputError naming the file,
 /// the line and the problem.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,11 +13,31 @@
 
 namespace nav {
 
+/// The optional numeric columns a TRACK.csv may carry (NaN when empty or absent).
+enum class TrackColumn : std::size_t {
+  kHeadingSd,
+  kPosSd,
+  kSpeed,
+  kGyroBias,
+  kMagOffX,
+  kMagOffY,
+  kMagAmpX,
+  kMagAmpY,
+  kOdoScale,
+  kMatchConf,
+  kCount
+};
+
 struct TrackRow {
   double time_s = 0.0;
   double lat_deg, lon_deg, heading_deg;  ///< NaN when the cell is empty
   double heading_sd_deg, pos_sd_m;       ///< NaN when empty or the column is absent
+  /// Every optional column, by TrackColumn (heading_sd_deg and pos_sd_m repeated there).
+  double extra[static_cast<std::size_t>(TrackColumn::kCount)] = {};
+  std::string source;       ///< `gps`, `map`, `dr` or empty
+  std::int64_t way_id = 0;  ///< 0 when unmatched or the column is absent
   std::size_t line = 0;
+  double get(TrackColumn c) const { return extra[static_cast<std::size_t>(c)]; }
 };
 
 class TrackCsvReader {
@@ -36,7 +57,9 @@ class TrackCsvReader {
   std::size_t columns_ = 0;
   int time_col_ = -1, lat_col_ = -1, lon_col_ = -1, heading_col_ = -1;
   int heading_sd_col_ = -1, pos_sd_col_ = -1;  ///< optional
-  std::optional<double> last_time_s_;          ///< of the last row read
+  int extra_col_[static_cast<std::size_t>(TrackColumn::kCount)];
+  int source_col_ = -1, way_col_ = -1;
+  std::optional<double> last_time_s_;  ///< of the last row read
 };
 
 }  // namespace nav
