@@ -34,7 +34,8 @@ add_library(nav_fusion
   src/rts_smoother.cpp
   src/config_keys.cpp
   src/config_file.cpp
-  src/speed_from_fixes.cpp)
+  src/speed_from_fixes.cpp
+  src/measurement_status.cpp)
 add_library(nav::fusion ALIAS nav_fusion)
 target_include_directories(nav_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_fusion PUBLIC nav::core nav::gps nav::mapmatch Eigen3::Eigen)

@@ -39,7 +39,8 @@ echo
 drive=data/sample/monaco_drive.csv.gz
 common=(--drive "$drive" --date 2026-12-13 --gps-outage 600:1200 --quiet)
 "$nav" run "${common[@]}" --map out/monaco.gpkg --out out/monaco_track.csv \
-  --route-out out/monaco_route.csv --geojson out/monaco_track.json | tee out/with_map.txt
+  --route-out out/monaco_route.csv --geojson out/monaco_track.json --report out/report.html \
+  | tee out/with_map.txt
 "$nav" eval --route out/monaco_route.csv --gt-route data/sample/monaco_truth_route.csv \
   --map out/monaco.gpkg | tee out/route_score.txt
 "$nav" run "${common[@]}" --map out/monaco.gpkg --out out/monaco_track_nofb.csv \
@@ -56,7 +57,8 @@ for f in with_map no_feedback no_map; do
     "$(figure out/$f.txt 'end error [0-9.]+ m \([0-9.]+ % of distance\)')"
 done
 echo "matched $(figure out/route_score.txt 'route accuracy: [0-9.]+') (with the map)"
-echo "GeoJSON with track, GPS fixes and matched route: out/monaco_track.json"
+echo "GeoJSON: out/monaco_track.json (track), out/monaco_track.fixes.json, out/monaco_track.route.json"
+echo "report (one offline HTML page: map, errors, compass, calibration, scores): out/report.html"
 
 # The same map with a car that has no compass and a MEMS gyro whose bias wanders: here the road's
 # heading is what holds the heading, and the position with it, through the outage (simulated).

@@ -12,7 +12,7 @@ PACKAGES=(
   nlohmann-json3-dev pmccabe
   clang libclang-rt-14-dev
   gpsd gpsd-clients
-  python3-gdal libxml2-utils
+  python3-gdal libxml2-utils chromium
 )
 
 missing=()

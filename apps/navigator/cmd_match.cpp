@@ -19,6 +19,8 @@
 #include "nav/mapmatch/route_output.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "nav/maps/memory_road_network.hpp"
+#include "report_model.hpp"
+#include "report_page.hpp"
 
 namespace nav::cli {
 namespace {
@@ -40,6 +42,7 @@ struct MatchOptions {
   std::size_t every = 1;
   bool use_heading = true;
   bool json = false;  ///< --json: the summary as one JSON object
+  std::optional<std::string> report_path;
   mapmatch::MatchConfig cfg;
   gps::FixQualityConfig quality;
 };
@@ -55,6 +58,7 @@ MatchOptions readOptions(const Args& args) {
   o.every = static_cast<std::size_t>(every);
   o.use_heading = !args.has("no-heading");
   o.json = args.has("json");
+  o.report_path = args.value("report");
   if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
@@ -141,6 +145,29 @@ void printSummaryJson(const MatchOptions& opt, const gps::GpsTrace& trace,
   std::cout << j.dump(2) << '\n';
 }
 
+/// The trace and its match for the report page.
+MatchedTrace matchedTrace(const MatchOptions& opt, const gps::GpsTrace& trace,
+                          const maps::MemoryRoadNetwork& net, const mapmatch::MatchResult& res,
+                          const std::vector<std::size_t>& fix_index) {
+  MatchedTrace t;
+  t.title = opt.gps_path;
+  for (std::size_t k = 0; k < res.epochs.size(); ++k) {
+    const GpsFix& f = trace.fixes[fix_index[k]];
+    const mapmatch::MatchedEpoch& m = res.epochs[k];
+    t.fixes.push_back({f.lat_deg, f.lon_deg});
+    t.times.push_back({f.time_s, m.matched ? m.confidence : kNaN});
+    t.snapped.push_back(m.matched ? net.frame().reverse(m.snapped) : LatLon{kNaN, kNaN});
+    if (m.matched) t.way_confidence.emplace_back(net.edge(m.edge).way_id.value(), m.confidence);
+  }
+  const auto nodes = mapmatch::routeNodes(net, res.pieces);
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    if (nodes[i].piece == nodes[i - 1].piece) {
+      t.route.emplace_back(nodes[i - 1].node.value(), nodes[i].node.value());
+    }
+  }
+  return t;
+}
+
 void printSummary(const MatchOptions& opt, const gps::GpsTrace& trace,
                   const mapmatch::MatchResult& res, std::size_t kept, double load_s,
                   double match_s) {
@@ -180,7 +207,8 @@ int runMatch(const Argv& argv) {
              {"sigma", "M", "GPS 1-sigma when the trace gives no quality (default 5)"},
              {"no-heading", "", "do not compare the course with the road's bearing"},
              {"quiet", "", "no progress"},
-             {"json", "", "print the summary as one JSON object"}},
+             {"json", "", "print the summary as one JSON object"},
+             {"report", "R.html", "also write an HTML page of the trace and its matched route"}},
             argv);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
@@ -189,6 +217,7 @@ int runMatch(const Argv& argv) {
   const MatchOptions opt = readOptions(args);
   std::vector<std::string> outputs{opt.route_path};
   if (opt.points_path) outputs.push_back(*opt.points_path);
+  if (opt.report_path) outputs.push_back(*opt.report_path);
   refuseOutputOverInput({opt.map_path, opt.gps_path}, outputs);
   const auto t0 = std::chrono::steady_clock::now();
   const maps::MemoryRoadNetwork net(maps::readGeoPackage(opt.map_path));
@@ -207,6 +236,11 @@ int runMatch(const Argv& argv) {
                             mapmatch::routeNodes(net, res.pieces));
     if (opt.points_path)
       writePoints(files.add(*opt.points_path).stream(), trace, net, res, fix_index);
+    if (opt.report_path) {
+      writeReportHtml(files.add(*opt.report_path).stream(),
+                      traceReport(matchedTrace(opt, trace, net, res, fix_index), net),
+                      ReportOptions{opt.gps_path, opt.gps_path, {}, {}, {}, {}, {}, {}, {}});
+    }
     files.commitAll();
     summaryToStandardErrorIfStreamed(outputs);
   }

@@ -12,6 +12,8 @@
 #include "nav/core/spooled_input.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/mapmatch/route_output.hpp"
+#include "report_model.hpp"
+#include "report_page.hpp"
 #include "run_options.hpp"
 #include "run_replay.hpp"
 #include "run_setup.hpp"
@@ -75,13 +77,30 @@ void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResu
   }
 }
 
+/// run --report: the page of `navigator report` from the files just written.
+void writeRunReport(const RunOptions& opt, const nlohmann::json& summary) {
+  ReportOptions r;
+  r.drive_path = opt.drive_read_path;
+  r.track_path = opt.out_path;
+  r.map_path = opt.map_path;
+  r.route_path = opt.route_out;
+  r.summary = summary;
+  r.outages = opt.gps_outages;
+  r.scoring = {opt.score_after_s, opt.min_speed_mps, opt.consistency_after_s, opt.gps_outages};
+  const ReportModel model = loadReport(r);
+  OutputFile page(*opt.report_path);
+  writeReportHtml(page.stream(), model, r);
+  page.commit();
+}
+
 /// No output may be an input (or another output): refused before anything is read.
 void refuseClobbering(const RunOptions& opt) {
   std::vector<std::string> inputs{opt.drive_path};
   if (opt.map_path) inputs.push_back(*opt.map_path);
   if (opt.config_path) inputs.push_back(*opt.config_path);
   std::vector<std::string> outputs{opt.out_path};
-  for (const auto& o : {opt.route_out, opt.geojson_path, opt.gpx_path, opt.state_path}) {
+  for (const auto& o :
+       {opt.route_out, opt.geojson_path, opt.gpx_path, opt.state_path, opt.report_path}) {
     if (o) outputs.push_back(*o);
   }
   if (opt.geojson_path) {
@@ -101,6 +120,9 @@ int runRun(const Argv& argv) {
     return 0;
   }
   RunOptions opt = buildRunOptions(args);
+  if (opt.report_path && opt.out_path == "-") {
+    throw UsageError("--report reads the track back: give --out a file, not -");
+  }
   if (args.has("print-config")) {
     std::cout << printConfig(opt.engine);
     return 0;
@@ -133,6 +155,7 @@ int runRun(const Argv& argv) {
   } else {
     printRunSummary(report);
   }
+  if (opt.report_path) writeRunReport(opt, runSummaryJson(report));
   return 0;
 }
 

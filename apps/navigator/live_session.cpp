@@ -158,7 +158,12 @@ void LiveSession::noteRoute() {
 void LiveSession::writeRow(double time_s) {
   Estimate e = engine_->estimate();
   e.time_s = time_s;
-  track_.write(e);
+  const fusion::Engine::SampleStatus st = engine_->takeSampleStatus();
+  TrackCsvWriter::Status status;
+  status.compass_state = fusion::compassStateName(engine_->compassState());
+  if (st.compass) status.compass = fusion::compassStatusName(*st.compass);
+  if (st.gps) status.gps = fusion::gpsStatusName(*st.gps);
+  track_.write(e, status);
   ++rows_;
   out_.flush();
   if (nmea_out_) {

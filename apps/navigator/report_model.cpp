@@ -1,5 +1,6 @@
 #include "report_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <unordered_map>
@@ -54,19 +55,47 @@ void grow(ReportModel& m, const LatLon& p) {
   m.max_lon = std::max(m.max_lon, p.lon_deg);
 }
 
+void calibrationAt(const TrackRow& r, ReportModel& m) {
+  using C = TrackColumn;
+  m.gyro_bias.push_back({r.time_s, r.get(C::kGyroBias)});
+  m.odo_scale.push_back({r.time_s, r.get(C::kOdoScale)});
+  m.mag_off_x.push_back({r.time_s, r.get(C::kMagOffX)});
+  m.mag_off_y.push_back({r.time_s, r.get(C::kMagOffY)});
+  m.mag_amp_x.push_back({r.time_s, r.get(C::kMagAmpX)});
+  m.mag_amp_y.push_back({r.time_s, r.get(C::kMagAmpY)});
+}
+
+void statusAt(const TrackRow& r, ReportModel& m) {
+  const std::string& c = r.compass_status;
+  if (c == "gated" || c == "magnitude" || c == "disturbed")
+    m.compass_rejected_t.push_back(r.time_s);
+  if (r.gps_status == "rejected") m.gps_rejected_t.push_back(r.time_s);
+  if (r.gps_status == "withheld") m.gps_withheld_t.push_back(r.time_s);
+}
+
+/// The compass ellipse estimated at the first row that knows it, and at the last row.
+void ellipses(const std::vector<TrackRow>& rows, ReportModel& m) {
+  const auto add = [&m](const TrackRow& e) {
+    if (!(e.get(TrackColumn::kMagAmpX) > 0.0)) return;
+    m.ellipses.push_back({e.time_s, e.get(TrackColumn::kMagOffX), e.get(TrackColumn::kMagOffY),
+                          e.get(TrackColumn::kMagAmpX), e.get(TrackColumn::kMagAmpY)});
+  };
+  const auto first = std::find_if(rows.begin(), rows.end(), [](const TrackRow& r) {
+    return r.get(TrackColumn::kMagAmpX) > 0.0;
+  });
+  if (first == rows.end()) return;
+  add(*first);
+  add(rows.back());
+}
+
 /// The estimated track, split where its source changes or its position is lost; a point each
 /// 0.5 s; the calibration series; the ellipses at the start and the end.
 void trackLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, ReportModel& m) {
   double last_point_s = -1e300;
   bool in_outage = false;
   for (const TrackRow& r : rows) {
-    using C = TrackColumn;
-    m.gyro_bias.push_back({r.time_s, r.get(C::kGyroBias)});
-    m.odo_scale.push_back({r.time_s, r.get(C::kOdoScale)});
-    m.mag_off_x.push_back({r.time_s, r.get(C::kMagOffX)});
-    m.mag_off_y.push_back({r.time_s, r.get(C::kMagOffY)});
-    m.mag_amp_x.push_back({r.time_s, r.get(C::kMagAmpX)});
-    m.mag_amp_y.push_back({r.time_s, r.get(C::kMagAmpY)});
+    calibrationAt(r, m);
+    statusAt(r, m);
     if (!known(r)) {
       if (!m.track.empty()) m.track.back().points.clear(), m.track.emplace_back();
       continue;
@@ -90,20 +119,34 @@ void trackLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, Repo
     if (out) m.outage_track.back().push_back(p);
     in_outage = out;
   }
-  for (const TrackRow* r : {static_cast<const TrackRow*>(nullptr), &rows.back()}) {
-    const TrackRow* e = r;
-    if (!e) {  // the first row whose ellipse is known
-      for (const TrackRow& x : rows) {
-        if (x.get(TrackColumn::kMagAmpX) > 0.0) {
-          e = &x;
-          break;
-        }
-      }
-    }
-    if (!e || !(e->get(TrackColumn::kMagAmpX) > 0.0)) continue;
-    m.ellipses.push_back({e->time_s, e->get(TrackColumn::kMagOffX), e->get(TrackColumn::kMagOffY),
-                          e->get(TrackColumn::kMagAmpX), e->get(TrackColumn::kMagAmpY)});
+  ellipses(rows, m);
+}
+
+/// The truth of a drive-log row against the estimate in force: true if the row has truth.
+bool addTruth(const DriveLogRow& row, const TrackRow* est, TrackScorer& scorer,
+              double& last_truth_s, ReportModel& m) {
+  const double t = row.time_s();
+  bool any = false;
+  if (auto h = row.get(DriveColumn::kTrueHeading)) {
+    any = true;
+    const double e = est ? est->heading_deg : kNaN;
+    const double sd = est ? est->heading_sd_deg : kNaN;
+    scorer.addHeading(t, e, sd, *h);
+    m.heading_error.push_back({t, wrap180Deg(e - *h)});
+    m.heading_sd.push_back({t, sd});
   }
+  if (!row.has(DriveColumn::kTrueLat)) return any;
+  const LatLon truth{row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)};
+  const LatLon e = est ? LatLon{est->lat_deg, est->lon_deg} : LatLon{kNaN, kNaN};
+  const double sd = est ? est->pos_sd_m : kNaN;
+  scorer.addPosition(t, e, sd, truth);
+  m.position_error.push_back({t, std::isfinite(e.lat_deg) ? geodesicDistanceM(e, truth) : kNaN});
+  m.position_sd.push_back({t, sd});
+  if (t - last_truth_s >= 0.5) {
+    m.truth.push_back(truth);
+    last_truth_s = t;
+  }
+  return true;
 }
 
 /// The drive log against the track row in force at each of its instants (eval's rule).
@@ -125,28 +168,7 @@ void driveLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, Repo
       (inOutage(o, t) ? m.withheld_fixes : m.fixes).push_back({f->lat_deg, f->lon_deg});
       grow(m, {f->lat_deg, f->lon_deg});
     }
-    if (auto h = row.get(DriveColumn::kTrueHeading)) {
-      have_truth = true;
-      const double e = est ? est->heading_deg : kNaN;
-      const double sd = est ? est->heading_sd_deg : kNaN;
-      scorer.addHeading(t, e, sd, *h);
-      m.heading_error.push_back({t, wrap180Deg(e - *h)});
-      m.heading_sd.push_back({t, sd});
-    }
-    if (row.has(DriveColumn::kTrueLat)) {
-      have_truth = true;
-      const LatLon truth{row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)};
-      const LatLon e = est ? LatLon{est->lat_deg, est->lon_deg} : LatLon{kNaN, kNaN};
-      const double sd = est ? est->pos_sd_m : kNaN;
-      scorer.addPosition(t, e, sd, truth);
-      const double err = std::isfinite(e.lat_deg) ? geodesicDistanceM(e, truth) : kNaN;
-      m.position_error.push_back({t, err});
-      m.position_sd.push_back({t, sd});
-      if (t - last_truth_s >= 0.5) {
-        m.truth.push_back(truth);
-        last_truth_s = t;
-      }
-    }
+    if (addTruth(row, est, scorer, last_truth_s, m)) have_truth = true;
   }
   if (have_truth) m.scores = trackScoresJson(scorer);
 }
@@ -173,9 +195,8 @@ std::vector<ReportModel::RouteLine> routeLines(
     }
     const auto& [line, way] = it->second;
     const auto c = conf_by_way.find(way);
-    const double conf = c == conf_by_way.end()
-                            ? kNaN
-                            : c->second.first / static_cast<double>(c->second.second);
+    const double conf =
+        c == conf_by_way.end() ? kNaN : c->second.first / static_cast<double>(c->second.second);
     if (!last_to || *last_to != s.first || out.back().confidence != conf) {
       out.push_back({conf, {line.first}});
     }
@@ -185,12 +206,18 @@ std::vector<ReportModel::RouteLine> routeLines(
   return out;
 }
 
-void mapLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, ReportModel& m) {
-  if (!o.map_path) return;
-  const maps::MemoryRoadNetwork net(maps::readGeoPackage(*o.map_path));
+using SegmentLines = std::unordered_map<Segment, std::pair<SegmentLine, std::int64_t>, SegmentHash>;
+
+bool inBox(const ReportModel& m, const LatLon& p, double pad_lat, double pad_lon) {
+  return p.lat_deg > m.min_lat - pad_lat && p.lat_deg < m.max_lat + pad_lat &&
+         p.lon_deg > m.min_lon - pad_lon && p.lon_deg < m.max_lon + pad_lon;
+}
+
+/// The roads within the drive's box (10 % around it) into `m`; every OSM node pair's line.
+SegmentLines roadsAndSegments(const maps::RoadNetwork& net, ReportModel& m) {
   const double pad_lat = std::max((m.max_lat - m.min_lat) * 0.1, 0.002);
   const double pad_lon = std::max((m.max_lon - m.min_lon) * 0.1, 0.002);
-  std::unordered_map<Segment, std::pair<SegmentLine, std::int64_t>, SegmentHash> lines;
+  SegmentLines lines;
   for (std::size_t i = 0; i < net.edgeCount(); ++i) {
     const EdgeIndex e{static_cast<std::uint32_t>(i)};
     const maps::EdgeInfo& info = net.edge(e);
@@ -200,19 +227,22 @@ void mapLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, Report
     pts.reserve(geom.size());
     bool inside = false;
     for (const EastNorth& g : geom) {
-      const LatLon p = net.frame().reverse(g);
-      inside = inside || (p.lat_deg > m.min_lat - pad_lat && p.lat_deg < m.max_lat + pad_lat &&
-                          p.lon_deg > m.min_lon - pad_lon && p.lon_deg < m.max_lon + pad_lon);
-      pts.push_back(p);
+      pts.push_back(net.frame().reverse(g));
+      inside = inside || inBox(m, pts.back(), pad_lat, pad_lon);
     }
-    if (ids.size() == pts.size()) {
-      for (std::size_t k = 0; k + 1 < ids.size(); ++k) {
-        lines[{ids[k].value(), ids[k + 1].value()}] = {{pts[k], pts[k + 1]}, info.way_id.value()};
-      }
+    for (std::size_t k = 0; ids.size() == pts.size() && k + 1 < ids.size(); ++k) {
+      lines[{ids[k].value(), ids[k + 1].value()}] = {{pts[k], pts[k + 1]}, info.way_id.value()};
     }
     const bool first_of_pair = !info.has_reverse || info.reverse.value() > i;
     if (inside && first_of_pair) m.roads.push_back(std::move(pts));
   }
+  return lines;
+}
+
+void mapLayers(const ReportOptions& o, const std::vector<TrackRow>& rows, ReportModel& m) {
+  if (!o.map_path) return;
+  const maps::MemoryRoadNetwork net(maps::readGeoPackage(*o.map_path));
+  const SegmentLines lines = roadsAndSegments(net, m);
   std::unordered_map<std::int64_t, std::pair<double, std::size_t>> conf_by_way;
   for (const TrackRow& r : rows) {
     const double c = r.get(TrackColumn::kMatchConf);
@@ -239,6 +269,37 @@ nlohmann::json readSummary(const ReportOptions& o) {
 
 }  // namespace
 
+ReportModel traceReport(const MatchedTrace& t, const maps::RoadNetwork& net) {
+  ReportModel m;
+  m.title = t.title;
+  m.fixes = t.fixes;
+  for (const LatLon& f : t.fixes) grow(m, f);
+  if (!t.times.empty()) {
+    m.first_s = t.times.front().t;
+    m.last_s = t.times.back().t;
+  }
+  m.track.push_back({"map", {}});
+  for (std::size_t i = 0; i < t.snapped.size(); ++i) {
+    if (!std::isfinite(t.snapped[i].lat_deg)) {
+      if (!m.track.back().points.empty()) m.track.push_back({"map", {}});
+      continue;
+    }
+    m.track.back().points.push_back(t.snapped[i]);
+  }
+  m.track_rows = t.snapped.size();
+  m.drive_rows = t.fixes.size();
+  const SegmentLines lines = roadsAndSegments(net, m);
+  std::unordered_map<std::int64_t, std::pair<double, std::size_t>> conf_by_way;
+  for (const auto& [way, conf] : t.way_confidence) {
+    auto& [sum, n] = conf_by_way[way];
+    sum += conf;
+    ++n;
+  }
+  m.route = routeLines(t.route, lines, conf_by_way);
+  decimate(m.fixes, ReportModel::kMaxPlotPoints);
+  return m;
+}
+
 ReportModel loadReport(const ReportOptions& o) {
   ReportModel m;
   m.title = o.drive_path;
@@ -260,6 +321,9 @@ ReportModel loadReport(const ReportOptions& o) {
     decimate(*s, n);
   }
   decimate(m.compass, n);
+  decimate(m.compass_rejected_t, n);
+  decimate(m.gps_rejected_t, n);
+  decimate(m.gps_withheld_t, n);
   decimate(m.fixes, n);
   decimate(m.withheld_fixes, n);
   decimate(m.truth, n);

@@ -13,6 +13,7 @@
 #include "nav/core/local_frame.hpp"
 #include "nav/core/track_reader.hpp"
 #include "nav/core/track_score.hpp"
+#include "nav/maps/road_network.hpp"
 
 namespace nav::cli {
 
@@ -54,6 +55,9 @@ struct ReportModel {
   std::vector<TimeValue> position_error, position_sd;  ///< m
   std::vector<TimeValue> gyro_bias, odo_scale, mag_off_x, mag_off_y, mag_amp_x, mag_amp_y;
   double first_s = 0.0, last_s = 0.0;
+  /// TRACK rows whose compass reading was gated, off in magnitude or disturbed; whose GPS fix
+  /// was rejected; whose fix was withheld (a --gps-outage of the run).
+  std::vector<double> compass_rejected_t, gps_rejected_t, gps_withheld_t;
   // Compass.
   std::vector<std::pair<double, double>> compass;  ///< raw readings (decimated)
   struct Ellipse {
@@ -68,5 +72,16 @@ struct ReportModel {
 
 /// Reads everything. Throws InputError naming a bad file and its line.
 ReportModel loadReport(const ReportOptions& opt);
+
+/// A matched GPS trace (navigator match --report): the fixes, each matched fix's point on the
+/// road with its confidence, and the route as node pairs on `net`.
+struct MatchedTrace {
+  std::string title;
+  std::vector<TimeValue> times;        ///< per fix: its time and the match's confidence (NaN: none)
+  std::vector<LatLon> fixes, snapped;  ///< snapped: NaN where the fix was not matched
+  std::vector<std::pair<std::int64_t, std::int64_t>> route;
+  std::vector<std::pair<std::int64_t, double>> way_confidence;  ///< per matched fix: way, conf
+};
+ReportModel traceReport(const MatchedTrace& trace, const maps::RoadNetwork& net);
 
 }  // namespace nav::cli

@@ -20,18 +20,20 @@ svg.map{cursor:grab;background:#f6f5f0}
 .track{fill:none;stroke-width:2.2;vector-effect:non-scaling-stroke}
 .track.gps{stroke:#1f77b4}.track.map{stroke:#2ca02c}.track.dr{stroke:#ff7f0e}.track.none{stroke:#999}
 .outage{fill:none;stroke:#d62728;stroke-opacity:.18;stroke-width:14;vector-effect:non-scaling-stroke}
-.fix{fill:#9467bd;fill-opacity:.55}.fix.withheld{fill:none;stroke:#d62728;stroke-width:.8;vector-effect:non-scaling-stroke}
+.fix{fill:none;stroke:#9467bd;stroke-opacity:.6;stroke-width:3.5;stroke-linecap:round;vector-effect:non-scaling-stroke}
+.fix.withheld{stroke:#d62728;stroke-opacity:.5}
 .route{fill:none;stroke-width:5;stroke-opacity:.45;vector-effect:non-scaling-stroke}
 .gt-route{fill:none;stroke:#000;stroke-opacity:.25;stroke-width:8;vector-effect:non-scaling-stroke}
 .plot .grid{stroke:#eee}.plot .frame{fill:none;stroke:#999}.tick,.axis{font-size:11px;fill:#555}
 .err{fill:none;stroke:#d62728;stroke-width:1.2}.sd{fill:#1f77b4;fill-opacity:.15}
 .sdline{fill:none;stroke:#1f77b4;stroke-width:1}.cal{fill:none;stroke:#2ca02c;stroke-width:1.2}
 .cal2{fill:none;stroke:#9467bd;stroke-width:1.2}.shade{fill:#d62728;fill-opacity:.08}
-.reading{fill:#1f77b4;fill-opacity:.35}.ellipse{fill:none;stroke-width:2}
+.reading{fill:none;stroke:#1f77b4;stroke-opacity:.35;stroke-width:2.5;stroke-linecap:round}.ellipse{fill:none;stroke-width:2}
 .ellipse.start{stroke:#ff7f0e}.ellipse.end{stroke:#2ca02c}
 table{border-collapse:collapse;margin:4px 0}td,th{border:1px solid #ddd;padding:2px 8px;text-align:left}
 .legend span{display:inline-block;margin-right:14px}.legend i{display:inline-block;width:18px;height:4px;margin-right:4px;vertical-align:middle}
 .note{color:#666;font-size:12px}
+.strip-0{stroke:#ff7f0e}.strip-1{stroke:#d62728}.strip-2{stroke:#999}
 )CSS";
 
 // Pan (drag) and zoom (wheel, buttons) of the map by its viewBox; double click resets.
@@ -120,13 +122,49 @@ std::string confidenceColour(double c) {
   return buf;
 }
 
+/// Points as one path of zero-length strokes with round caps: one element for thousands of
+/// dots, so that the page renders quickly. `data-count` tells how many.
+template <class Project, class Points>
+std::string dotPath(const Project& proj, const Points& pts, const std::string& cls) {
+  if (pts.empty()) return "";
+  std::string s =
+      "<path class=\"" + cls + "\" data-count=\"" + std::to_string(pts.size()) + "\" d=\"";
+  char buf[48];
+  for (const auto& p : pts) {
+    const auto [x, y] = proj(p);
+    std::snprintf(buf, sizeof(buf), "M%.1f %.1fh0", x, y);
+    s += buf;
+  }
+  return s + "\"/>";
+}
+
+std::string dots(const MapProjection& proj, const std::vector<LatLon>& pts,
+                 const std::string& cls) {
+  return dotPath(proj, pts, cls);
+}
+
+/// Every road in one path element (data-count: how many roads): one element to lay out.
+std::string roadsPath(const MapProjection& proj, const std::vector<std::vector<LatLon>>& roads) {
+  if (roads.empty()) return "";
+  std::string s = "<path class=\"road\" data-count=\"" + std::to_string(roads.size()) + "\" d=\"";
+  char buf[48];
+  for (const auto& r : roads) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const auto [x, y] = proj(r[i]);
+      std::snprintf(buf, sizeof(buf), "%c%.1f %.1f", i == 0 ? 'M' : 'L', x, y);
+      s += buf;
+    }
+  }
+  return s + "\"/>";
+}
+
 std::string mapSvg(const ReportModel& m) {
   const MapProjection proj(m);
   char box[64];
   std::snprintf(box, sizeof(box), "0 0 %.0f %.0f", proj.width(), proj.height());
   std::string s = std::string("<svg class=\"map\" id=\"map-svg\" viewBox=\"") + box +
                   "\" role=\"img\"><title>map</title><g id=\"roads\">";
-  for (const auto& r : m.roads) s += polyline(proj, r, "road");
+  s += roadsPath(proj, m.roads);
   s += "</g><g id=\"outages\">";
   for (const auto& o : m.outage_track) s += polyline(proj, o, "outage");
   s += "</g><g id=\"gt-route\">";
@@ -136,18 +174,7 @@ std::string mapSvg(const ReportModel& m) {
     s += polyline(proj, r.points, "route", " stroke=\"" + confidenceColour(r.confidence) + "\"");
   }
   s += "</g><g id=\"fixes\">";
-  char c[96];
-  for (const LatLon& f : m.fixes) {
-    const auto [x, y] = proj(f);
-    std::snprintf(c, sizeof(c), "<circle class=\"fix\" cx=\"%.1f\" cy=\"%.1f\" r=\"1.6\"/>", x, y);
-    s += c;
-  }
-  for (const LatLon& f : m.withheld_fixes) {
-    const auto [x, y] = proj(f);
-    std::snprintf(c, sizeof(c), "<circle class=\"fix withheld\" cx=\"%.1f\" cy=\"%.1f\" r=\"2\"/>",
-                  x, y);
-    s += c;
-  }
+  s += dots(proj, m.fixes, "fix") + dots(proj, m.withheld_fixes, "fix withheld");
   s += "</g><g id=\"truth\">" + polyline(proj, m.truth, "truth") + "</g><g id=\"track\">";
   for (const auto& p : m.track) {
     s += polyline(proj, p.points, "track " + (p.source.empty() ? std::string("none") : p.source));
@@ -169,11 +196,11 @@ std::string compassSvg(const ReportModel& m) {
       "y1=\"200\" y2=\"200\"/><line class=\"grid\" x1=\"200\" x2=\"200\" y1=\"0\" "
       "y2=\"400\"/><g id=\"readings\">";
   char buf[200];
-  for (const auto& [x, y] : m.compass) {
-    std::snprintf(buf, sizeof(buf), "<circle class=\"reading\" cx=\"%.1f\" cy=\"%.1f\" r=\"1.2\"/>",
-                  200 + x * k, 200 - y * k);
-    s += buf;
-  }
+  s += dotPath(
+      [k](const std::pair<double, double>& p) {
+        return std::pair<double, double>{200 + p.first * k, 200 - p.second * k};
+      },
+      m.compass, "reading");
   s += "</g><g id=\"ellipses\">";
   for (std::size_t i = 0; i < m.ellipses.size(); ++i) {
     const auto& e = m.ellipses[i];
@@ -184,6 +211,34 @@ std::string compassSvg(const ReportModel& m) {
   }
   s += "</g><text class=\"axis\" x=\"6\" y=\"14\">mag_y (left) against mag_x (forward), raw "
        "units</text>";
+  return s + "</svg>";
+}
+
+/// Ticks at the instants a measurement was refused, one row per kind, against time.
+std::string statusStrip(const ReportModel& m) {
+  const double w = 960, left = 140, right = 12, t0 = m.first_s;
+  const double span = m.last_s > t0 ? m.last_s - t0 : 1.0;
+  std::string s =
+      "<svg class=\"plot\" id=\"status-strip\" viewBox=\"0 0 960 90\" role=\"img\">"
+      "<title>refused measurements</title>";
+  const std::pair<const char*, const std::vector<double>*> rows[] = {
+      {"compass refused", &m.compass_rejected_t},
+      {"GPS rejected", &m.gps_rejected_t},
+      {"GPS withheld", &m.gps_withheld_t}};
+  char buf[160];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double y = 10 + 26.0 * static_cast<double>(i);
+    std::snprintf(buf, sizeof(buf), "<text class=\"tick\" x=\"4\" y=\"%.0f\">%s (%zu)</text>",
+                  y + 12, rows[i].first, rows[i].second->size());
+    s += buf;
+    std::string d;
+    for (double t : *rows[i].second) {
+      std::snprintf(buf, sizeof(buf), "M%.1f %.0fv18", left + (t - t0) / span * (w - left - right),
+                    y);
+      d += buf;
+    }
+    if (!d.empty()) s += "<path class=\"strip-" + std::to_string(i) + "\" d=\"" + d + "\"/>";
+  }
   return s + "</svg>";
 }
 
@@ -278,8 +333,11 @@ void writeReportHtml(std::ostream& o, const ReportModel& m, const ReportOptions&
   heading.line(m.heading_error, "err");
   position.line(m.position_sd, "sdline");
   position.line(m.position_error, "err");
-  o << "<h2>Heading error</h2>" << heading.svg() << "\n<h2>Position error</h2>" << position.svg()
+  const char* no_truth = "<p class=\"note\">No truth in the input: nothing to compare.</p>";
+  o << "<h2>Heading error</h2>" << (m.heading_error.empty() ? no_truth : heading.svg())
+    << "\n<h2>Position error</h2>" << (m.position_error.empty() ? no_truth : position.svg())
     << "\n";
+  o << "<h2>Refused measurements</h2>" << statusStrip(m) << "\n";
   o << "<h2>Compass</h2>" << compassSvg(m)
     << "<p class=\"note\">Readings (blue); the estimated ellipse at the start (orange) and the "
        "end (green).</p>\n";

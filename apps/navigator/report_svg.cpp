@@ -127,13 +127,14 @@ std::string TimePlot::svg() const {
          num(y(v)) + "\" y2=\"" + num(y(v)) + "\"/><text class=\"tick\" x=\"" + num(kLeft - 4) +
          "\" y=\"" + num(y(v) + 4) + "\" text-anchor=\"end\">" + label(v, ys) + "</text>";
   }
+  // The time axis counts from the first row (a log's clock may be seconds since 1970).
   const double ts = niceStep(t1_ - t0_, 8);
-  for (double t = std::ceil(t0_ / ts) * ts; t <= t1_ + 1e-9; t += ts) {
-    s += "<text class=\"tick\" x=\"" + num(x(t)) + "\" y=\"" + num(h_ - 8) +
-         "\" text-anchor=\"middle\">" + label(t, ts) + "</text>";
+  for (double r = 0.0; r <= t1_ - t0_ + 1e-9; r += ts) {
+    s += "<text class=\"tick\" x=\"" + num(x(t0_ + r)) + "\" y=\"" + num(h_ - 8) +
+         "\" text-anchor=\"middle\">" + label(r, ts) + "</text>";
   }
   s += "<text class=\"axis\" x=\"" + num(kLeft) + "\" y=\"14\">" + title_ + " (" + unit_ +
-       "), against time_s</text>";
+       "), against seconds from the first row (time_s " + label(t0_, 0.01) + ")</text>";
   s += "<rect class=\"frame\" x=\"" + num(kLeft) + "\" y=\"" + num(kTop) + "\" width=\"" +
        num(w_ - kLeft - kRight) + "\" height=\"" + num(h_ - kTop - kBottom) + "\"/>";
   return s + body_ + "</svg>";

@@ -78,6 +78,7 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"consistency-after", "S",
        "consistency (error within 1/2/3 sd) counts from S seconds (default 30)"},
       {"json", "", "print the summary as one JSON object"},
+      {"report", "R.html", "also write the HTML report of this run (as navigator report)"},
       {"print-config", "", "print every setting (key = value, after --config and flags) and exit"},
       {"quiet", "", "no progress line"},
   };
@@ -92,6 +93,7 @@ void readPaths(const Args& args, RunOptions& o) {
   o.out_path = print_only ? args.value("out").value_or("") : args.required("out");
   o.map_path = args.value("map");
   o.geojson_path = args.value("geojson");
+  o.report_path = args.value("report");
   o.route_out = args.value("route-out");
   o.state_path = args.value("state");
   o.gpx_path = args.value("gpx");

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string drive_read_path;
   std::string out_path;
   std::optional<std::string> map_path;
+  std::optional<std::string> report_path;  ///< --report
   std::optional<std::string> config_path;
   std::optional<std::string> route_out;
   std::optional<std::string> state_path;

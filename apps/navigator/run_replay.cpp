@@ -63,6 +63,8 @@ class Replay {
   void pushRowWithoutGyro(const DriveLogRow& row);
   void pushGpsOf(const DriveLogRow& row);
   ReplayRow rowOut(const DriveLogRow& row, bool gyro) const;
+  /// The status columns of a TRACK row: what came since the last one.
+  TrackCsvWriter::Status takeStatus() const;
   void noteRoute();
   void flushSmoothed();
 
@@ -76,6 +78,7 @@ class Replay {
   std::size_t last_epoch_ = 0;
   bool reverse_ = false;
   bool no_gyro_ = false;      ///< the log has no yaw_rate_dps column
+  mutable bool withheld_since_row_ = false;  ///< a fix withheld (--gps-outage) since the last row
   bool no_distance_ = false;  ///< nor speed_mps nor odometer_m
   fusion::SpeedFromFixes gps_speed_;
 };
@@ -146,6 +149,7 @@ void Replay::pushGpsOf(const DriveLogRow& row) {
   if (!f) return;
   if (gpsWithheld(opt_, row.time_s())) {
     ++result_.gps_withheld;
+    withheld_since_row_ = true;
     return;
   }
   if (no_distance_) {
@@ -173,6 +177,20 @@ void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
   }
 }
 
+TrackCsvWriter::Status Replay::takeStatus() const {
+  const fusion::Engine::SampleStatus st = engine_.takeSampleStatus();
+  TrackCsvWriter::Status out;
+  out.compass_state = fusion::compassStateName(engine_.compassState());
+  if (st.compass) out.compass = fusion::compassStatusName(*st.compass);
+  if (st.gps) {
+    out.gps = fusion::gpsStatusName(*st.gps);
+  } else if (withheld_since_row_) {
+    out.gps = "withheld";
+  }
+  withheld_since_row_ = false;
+  return out;
+}
+
 ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
   ReplayRow r;
   r.estimate = engine_.estimate();
@@ -185,6 +203,7 @@ ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
     r.true_position = {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)};
   }
   if (row.has(DriveColumn::kSpeed)) r.speed_mps = row.value(DriveColumn::kSpeed);
+  if (gyro) r.status = takeStatus();
   return r;
 }
 
@@ -230,7 +249,7 @@ void TrackSink::add(const ReplayRow& r) {
   const double t = r.time_s;
   if (std::isfinite(r.speed_mps)) scorer_.addSpeed(t, r.speed_mps);
   if (r.gyro) {
-    writer_.write(e);
+    writer_.write(e, r.status);
     ++track_rows_;
     if (exporting_) exported_.addTrack(t, e);
   }

@@ -29,6 +29,7 @@ struct ReplayRow {
   double true_heading_deg = kNaN;
   LatLon true_position{kNaN, kNaN};
   double speed_mps = kNaN;  ///< the speed sensor's reading in this row
+  TrackCsvWriter::Status status;  ///< TRACK.csv's status columns (for written rows)
 };
 
 /// Where the rows go: the track file, the scores and the exports.

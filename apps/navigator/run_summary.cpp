@@ -24,18 +24,6 @@ const char* verdictName(SignVerdict v) {
   return "unknown";
 }
 
-const char* compassStateName(CompassCalibrationState s) {
-  switch (s) {
-    case CompassCalibrationState::kLearning:
-      return "learning";
-    case CompassCalibrationState::kCalibrated:
-      return "calibrated";
-    case CompassCalibrationState::kUnseen:
-      break;
-  }
-  return "unseen";
-}
-
 /// A time of the engine's clock relative to the drive's first row, or JSON null.
 nlohmann::json relTime(const std::optional<double>& t, double first_s) {
   return t ? nlohmann::json(*t - first_s) : nlohmann::json(nullptr);
@@ -192,7 +180,7 @@ nlohmann::json engineJson(const RunReport& r) {
             {"relearned", c.relearned},
             {"recalibrations", c.recalibrations},
             {"consistency_failures", c.consistency_failures},
-            {"state", compassStateName(d.compass_state)},
+            {"state", fusion::compassStateName(d.compass_state)},
             {"calibrated_at_s", relTime(d.compass_calibrated_at_s, t0)}}},
           {"gps",
            {{"fused", g.fused},
@@ -290,7 +278,7 @@ void printRunSummary(const RunReport& r) {
   printTruth(r);
 }
 
-void printRunSummaryJson(const RunReport& r) {
+nlohmann::json runSummaryJson(const RunReport& r) {
   nlohmann::json j = engineJson(r);
   j["drive"] = r.options.drive_path;
   j["out"] = r.options.out_path;
@@ -302,7 +290,9 @@ void printRunSummaryJson(const RunReport& r) {
   j["declination_deg"] = r.setup.declination_deg;
   j["declination_note"] = r.setup.declination_note;
   j["truth"] = truthJson(r);
-  std::cout << j.dump(2) << '\n';
+  return j;
 }
+
+void printRunSummaryJson(const RunReport& r) { std::cout << runSummaryJson(r).dump(2) << '\n'; }
 
 }  // namespace nav::cli

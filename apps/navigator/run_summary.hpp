@@ -1,6 +1,7 @@
 #pragma once
 // navigator run, after the replay: the summary (text or JSON) from the engine's Diagnostics and
 // the scores, and the warnings a wrong sign convention earns.
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "nav/core/track_score.hpp"
@@ -39,5 +40,7 @@ struct RunReport {
 void printRunSummary(const RunReport& r);
 /// The summary as one JSON object on stdout.
 void printRunSummaryJson(const RunReport& r);
+/// The object printRunSummaryJson prints (also the report's counters).
+nlohmann::json runSummaryJson(const RunReport& r);
 
 }  // namespace nav::cli

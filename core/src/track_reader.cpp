@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iterator>
+#include <utility>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -22,19 +23,23 @@ TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path)
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
   columns_ = cells_.size();
   for (int& c : extra_col_) c = -1;
+  const std::pair<const char*, int*> named[] = {{"time_s", &time_col_},
+                                                {"lat_deg", &lat_col_},
+                                                {"lon_deg", &lon_col_},
+                                                {"heading_deg", &heading_col_},
+                                                {"heading_sd_deg", &heading_sd_col_},
+                                                {"pos_sd_m", &pos_sd_col_},
+                                                {"source", &source_col_},
+                                                {"compass_status", &compass_status_col_},
+                                                {"gps_status", &gps_status_col_},
+                                                {"way_id", &way_col_}};
   for (std::size_t i = 0; i < cells_.size(); ++i) {
-    const std::string& c = cells_[i];
     const int k = static_cast<int>(i);
-    if (c == "time_s") time_col_ = k;
-    if (c == "lat_deg") lat_col_ = k;
-    if (c == "lon_deg") lon_col_ = k;
-    if (c == "heading_deg") heading_col_ = k;
-    if (c == "heading_sd_deg") heading_sd_col_ = k;
-    if (c == "pos_sd_m") pos_sd_col_ = k;
-    if (c == "source") source_col_ = k;
-    if (c == "way_id") way_col_ = k;
+    for (const auto& [name, col] : named) {
+      if (cells_[i] == name) *col = k;
+    }
     for (std::size_t e = 0; e < std::size(kExtraNames); ++e) {
-      if (c == kExtraNames[e]) extra_col_[e] = k;
+      if (cells_[i] == kExtraNames[e]) extra_col_[e] = k;
     }
   }
   if (time_col_ < 0 || lat_col_ < 0 || lon_col_ < 0 || heading_col_ < 0) {
@@ -78,7 +83,12 @@ bool TrackCsvReader::next(TrackRow& row) {
   for (std::size_t e = 0; e < std::size(kExtraNames); ++e) {
     row.extra[e] = extra_col_[e] >= 0 ? number(extra_col_[e], false) : std::nan("");
   }
-  row.source = source_col_ >= 0 ? cells_[static_cast<std::size_t>(source_col_)] : std::string();
+  const auto text = [&](int col) {
+    return col >= 0 ? cells_[static_cast<std::size_t>(col)] : std::string();
+  };
+  row.source = text(source_col_);
+  row.compass_status = text(compass_status_col_);
+  row.gps_status = text(gps_status_col_);
   row.way_id = 0;
   if (way_col_ >= 0 && !cells_[static_cast<std::size_t>(way_col_)].empty()) {
     const auto w = parseInt64(cells_[static_cast<std::size_t>(way_col_)]);

@@ -16,11 +16,14 @@ void cell(std::string& b, double v, int decimals) {
 
 TrackCsvWriter::TrackCsvWriter(std::ostream& out) : out_(out) {
   out_ << "time_s,lat_deg,lon_deg,heading_deg,heading_sd_deg,pos_sd_m,speed_mps,gyro_bias_dps,"
-          "mag_off_x,mag_off_y,mag_amp_x,mag_amp_y,odo_scale,source,way_id,match_conf\n";
+          "mag_off_x,mag_off_y,mag_amp_x,mag_amp_y,odo_scale,source,way_id,match_conf,compass_state,"
+          "compass_status,gps_status\n";
   buffer_.reserve(256);
 }
 
-void TrackCsvWriter::write(const Estimate& e) {
+void TrackCsvWriter::write(const Estimate& e) { write(e, Status{}); }
+
+void TrackCsvWriter::write(const Estimate& e, const Status& status) {
   buffer_.clear();
   char buf[48];
   const auto r = std::to_chars(buf, buf + sizeof(buf), e.time_s, std::chars_format::fixed, 4);
@@ -42,6 +45,10 @@ void TrackCsvWriter::write(const Estimate& e) {
   buffer_.push_back(',');
   if (e.way_id != 0) buffer_.append(std::to_string(e.way_id));
   cell(buffer_, e.match_conf, 3);
+  for (const char* text : {status.compass_state, status.compass, status.gps}) {
+    buffer_.push_back(',');
+    buffer_.append(text);
+  }
   buffer_.push_back('\n');
   out_ << buffer_;
 }

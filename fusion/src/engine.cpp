@@ -270,6 +270,7 @@ void Engine::afterMotion(double time_s, const MotionStep& step) {
 void Engine::pushCompass(const CompassSample& s) {
   if (checkCompass(s) != SampleCheck::kOk) {
     ++counters_.compass_invalid;
+    sample_status_.compass = MeasurementStatus::kRejectedInvalid;
     return;
   }
   if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
@@ -284,11 +285,16 @@ void Engine::pushCompass(const CompassSample& s) {
     heading_source_ = HeadingSource::kCompass;
     noteHeadingStart(s.time_s, HeadingOrigin::kCompass);
   }
-  if (!step.proposal) return;
+  if (!step.proposal) {
+    sample_status_.compass = step.status;
+    return;
+  }
   const Proposal<2>& p = *step.proposal;
   const UpdateResult r = filter_.apply(p.measurement, p.gate_chi2, p.movable);
-  compass_.record(s.time_s, z, r, filter_);
+  sample_status_.compass = compass_.record(s.time_s, z, r, filter_);
 }
+
+CompassCalibrationState Engine::compassState() const { return compass_.calibration().state(); }
 
 void Engine::pushSpeed(const SpeedSample& s) {
   if (checkSpeed(s, cfg_.limits) != SampleCheck::kOk) {

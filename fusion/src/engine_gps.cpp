@@ -9,6 +9,7 @@ namespace nav::fusion {
 void Engine::pushGps(const GpsFix& f) {
   if (checkGpsFix(f) != SampleCheck::kOk) {
     ++counters_.gps_invalid;
+    sample_status_.gps = MeasurementStatus::kRejectedInvalid;
     return;
   }
   if (stale(f.time_s, cfg_.gps.max_age_s)) return;
@@ -37,6 +38,7 @@ void Engine::pushGps(const GpsFix& f) {
     const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);
     st = gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
   }
+  sample_status_.gps = st;
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
     if (map_aid_) map_aid_->noteGps(f.time_s);

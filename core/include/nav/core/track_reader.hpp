@@ -34,8 +34,9 @@ struct TrackRow {
   double heading_sd_deg, pos_sd_m;       ///< NaN when empty or the column is absent
   /// Every optional column, by TrackColumn (heading_sd_deg and pos_sd_m repeated there).
   double extra[static_cast<std::size_t>(TrackColumn::kCount)] = {};
-  std::string source;       ///< `gps`, `map`, `dr` or empty
-  std::int64_t way_id = 0;  ///< 0 when unmatched or the column is absent
+  std::string source;                      ///< `gps`, `map`, `dr` or empty
+  std::string compass_status, gps_status;  ///< the status columns (empty when absent)
+  std::int64_t way_id = 0;                 ///< 0 when unmatched or the column is absent
   std::size_t line = 0;
   double get(TrackColumn c) const { return extra[static_cast<std::size_t>(c)]; }
 };
@@ -58,7 +59,7 @@ class TrackCsvReader {
   int time_col_ = -1, lat_col_ = -1, lon_col_ = -1, heading_col_ = -1;
   int heading_sd_col_ = -1, pos_sd_col_ = -1;  ///< optional
   int extra_col_[static_cast<std::size_t>(TrackColumn::kCount)];
-  int source_col_ = -1, way_col_ = -1;
+  int source_col_ = -1, way_col_ = -1, compass_status_col_ = -1, gps_status_col_ = -1;
   std::optional<double> last_time_s_;  ///< of the last row read
 };
 

@@ -39,6 +39,8 @@ struct CompassCalibrationConfig {
 };
 
 enum class CompassCalibrationState : std::uint8_t { kUnseen, kLearning, kCalibrated };
+/// `unseen`, `learning` or `calibrated` (run --json, TRACK.csv's compass_state).
+const char* compassStateName(CompassCalibrationState s);
 
 /// A reading kept for the consistency check.
 struct KeptCompassReading {

@@ -31,6 +31,7 @@
 #include "nav/fusion/diagnostics.hpp"
 #include "nav/fusion/engine_config.hpp"
 #include "nav/fusion/engine_state.hpp"
+#include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/motion_history.hpp"
 #include "nav/fusion/step_recorder.hpp"
 
@@ -80,6 +81,19 @@ class Engine {
   Estimate estimate() const;
   /// Everything counted and decided so far.
   Diagnostics diagnostics() const;
+
+  /// What became of the compass readings and GPS fixes pushed since the last call (the last of
+  /// each; empty when none came), for TRACK.csv's status columns. Clears them.
+  struct SampleStatus {
+    std::optional<MeasurementStatus> compass, gps;
+  };
+  SampleStatus takeSampleStatus() {
+    const SampleStatus s = sample_status_;
+    sample_status_ = {};
+    return s;
+  }
+  /// The compass calibration's lifecycle state now.
+  CompassCalibrationState compassState() const;
   /// The local frame, once a position is known.
   const std::optional<LocalFrame>& frame() const { return frame_; }
   const EngineConfig& config() const { return cfg_; }
@@ -132,6 +146,7 @@ class Engine {
   StandstillDetector standstill_;
   DistanceCheck distance_check_;
   std::optional<LocalFrame> frame_;
+  SampleStatus sample_status_;
   bool map_frame_ = false;
   std::optional<MapAid> map_aid_;
   MotionHistory history_;  ///< for GPS fixes that arrive late

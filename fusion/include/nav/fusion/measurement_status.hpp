@@ -22,6 +22,14 @@ enum class MeasurementStatus : std::uint8_t {
   kNotInitialized,       ///< the state it measures is not started yet: ignored
 };
 
+/// TRACK.csv's word for a compass reading's fate: `fused`, `calibration` (calibration states
+/// only), `gated` (innovation gate), `magnitude` (field strength off the ellipse), `disturbed`,
+/// `held` (unobservable), `invalid`, `ignored` (its state not started).
+const char* compassStatusName(MeasurementStatus s);
+/// TRACK.csv's word for a GPS fix's fate: `fused`, `started` (the position started from it),
+/// `rejected` (innovation gate), `invalid`, `ignored`.
+const char* gpsStatusName(MeasurementStatus s);
+
 /// A measurement an aid proposes; the engine applies it through NavFilter::apply.
 template <int M>
 struct Proposal {

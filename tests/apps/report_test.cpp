@@ -1,0 +1,166 @@
+// navigator report in a real browser: headless Chromium renders the page of the Monaco sample
+// (with its map) and of the real RAV4 log (no map): nothing on the console, nothing fetched,
+// the map, the two time plots and the compass plot drawn as SVG with their tracks, and a
+// screenshot that is not blank.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "run_command.hpp"
+
+namespace nav::test {
+namespace {
+
+inline std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
+  return n;
+}
+
+/// The data-count of the element of class `cls` (dots and roads are drawn as one path each).
+int dataCount(const std::string& html, const std::string& cls) {
+  const std::string key = "class=\"" + cls + "\" data-count=\"";
+  const auto p = html.find(key);
+  return p == std::string::npos ? 0 : std::stoi(html.substr(p + key.size()));
+}
+
+/// Distinct colours among the screenshot's pixels (PNG decoded with Python's zlib), or -1.
+int distinctColours(const std::string& png) {
+  const CommandResult r = runCommand(
+      "python3 -c \"import struct,zlib,sys\n"
+      "d=open('" +
+      png +
+      "','rb').read();p=8;idat=b'';w=h=0\n"
+      "while p<len(d):\n"
+      " n,t=struct.unpack('>I4s',d[p:p+8]);c=d[p+8:p+8+n];p+=12+n\n"
+      " if t==b'IHDR': w,h,bd,ct=struct.unpack('>IIBB',c[:10])\n"
+      " if t==b'IDAT': idat+=c\n"
+      "raw=zlib.decompress(idat);bpp=len(raw)//h//w\n"
+      "print(len(set(raw[i:i+bpp] for i in range(1,len(raw)-bpp,997))))\"");
+  return r.exit_code == 0 ? std::stoi(r.output) : -1;
+}
+
+struct Rendered {
+  std::string dom, console, page;
+  int colours = -1;
+};
+
+/// Renders `html` in headless Chromium (no sandbox: tests run as root; no network: every host
+/// resolves to nothing, so a fetch would fail on the console).
+Rendered render(const TempDir& dir, const std::string& html) {
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir.file("profile") +
+      " --host-resolver-rules='MAP * ~NOTFOUND' --enable-logging=stderr --v=0 ";
+  Rendered r;
+  r.page = readFile(html);
+  const CommandResult dom =
+      runCommand("(chromium" + flags + "--dump-dom file://" + html + " > " + dir.file("dom.html") +
+                 " 2> " + dir.file("console.txt") + ")");
+  EXPECT_EQ(dom.exit_code, 0) << dom.output;
+  r.dom = readFile(dir.file("dom.html"));
+  r.console = readFile(dir.file("console.txt"));
+  runCommand("chromium" + flags + "--window-size=1100,2000 --screenshot=" + dir.file("shot.png") +
+             " file://" + html);
+  r.colours = distinctColours(dir.file("shot.png"));
+  return r;
+}
+
+void expectCommonPage(const Rendered& r) {
+  EXPECT_EQ(r.console.find("CONSOLE"), std::string::npos) << r.console;
+  EXPECT_EQ(r.page.find("http:"), std::string::npos) << "no link to the network";
+  EXPECT_EQ(r.page.find("https:"), std::string::npos);
+  EXPECT_EQ(r.page.find(" src="), std::string::npos) << "nothing loaded from elsewhere";
+  EXPECT_NE(r.dom.find("id=\"map-svg\""), std::string::npos);
+  EXPECT_NE(r.dom.find("id=\"heading-plot\""), std::string::npos);
+  EXPECT_NE(r.dom.find("id=\"position-plot\""), std::string::npos);
+  EXPECT_NE(r.dom.find("id=\"compass-plot\""), std::string::npos);
+  EXPECT_NE(r.dom.find("id=\"scores-table\""), std::string::npos);
+  EXPECT_GE(count(r.dom, "class=\"err\""), 2u);  // the heading and the position error lines
+  EXPECT_GT(r.colours, 20) << "the screenshot looks blank";
+}
+
+TEST(Report, GivenTheMonacoSampleWithItsMapWhenRenderedByChromiumThenEveryLayerIsDrawn) {
+  TempDir dir;
+  const std::string map = dir.file("m.gpkg"), drive = dir.file("d.csv"), html = dir.file("r.html");
+  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
+                       " --out " + map)
+                .exit_code,
+            0);
+  ASSERT_EQ(runCommand("gunzip -c " NAV_SOURCE_DIR "/data/sample/monaco_drive.csv.gz > " + drive)
+                .exit_code,
+            0);
+  const CommandResult run = runCommand(navigator() + " run --quiet --drive " + drive + " --map " +
+                                       map + " --gps-outage 600:1200 --out " + dir.file("t.csv") +
+                                       " --route-out " + dir.file("r.csv") + " --report " + html);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const Rendered r = render(dir, html);
+  expectCommonPage(r);
+  EXPECT_GT(dataCount(r.dom, "road"), 500);  // Monaco's roads around the drive
+  EXPECT_GE(count(r.dom, "class=\"track gps\""), 1u);  // the estimate, by source
+  EXPECT_GE(count(r.dom, "class=\"track map\""), 1u);
+  EXPECT_EQ(count(r.dom, "class=\"truth\""), 1u);   // the simulator's truth
+  EXPECT_GE(count(r.dom, "class=\"route\""), 1u);   // the matched route
+  EXPECT_EQ(count(r.dom, "class=\"outage\""), 1u);  // the 10-minute outage
+  EXPECT_GT(dataCount(r.dom, "fix"), 1000);
+  EXPECT_GT(dataCount(r.dom, "fix withheld"), 500);
+  EXPECT_EQ(count(r.dom, "<ellipse class=\"ellipse"), 2u);           // start and end
+  EXPECT_NE(r.dom.find("id=\"summary-table\""), std::string::npos);  // the run's counters
+}
+
+TEST(Report, GivenTheRav4LogWithoutAMapWhenRenderedByChromiumThenTheTracksAndPlotsAreDrawn) {
+  TempDir dir;
+  const std::string html = dir.file("r.html"), track = dir.file("t.csv");
+  ASSERT_EQ(runCommand(navigator() + " run --quiet --drive " + dataPath("rav4_i280.csv") +
+                       " --gps-outage 20:50 --out " + track)
+                .exit_code,
+            0);
+  const CommandResult rep =
+      runCommand(navigator() + " report --drive " + dataPath("rav4_i280.csv") + " --track " +
+                 track + " --outage 20:50 --out " + html);
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  const Rendered r = render(dir, html);
+  expectCommonPage(r);
+  EXPECT_EQ(count(r.dom, "class=\"road\""), 0u);  // no map
+  EXPECT_GE(count(r.dom, "class=\"track gps\""), 1u);
+  EXPECT_EQ(count(r.dom, "class=\"truth\""), 1u);
+  EXPECT_GT(dataCount(r.dom, "reading"), 500);  // the real compass's readings
+  EXPECT_EQ(r.dom.find("id=\"summary-table\""), std::string::npos);  // no --summary given
+}
+
+TEST(Report, GivenABrokenTrackWhenReportedThenExit2NamesTheFileAndNoPageIsWritten) {
+  TempDir dir;
+  const std::string track = dir.write("t.csv", "time_s,lat_deg,lon_deg,heading_deg\n1,x,2,3\n");
+  const CommandResult r = runCommand(navigator() + " report --drive " + dataPath("rav4_i280.csv") +
+                                     " --track " + track + " --out " + dir.file("r.html"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(track + ":2:"), std::string::npos) << r.output;
+  EXPECT_EQ(runCommand("ls " + dir.path()).output, "t.csv\n");
+}
+
+}  // namespace
+}  // namespace nav::test
+
+namespace nav::test {
+namespace {
+
+TEST(Report, GivenAMatchedTraceWhenMatchWritesAReportThenItDrawsTheRoadsTheFixesAndTheRoute) {
+  TempDir dir;
+  const std::string map = dir.file("k.gpkg"), html = dir.file("m.html");
+  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
+                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
+                .exit_code,
+            0);
+  const CommandResult r = runCommand(navigator() + " match --map " + map + " --gps " +
+                                     dataPath("kubicka/00000000.gpx") + " --route-out " +
+                                     dir.file("r.csv") + " --report " + html);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string page = readFile(html);
+  EXPECT_GT(dataCount(page, "road"), 500);
+  EXPECT_EQ(dataCount(page, "fix"), 1500);
+  EXPECT_GE(count(page, "class=\"route\""), 1u);
+  EXPECT_EQ(count(page, "class=\"track map\""), 1u);  // the matched points, in one piece
+  EXPECT_NE(page.find("No truth in the input"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nav::test
