@@ -7,6 +7,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -21,14 +22,8 @@ class Export : public ::testing::Test {
  protected:
   void SetUp() override {
     map_ = dir_.file("m.gpkg");
-    ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
-                         " --out " + map_)
-                  .exit_code,
-              0);
     drive_ = dir_.file("d.csv");
-    ASSERT_EQ(runCommand("gunzip -c " NAV_SOURCE_DIR "/data/sample/monaco_drive.csv.gz > " + drive_)
-                  .exit_code,
-              0);
+    ASSERT_TRUE(monacoMapAndSample(map_, drive_));
   }
   TempDir dir_;
   std::string map_, drive_;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -23,14 +24,7 @@ std::size_t lineCount(const std::string& path) {
   return n;
 }
 
-/// An NMEA sentence with its checksum and CR LF.
-std::string sentence(const std::string& body) {
-  unsigned sum = 0;
-  for (char c : body) sum ^= static_cast<unsigned char>(c);
-  char tail[8];
-  std::snprintf(tail, sizeof(tail), "*%02X\r\n", sum);
-  return "$" + body + tail;
-}
+std::string sentence(const std::string& body) { return nmeaSentence(body, "\r\n"); }
 
 /// A matched route (osm_node_id,piece) as ground-truth pairs (from_node_id,to_node_id).
 std::string routeAsPairs(const std::string& route_csv) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -82,20 +83,14 @@ void expectCommonPage(const Rendered& r) {
 TEST(Report, GivenTheMonacoSampleWithItsMapWhenRenderedByChromiumThenEveryLayerIsDrawn) {
   TempDir dir;
   const std::string map = dir.file("m.gpkg"), drive = dir.file("d.csv"), html = dir.file("r.html");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
-                       " --out " + map)
-                .exit_code,
-            0);
-  ASSERT_EQ(runCommand("gunzip -c " NAV_SOURCE_DIR "/data/sample/monaco_drive.csv.gz > " + drive)
-                .exit_code,
-            0);
+  ASSERT_TRUE(monacoMapAndSample(map, drive));
   const CommandResult run = runCommand(navigator() + " run --quiet --drive " + drive + " --map " +
                                        map + " --gps-outage 600:1200 --out " + dir.file("t.csv") +
                                        " --route-out " + dir.file("r.csv") + " --report " + html);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const Rendered r = render(dir, html);
   expectCommonPage(r);
-  EXPECT_GT(dataCount(r.dom, "road"), 500);  // Monaco's roads around the drive
+  EXPECT_GT(dataCount(r.dom, "road"), 500);            // Monaco's roads around the drive
   EXPECT_GE(count(r.dom, "class=\"track gps\""), 1u);  // the estimate, by source
   EXPECT_GE(count(r.dom, "class=\"track map\""), 1u);
   EXPECT_EQ(count(r.dom, "class=\"truth\""), 1u);   // the simulator's truth
@@ -123,7 +118,7 @@ TEST(Report, GivenTheRav4LogWithoutAMapWhenRenderedByChromiumThenTheTracksAndPlo
   EXPECT_EQ(count(r.dom, "class=\"road\""), 0u);  // no map
   EXPECT_GE(count(r.dom, "class=\"track gps\""), 1u);
   EXPECT_EQ(count(r.dom, "class=\"truth\""), 1u);
-  EXPECT_GT(dataCount(r.dom, "reading"), 500);  // the real compass's readings
+  EXPECT_GT(dataCount(r.dom, "reading"), 500);                       // the real compass's readings
   EXPECT_EQ(r.dom.find("id=\"summary-table\""), std::string::npos);  // no --summary given
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -108,13 +109,7 @@ TEST_F(CApi, GivenThePythonExampleWhenItReplaysTheRav4LogThenItIsBitIdenticalToT
 
 TEST_F(CApi, GivenTheMonacoSampleAndMapWhenReplayedByTheCProgramThenTrackAndMatchedWaysAreRuns) {
   const std::string map = dir_.file("monaco.gpkg"), drive = dir_.file("monaco.csv");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + dataPath("osm/monaco.osm.pbf") +
-                       " --out " + map)
-                .exit_code,
-            0);
-  ASSERT_EQ(runCommand("gunzip -c " NAV_SOURCE_DIR "/data/sample/monaco_drive.csv.gz > " + drive)
-                .exit_code,
-            0);
+  ASSERT_TRUE(monacoMapAndSample(map, drive));
   const std::string cfg = dir_.write("m.conf", "declination_deg = 1.5\n");
   ASSERT_EQ(runCommand(navigator() + " run --drive " + drive + " --map " + map + " --config " +
                        cfg + " --out " + dir_.file("run.csv"))

@@ -11,20 +11,14 @@
 #include <vector>
 
 #include "nav/gps/trace.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::gps {
 namespace {
 
 constexpr double kKnot = 1852.0 / 3600.0;
 
-/// An NMEA sentence with its checksum, without the line end.
-std::string nmea(const std::string& body) {
-  unsigned sum = 0;
-  for (char c : body) sum ^= static_cast<unsigned char>(c);
-  char tail[8];
-  std::snprintf(tail, sizeof(tail), "*%02X", sum);
-  return "$" + body + tail;
-}
+std::string nmea(const std::string& body) { return test::nmeaSentence(body); }
 
 /// Feeds the lines to a file-mode stream and returns every fix.
 std::vector<GpsFix> readAll(const std::vector<std::string>& lines, NmeaCounts* counts = nullptr) {

@@ -7,6 +7,7 @@
 
 #include "nav/core/input_error.hpp"
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::gps {
 namespace {
@@ -22,14 +23,7 @@ std::size_t errorLine(const std::string& path) {
   return 0;
 }
 
-/// An NMEA sentence with its checksum.
-std::string nmea(const std::string& body) {
-  unsigned sum = 0;
-  for (char c : body) sum ^= static_cast<unsigned char>(c);
-  char tail[8];
-  std::snprintf(tail, sizeof(tail), "*%02X", sum);
-  return "$" + body + tail + "\r\n";
-}
+std::string nmea(const std::string& body) { return test::nmeaSentence(body, "\r\n"); }
 }  // namespace
 
 TEST(GpxReader, GivenTheRealGpx11And10TracesWhenReadThenEveryFixWithTimeIsThere) {
