@@ -21,7 +21,9 @@ add_executable(navigator
   navigator/cmd_report.cpp
   navigator/report_model.cpp
   navigator/report_svg.cpp
-  navigator/report_page.cpp)
+  navigator/report_page.cpp
+  navigator/trace_observations.cpp
+  navigator/eval_every.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav::core nav::gps nav::maps nav::mapmatch nav::fusion nav::sim
   nlohmann_json::nlohmann_json Threads::Threads)

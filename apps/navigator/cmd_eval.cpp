@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "eval_every.hpp"
 #include "nav/core/drive_log.hpp"
 #include "nav/core/input_error.hpp"
 #include "nav/core/route_score.hpp"
@@ -23,7 +24,11 @@ namespace {
 constexpr const char* kHelp =
     "Usage: navigator eval --route ROUTE.csv --gt-route GT.csv --map MAP.gpkg [--json]\n"
     "       navigator eval --track TRACK.csv --drive DRIVE.csv [--outage A:B] [--json]\n"
+    "       navigator eval --map MAP.gpkg --gps TRACE --gt-route GT.csv --every 1,10,30,60\n"
     "\n"
+    "Sampling: matches the trace keeping every N-th fix, from each starting offset 0..N-1, and\n"
+    "prints per interval the mean and the worst route accuracy and mismatch; the truth is cut\n"
+    "for each run from its segment nearest the first kept fix to its segment nearest the last.\n"
     "Route: scores a matched route (osm_node_id,piece) against a ground-truth route\n"
     "(from_node_id,to_node_id): directed consecutive node pairs compared as sets, weighted by\n"
     "their length on the map. Route mismatch (Newson & Krumm 2009) = (truth not matched +\n"
@@ -144,10 +149,20 @@ int runEval(const Argv& argv) {
              {"min-speed-mps", "V", "heading error counts only where the speed is at least V"},
              {"consistency-after", "S",
               "error within 1/2/3 reported sd counts from S seconds (default 30)"},
+             {"gps", "TRACE", "with --every: the GPS trace to match (GPX, NMEA or drive log)"},
+             {"every", "N,N,...",
+              "with --gps, --gt-route and --map: match every N-th fix from each offset"},
              {"json", "", "print the scores as one JSON object"}},
             argv);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
+    return 0;
+  }
+  if (args.has("every") || args.has("gps")) {
+    const bool json_every = args.has("json");
+    const nlohmann::json j = evalEvery(args, json_every);
+    if (interrupted()) return interruptedExitStatus();
+    if (json_every) std::cout << j.dump(2) << '\n';
     return 0;
   }
   const bool route = args.has("route") || args.has("gt-route");

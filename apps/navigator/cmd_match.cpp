@@ -21,6 +21,7 @@
 #include "nav/maps/memory_road_network.hpp"
 #include "report_model.hpp"
 #include "report_page.hpp"
+#include "trace_observations.hpp"
 
 namespace nav::cli {
 namespace {
@@ -62,38 +63,6 @@ MatchOptions readOptions(const Args& args) {
   if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
-}
-
-/// The kept fixes as observations (with the index of each in the trace): position, sigma,
-/// course (above 3 m/s), and the car's odometer and gyro since the previous kept fix.
-std::vector<mapmatch::Observation> observations(const gps::GpsTrace& trace,
-                                                const maps::RoadNetwork& net,
-                                                const MatchOptions& opt,
-                                                std::vector<std::size_t>& fix_index) {
-  std::vector<mapmatch::Observation> obs;
-  for (std::size_t i = 0; i < trace.fixes.size(); i += opt.every) {
-    const GpsFix& f = trace.fixes[i];
-    mapmatch::Observation o;
-    o.time_s = f.time_s;
-    o.position = net.frame().forward({f.lat_deg, f.lon_deg});
-    o.sigma_m = gps::horizontalSigmaM(f, opt.quality);
-    if (opt.use_heading && std::isfinite(f.course_deg) && f.speed_mps >= 3.0) {
-      o.heading_rad = degToRad(f.course_deg);
-    }
-    if (i > 0) {
-      double odo = 0.0, turn = 0.0;
-      for (std::size_t k = i + 1 - std::min(i, opt.every); k <= i; ++k) {
-        odo += trace.odometer_step_m[k];
-        turn += trace.turn_step_deg[k];
-      }
-      o.distance_since_prev_m = odo;
-      o.turn_since_prev_rad = degToRad(turn);
-    }
-    obs.push_back(o);
-    fix_index.push_back(i);
-  }
-  if (opt.use_heading) mapmatch::deriveCourses(obs, {});
-  return obs;
 }
 
 /// POINTS.csv: one row per kept fix with its match.
@@ -224,7 +193,8 @@ int runMatch(const Argv& argv) {
   const auto t1 = std::chrono::steady_clock::now();
   const gps::GpsTrace trace = gps::readGpsTrace(opt.gps_path);
   std::vector<std::size_t> fix_index;
-  const std::vector<mapmatch::Observation> obs = observations(trace, net, opt, fix_index);
+  const std::vector<mapmatch::Observation> obs =
+      traceObservations(trace, net, {opt.every, 0, opt.use_heading, opt.quality}, fix_index);
   const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, opt.cfg);
   const auto t2 = std::chrono::steady_clock::now();
   if (interrupted()) return interruptedExitStatus();
