@@ -239,6 +239,7 @@ std::vector<ConfigKey> mapMatchKeys() {
       NAV_CONFIG_KEY(map.match.max_speed_mps),
       NAV_CONFIG_KEY(map.match.backtrack_tolerance_m),
       NAV_CONFIG_KEY(map.match.backtrack_penalty_per_m),
+      NAV_CONFIG_KEY(map.match.standing_odometer_m),
       NAV_CONFIG_KEY(map.match.uturn_penalty),
       NAV_CONFIG_KEY(map.match.turn_scale_deg),
       NAV_CONFIG_KEY(map.match.spike_sigmas),

@@ -83,12 +83,12 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
 }
 
 bool HmmStepper::backtrackPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
-                               const Motion& motion, double tolerance_m) {
+                               const Motion& motion, double tolerance_m, bool every_candidate) {
   Motion back = motion;
   back.turn_rad = kUnknown;  // a jitter backwards says nothing of the turn
   bool any = false;
   for (Candidate& c : cur) {
-    if (c.score != kNegInf) continue;
+    if (c.score != kNegInf && !every_candidate) continue;
     for (std::size_t i = 0; i < prev.size(); ++i) {
       if (prev[i].score == kNegInf ||
           !router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
@@ -124,9 +124,14 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
   const bool forward = forwardPass(prev, cur, motion, {bound, false}, 0.0);
   // Standstill jitter: a fix a few metres behind the last one has no forward route short
   // enough. Link it backwards rather than break, loop round the block, or take the jitter for
-  // a drive the other way: every candidate that got no forward link gets a backward one.
+  // a drive the other way: every candidate that got no forward link gets a backward one. On a
+  // two-way road a forward route always exists (the U-turn at a dead end, or round a block),
+  // so when the car stood (its odometer moved less than standing_odometer_m; without one, the
+  // fix moved less than its error) every candidate gets the backward link too and Viterbi
+  // weighs it against those routes.
   const double tolerance_m = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
-  const bool backward = backtrackPass(prev, cur, motion, tolerance_m);
+  const bool standing = odometer ? moved_m < cfg_.standing_odometer_m : moved_m <= tolerance_m;
+  const bool backward = backtrackPass(prev, cur, motion, tolerance_m, standing);
   if (forward) return Link::kForward;
   if (backward) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.

@@ -56,9 +56,10 @@ class HmmStepper {
   /// Links every candidate of `cur` reachable forward from `prev`; false if none is.
   bool forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                    const Motion& motion, const maps::RouteOptions& options, double extra_cost);
-  /// Links the unlinked candidates of `cur` backwards to `prev` within `tolerance_m`.
+  /// Links the unlinked candidates of `cur` (every candidate with `every_candidate`: a car
+  /// that stands) backwards to `prev` within `tolerance_m`.
   bool backtrackPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
-                     const Motion& motion, double tolerance_m);
+                     const Motion& motion, double tolerance_m, bool every_candidate);
   const maps::RoadNetwork& net_;
   const MatchConfig& cfg_;
   maps::Router router_;

@@ -110,6 +110,35 @@ TEST(Matcher, GivenAStandingCarWithJitterOnAOneWayRoadWhenMatchedThenNoLoopIsAdd
   EXPECT_EQ(nodes[1].node.value(), 2);
 }
 
+// OSRM's "dirty by distance" case: one two-way street a q b c d, both ends dead ends, nodes
+// 8 m apart with q halfway between a and b; fixes at a, b, c, b, d one second apart. The fix
+// back at b is standstill jitter (8 m behind, within its error), not two U-turns at the ends.
+TEST(Matcher, GivenJitterBackwardsOnATwoWayDeadEndWhenMatchedThenTheRouteIsTheStreetOnce) {
+  GridDrawer g;
+  g.node(1, 0, 0);   // a
+  g.node(2, 4, 0);   // q
+  g.node(3, 8, 0);   // b
+  g.node(4, 16, 0);  // c
+  g.node(5, 24, 0);  // d
+  g.road(10, {1, 2, 3, 4, 5});
+  const maps::MemoryRoadNetwork net = g.build();
+  const EastNorth o0 = net.geometry(*test::edgeOf(net, 10, 1))[0];
+  std::vector<Observation> obs;
+  const double xs[] = {0, 8, 16, 8, 24};
+  for (int i = 0; i < 5; ++i) {
+    Observation o;
+    o.time_s = i;
+    o.position = {o0.east_m + xs[i], o0.north_m};
+    obs.push_back(o);
+  }
+  const MatchResult r = matchTrace(net, obs);
+  ASSERT_EQ(r.pieces.size(), 1u);
+  const auto nodes = routeNodes(net, r.pieces);
+  std::string path;
+  for (const auto& n : nodes) path += std::to_string(n.node.value());
+  EXPECT_EQ(path, "12345") << "a q b c d, no U-turn";
+}
+
 TEST(Matcher, GivenATimeGapWhenTheCarDroveOnThenTheGapIsBridgedByRouting) {
   GridDrawer g;
   g.node(1, 0, 0);

@@ -48,6 +48,9 @@ struct MatchConfig {
   /// Log-probability cost per metre of such a backward link: jitter of a metre or two is cheap,
   /// a steady backward drift (the other direction of a two-way road) is not.
   double backtrack_penalty_per_m = 0.5;
+  /// The odometer moved less than this between two fixes: the car stood, and a fix behind the
+  /// last one is jitter on every road, two-way ones included.
+  double standing_odometer_m = 0.5;
   /// Log-probability cost of a U-turn at an intersection, tried only where nothing else links.
   double uturn_penalty = 10.0;
   /// Transition scale of the difference between the road's change of bearing and the gyro's
