@@ -31,7 +31,7 @@ struct TimeValue {
 };
 
 struct ReportModel {
-  static constexpr std::size_t kMaxPlotPoints = 4000;
+  static constexpr std::size_t kMaxPlotPoints = 2000;  // two per pixel of a 960-wide plot
   std::string title;
   // Map layers, positions.
   std::vector<std::vector<LatLon>> roads;  ///< roads within the drive's box
