@@ -75,7 +75,16 @@ target_compile_options(capi_replay_drive PRIVATE -Wall -Wextra -Wpedantic -Werro
 target_link_libraries(capi_replay_drive PRIVATE navigator::navigator m)
 nav_add_test(test_capi SOURCES capi/capi_test.cpp LIBS navigator::navigator)
 add_dependencies(test_capi navigator capi_replay_drive)
+# Python loading an AddressSanitizer-built libnavigator.so needs the runtime preloaded (and the
+# interpreter's own allocations kept out of the leak check).
+set(nav_python_env "")
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE nav_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(nav_python_env "LD_PRELOAD=${nav_libasan} ASAN_OPTIONS=detect_leaks=0 ")
+endif()
 target_compile_definitions(test_capi PRIVATE
+  NAV_PYTHON_ENV="${nav_python_env}"
   NAV_CAPI_REPLAY_EXE="$<TARGET_FILE:capi_replay_drive>"
   NAV_LIBNAVIGATOR="$<TARGET_FILE:navigator_shared>"
   NAV_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

@@ -96,10 +96,10 @@ TEST_F(CApi, GivenThePythonExampleWhenItReplaysTheRav4LogThenItIsBitIdenticalToT
                        " - " + cfg)
                 .exit_code,
             0);
-  const CommandResult py = runCommand("(NAVIGATOR_LIBRARY=" + std::string(NAV_LIBNAVIGATOR) +
-                                      " PYTHONPATH=" NAV_PYTHON_DIR " python3 " NAV_PYTHON_DIR
-                                      "/examples/replay_drive.py " +
-                                      drive + " " + dir_.file("py.csv") + " --config " + cfg + ")");
+  const CommandResult py = runCommand(
+      "(" NAV_PYTHON_ENV "NAVIGATOR_LIBRARY=" + std::string(NAV_LIBNAVIGATOR) +
+      " PYTHONPATH=" NAV_PYTHON_DIR " python3 " NAV_PYTHON_DIR "/examples/replay_drive.py " +
+      drive + " " + dir_.file("py.csv") + " --config " + cfg + ")");
   ASSERT_EQ(py.exit_code, 0) << py.output;
   // %.17g both sides: equal text is equal bits (and the C track is the run's, test above)
   const std::string c_text = readFile(dir_.file("c.csv"));
