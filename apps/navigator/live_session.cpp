@@ -13,6 +13,7 @@
 #include "nav/core/plausibility.hpp"
 #include "nav/gps/nmea_writer.hpp"
 #include "nav/maps/geopackage.hpp"
+#include "track_status.hpp"
 
 namespace nav::cli {
 namespace {
@@ -95,7 +96,8 @@ void LiveSession::onSensorRow(const DriveLogRow& row) {
   if (row.has(DriveColumn::kSpeed) || row.has(DriveColumn::kOdometer)) sensors_distance_ = true;
   if (auto o = odometerFromRow(row, reverse_)) engine_->pushOdometer(*o);
   if (auto s = speedFromRow(row, reverse_)) engine_->pushSpeed(*s);
-  if (auto c = compassFromRow(row)) engine_->pushCompass(onCarAxes(*c));
+  if (auto c = compassFromRow(row))
+    engine_->pushCompass(opt_.compass_axes ? fusion::onCarAxes(*c, *opt_.compass_axes) : *c);
   if (auto f = gpsFromRow(row)) onFix(*f, std::chrono::steady_clock::now());
   noteRoute();
   if (gyro) writeRow(t);
@@ -141,13 +143,6 @@ void LiveSession::declinationAt(const LatLon& p) {
   engine_->setDeclinationDeg(worldMagneticDeclination(p.lat_deg, p.lon_deg, year_).declination_deg);
 }
 
-CompassSample LiveSession::onCarAxes(const CompassSample& c) const {
-  if (!opt_.compass_axes) return c;
-  const double src[2] = {c.mag_x, c.mag_y};
-  const fusion::CompassAxes& a = *opt_.compass_axes;
-  return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
-}
-
 void LiveSession::noteRoute() {
   if (!opt_.route_out || engine_->matcherEpochs() == last_epoch_) return;
   last_epoch_ = engine_->matcherEpochs();
@@ -158,12 +153,7 @@ void LiveSession::noteRoute() {
 void LiveSession::writeRow(double time_s) {
   Estimate e = engine_->estimate();
   e.time_s = time_s;
-  const fusion::Engine::SampleStatus st = engine_->takeSampleStatus();
-  TrackCsvWriter::Status status;
-  status.compass_state = fusion::compassStateName(engine_->compassState());
-  if (st.compass) status.compass = fusion::compassStatusName(*st.compass);
-  if (st.gps) status.gps = fusion::gpsStatusName(*st.gps);
-  track_.write(e, status);
+  track_.write(e, takeTrackStatus(*engine_, false));
   ++rows_;
   out_.flush();
   if (nmea_out_) {

@@ -63,7 +63,6 @@ class LiveSession {
 
  private:
   void declinationAt(const LatLon& p);
-  CompassSample onCarAxes(const CompassSample& c) const;
   void noteRoute();
   void writeRow(double time_s);
   void printSummary(const GpsSource* gps, bool interrupted_by_signal) const;

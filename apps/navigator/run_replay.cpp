@@ -12,14 +12,10 @@
 #include "nav/fusion/speed_from_fixes.hpp"
 #include "progress.hpp"
 #include "run_summary.hpp"
+#include "track_status.hpp"
 
 namespace nav::cli {
 namespace {
-
-CompassSample mapAxes(const CompassSample& c, const CompassAxes& a) {
-  const double src[2] = {c.mag_x, c.mag_y};
-  return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
-}
 
 /// The estimate of a smoothed state, with the forward estimate's other fields.
 Estimate smoothedEstimate(const Estimate& forward, const fusion::SmoothedState& s,
@@ -77,9 +73,9 @@ class Replay {
   std::vector<ReplayRow> buffered_;  ///< --smooth: the rows, until the backward pass
   std::size_t last_epoch_ = 0;
   bool reverse_ = false;
-  bool no_gyro_ = false;      ///< the log has no yaw_rate_dps column
+  bool no_gyro_ = false;                     ///< the log has no yaw_rate_dps column
   mutable bool withheld_since_row_ = false;  ///< a fix withheld (--gps-outage) since the last row
-  bool no_distance_ = false;  ///< nor speed_mps nor odometer_m
+  bool no_distance_ = false;                 ///< nor speed_mps nor odometer_m
   fusion::SpeedFromFixes gps_speed_;
 };
 
@@ -133,7 +129,7 @@ void Replay::pushRow(const DriveLogRow& row) {
   if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
   if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
   if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
-  if (auto c = compassFromRow(row)) engine_.pushCompass(mapAxes(*c, opt_.compass_axes));
+  if (auto c = compassFromRow(row)) engine_.pushCompass(fusion::onCarAxes(*c, opt_.compass_axes));
   pushGpsOf(row);
   noteRoute();
   ReplayRow out = rowOut(row, gyro.has_value() || bridged);
@@ -165,7 +161,7 @@ void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
   if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
   if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
   if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
-  if (auto c = compassFromRow(row)) engine_.pushCompass(mapAxes(*c, opt_.compass_axes));
+  if (auto c = compassFromRow(row)) engine_.pushCompass(fusion::onCarAxes(*c, opt_.compass_axes));
   pushGpsOf(row);
   engine_.afterSamplesWithoutGyro(row.time_s());
   noteRoute();
@@ -178,15 +174,7 @@ void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
 }
 
 TrackCsvWriter::Status Replay::takeStatus() const {
-  const fusion::Engine::SampleStatus st = engine_.takeSampleStatus();
-  TrackCsvWriter::Status out;
-  out.compass_state = fusion::compassStateName(engine_.compassState());
-  if (st.compass) out.compass = fusion::compassStatusName(*st.compass);
-  if (st.gps) {
-    out.gps = fusion::gpsStatusName(*st.gps);
-  } else if (withheld_since_row_) {
-    out.gps = "withheld";
-  }
+  const TrackCsvWriter::Status out = takeTrackStatus(engine_, withheld_since_row_);
   withheld_since_row_ = false;
   return out;
 }

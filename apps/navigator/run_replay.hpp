@@ -28,7 +28,7 @@ struct ReplayRow {
   LatLon frame_origin;   ///< the engine's frame then (positions are relative to it)
   double true_heading_deg = kNaN;
   LatLon true_position{kNaN, kNaN};
-  double speed_mps = kNaN;  ///< the speed sensor's reading in this row
+  double speed_mps = kNaN;        ///< the speed sensor's reading in this row
   TrackCsvWriter::Status status;  ///< TRACK.csv's status columns (for written rows)
 };
 

@@ -61,14 +61,6 @@ int guarded(const nav_engine* h, F&& f) {
   }
 }
 
-/// The compass outputs on the car's axes (the config's compass_axes).
-nav::CompassSample compassOnCarAxes(const nav_engine& h, double t, double x, double y) {
-  if (!h.settings.compass_axes) return {t, x, y};
-  const nav::fusion::CompassAxes& a = *h.settings.compass_axes;
-  const double src[2] = {x, y};
-  return {t, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
-}
-
 /// The drive's date as a decimal year: the config's `date`, else today.
 double driveYear(const nav_engine& h, const std::string& config_path) {
   if (!h.settings.date) return nav::decimalYearToday();
@@ -152,7 +144,9 @@ int nav_push_gyro(nav_engine* h, double time_s, double yaw_rate_dps) {
 int nav_push_compass(nav_engine* h, double time_s, double mag_x, double mag_y) {
   return guarded(h, [&](nav_engine& m) {
     bridge(m, time_s);
-    m.engine->pushCompass(compassOnCarAxes(m, time_s, mag_x, mag_y));
+    const nav::CompassSample c{time_s, mag_x, mag_y};
+    m.engine->pushCompass(
+        m.settings.compass_axes ? nav::fusion::onCarAxes(c, *m.settings.compass_axes) : c);
   });
 }
 

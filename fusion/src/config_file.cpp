@@ -78,6 +78,11 @@ std::optional<CompassAxes> parseCompassAxes(const std::string& text) {
   return a;
 }
 
+CompassSample onCarAxes(const CompassSample& c, const CompassAxes& a) {
+  const double src[2] = {c.mag_x, c.mag_y};
+  return {c.time_s, a.forward_sign * src[a.forward_src], a.left_sign * src[a.left_src]};
+}
+
 void readConfigFile(const std::string& path, EngineConfig& cfg, ConfigFileSettings& settings,
                     const std::function<void(const std::string&)>& warn) {
   for (const KeyValueEntry& e : readKeyValueFile(path).entries)

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "nav/core/samples.hpp"
 #include "nav/fusion/engine_config.hpp"
 
 namespace nav::fusion {
@@ -21,6 +22,8 @@ struct CompassAxes {
 };
 /// Parses "x,-y" style text; nullopt if invalid.
 std::optional<CompassAxes> parseCompassAxes(const std::string& text);
+/// A reading of the file's axes on the car's forward and left axes.
+CompassSample onCarAxes(const CompassSample& c, const CompassAxes& a);
 
 /// The settings of a config file that are not EngineConfig fields.
 struct ConfigFileSettings {
