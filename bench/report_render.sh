@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Benchmark of `navigator report`: a simulated 50-minute drive at 10 Hz on the Monaco extract,
 # replayed with the map and a 10-minute GPS outage; prints the page's size, the time to write
-# it, and headless Chromium's wall time to load and render it (--dump-dom, then a screenshot).
+# it, headless Chromium's wall time to load and render it (--dump-dom, then a screenshot), its
+# wall time on an empty page (the browser's own start), and the page's load time inside the
+# browser (parse, style, layout of every SVG: a wrapper page times the report's iframe to onload).
 # Usage: bench/report_render.sh [BUILD_DIR] [RUNS]      (Release build; needs chromium)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,6 +24,16 @@ end=$(date +%s.%N)
 printf 'report written in %.2f s, %s bytes\n' "$(echo "$end - $start" | bc)" "$(stat -c %s "$work/r.html")"
 flags=(--headless --no-sandbox --disable-gpu --user-data-dir="$work/profile")
 echo '<!DOCTYPE html><html><body>empty</body></html>' > "$work/empty.html"
+cat > "$work/timer.html" <<'HTML'
+<!DOCTYPE html><html><body><div id="t">not loaded</div><script>
+var t0 = performance.now(), f = document.createElement('iframe');
+f.width = 1100; f.height = 2000;
+f.onload = function () {
+  document.getElementById('t').textContent = 'in-page ' + (performance.now() - t0).toFixed(0) + ' ms';
+};
+f.src = 'r.html'; document.body.appendChild(f);
+</script></body></html>
+HTML
 for i in $(seq 1 "$runs"); do
   start=$(date +%s.%N)
   chromium "${flags[@]}" --dump-dom "file://$work/empty.html" > /dev/null 2>&1
@@ -33,6 +45,8 @@ for i in $(seq 1 "$runs"); do
   chromium "${flags[@]}" --window-size=1100,2000 --screenshot="$work/s.png" "file://$work/r.html" \
     > /dev/null 2>&1
   end=$(date +%s.%N)
-  printf 'chromium: load and render (dump-dom) %.2f s, screenshot %.2f s\n' \
-    "$(echo "$mid - $start" | bc)" "$(echo "$end - $mid" | bc)"
+  inpage=$(chromium "${flags[@]}" --dump-dom "file://$work/timer.html" 2>/dev/null |
+    grep -o 'in-page [0-9]* ms' || echo 'in-page ? ms')
+  printf 'chromium: load and render (dump-dom) %.2f s, screenshot %.2f s, the page alone %s\n' \
+    "$(echo "$mid - $start" | bc)" "$(echo "$end - $mid" | bc)" "${inpage#in-page }"
 done

@@ -44,6 +44,28 @@ TEST_F(Export, GivenAnOutageWhenExportedAsGpxThenEveryPointHasATimeAndTheOutageI
   const CommandResult info =
       runCommand("ogrinfo -ro -al -so " + dir_.file("t.gpx") + " track_points");
   EXPECT_NE(info.output.find("time: DateTime"), std::string::npos) << info.output;
+  // and it is GPX 1.1 as the published schema has it
+  const CommandResult valid = runCommand("(xmllint --noout --schema " + dataPath("gpx/gpx11.xsd") +
+                                         " " + dir_.file("t.gpx") + "; echo rc=$?)");
+  EXPECT_NE(valid.output.find("validates"), std::string::npos) << valid.output;
+  EXPECT_NE(valid.output.find("rc=0"), std::string::npos) << valid.output;
+}
+
+TEST_F(Export, GivenAGpxWithoutItsTimesWhenValidatedThenTheSchemaCheckCanFail) {
+  // GIVEN the schema check above WHEN a point's <time> is not an xsd:dateTime THEN xmllint refuses
+  // it (so the check above is not one that passes whatever it reads)
+  ASSERT_EQ(
+      runCommand(navigator() + " run --quiet --drive " + drive_ + " --date 2024-05-18 --out " +
+                 dir_.file("t.csv") + " --gpx " + dir_.file("t.gpx"))
+          .exit_code,
+      0);
+  std::string gpx = readFile(dir_.file("t.gpx"));
+  const auto at = gpx.find("<time>2024");
+  ASSERT_NE(at, std::string::npos);
+  gpx.replace(at, 10, "<time>yesterday ");
+  const CommandResult valid = runCommand("(xmllint --noout --schema " + dataPath("gpx/gpx11.xsd") +
+                                         " " + dir_.write("bad.gpx", gpx) + "; echo rc=$?)");
+  EXPECT_NE(valid.output.find("fails to validate"), std::string::npos) << valid.output;
 }
 
 TEST_F(Export, GivenARunWithTheMapWhenExportedAsGeoJsonThenEachFileBecomesAShapefile) {
