@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "nav/core/angles.hpp"
@@ -17,17 +18,21 @@
 namespace nav::cli {
 namespace {
 
-/// The estimate of a smoothed state, with the forward estimate's other fields.
+/// The estimate of a smoothed state, with the forward estimate's other fields. The state's
+/// heading is a grid heading of `frame`: true by the convergence at the smoothed position (at
+/// the forward one's while the position is unknown).
 Estimate smoothedEstimate(const Estimate& forward, const fusion::SmoothedState& s,
-                          const LatLon& frame_origin) {
+                          const LocalFrame& frame) {
   using namespace fusion;
   Estimate e = forward;
   if (s.heading_known) {
-    e.heading_deg = wrap360Deg(radToDeg(s.x(kTheta)));
+    const double convergence =
+        s.position_known ? frame.distortionAt({s.x(kEast), s.x(kNorth)}).convergence_rad : 0.0;
+    e.heading_deg = wrap360Deg(radToDeg(s.x(kTheta) + convergence));
     e.heading_sd_deg = radToDeg(s.heading_sd_rad);
   }
   if (s.position_known && std::isfinite(forward.lat_deg)) {
-    const LatLon p = LocalFrame(frame_origin).reverse({s.x(kEast), s.x(kNorth)});
+    const LatLon p = frame.reverse({s.x(kEast), s.x(kNorth)});
     e.lat_deg = p.lat_deg;
     e.lon_deg = p.lon_deg;
     e.pos_sd_m = s.position_sd_m;
@@ -207,9 +212,14 @@ void Replay::flushSmoothed() {
   smoother_.finish(engine_.filter());
   const std::vector<fusion::SmoothedState> smoothed = smoother_.smooth();
   result_.smoothed_steps = smoothed.size();
+  std::optional<LocalFrame> frame;
   for (ReplayRow& r : buffered_) {
     if (r.step > 0 && r.step <= smoothed.size()) {
-      r.estimate = smoothedEstimate(r.estimate, smoothed[r.step - 1], r.frame_origin);
+      if (!frame || frame->origin().lat_deg != r.frame_origin.lat_deg ||
+          frame->origin().lon_deg != r.frame_origin.lon_deg) {
+        frame.emplace(r.frame_origin);  // once per frame (the drive's, or each re-centring)
+      }
+      r.estimate = smoothedEstimate(r.estimate, smoothed[r.step - 1], *frame);
     }
     sink_.add(r);
   }

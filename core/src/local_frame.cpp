@@ -1,5 +1,6 @@
 #include "nav/core/local_frame.hpp"
 
+#include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Geodesic.hpp>
 
 #include <cmath>
@@ -7,36 +8,41 @@
 namespace nav {
 
 LocalFrame::LocalFrame(const LatLon& origin)
-    : origin_(origin), cartesian_(origin.lat_deg, origin.lon_deg, 0.0) {
-  // Gaussian radius of curvature sqrt(M N) at the origin.
-  const auto& wgs = GeographicLib::Geodesic::WGS84();
-  const double e2 = wgs.EquatorialRadius() > 0 ? wgs.Flattening() * (2.0 - wgs.Flattening()) : 0.0;
-  const double sphi = std::sin(origin.lat_deg * GeographicLib::Math::degree());
-  const double w = 1.0 - e2 * sphi * sphi;
-  radius_m_ = wgs.EquatorialRadius() * std::sqrt(1.0 - e2) / w;
+    : origin_(origin),
+      projection_(GeographicLib::Constants::WGS84_a(), GeographicLib::Constants::WGS84_f(), 1.0) {
+  double x = 0.0;
+  projection_.Forward(origin.lon_deg, origin.lat_deg, origin.lon_deg, x, origin_northing_m_);
 }
 
 EastNorth LocalFrame::forward(const LatLon& p) const {
-  double x = 0.0, y = 0.0, z = 0.0;
-  cartesian_.Forward(p.lat_deg, p.lon_deg, 0.0, x, y, z);
-  return {x, y};
+  double x = 0.0, y = 0.0;
+  projection_.Forward(origin_.lon_deg, p.lat_deg, p.lon_deg, x, y);
+  return {x, y - origin_northing_m_};
 }
 
 LatLon LocalFrame::reverse(const EastNorth& p) const {
-  // The plane lies above the ellipsoid by about d^2 / 2R; reversing the plane point itself
-  // would drop that height along a tilted normal and shift the result sideways by d h / R
-  // (3 mm at 7 km, metres at 50 km). Reversing the point at the ellipsoid's height instead
-  // makes reverse() invert forward() to a few micrometres.
-  const double d2 = p.east_m * p.east_m + p.north_m * p.north_m;
-  double lat = 0.0, lon = 0.0, h = 0.0;
-  cartesian_.Reverse(p.east_m, p.north_m, -d2 / (2.0 * radius_m_), lat, lon, h);
+  double lat = 0.0, lon = 0.0;
+  projection_.Reverse(origin_.lon_deg, p.east_m, p.north_m + origin_northing_m_, lat, lon);
   return {lat, lon};
+}
+
+GridDistortion LocalFrame::distortionAt(const EastNorth& p) const {
+  double lat = 0.0, lon = 0.0, gamma_deg = 0.0, k = 1.0;
+  projection_.Reverse(origin_.lon_deg, p.east_m, p.north_m + origin_northing_m_, lat, lon,
+                      gamma_deg, k);
+  return {gamma_deg * GeographicLib::Math::degree(), k};
 }
 
 double geodesicDistanceM(const LatLon& a, const LatLon& b) {
   double s12 = 0.0;
   GeographicLib::Geodesic::WGS84().Inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, s12);
   return s12;
+}
+
+double geodesicBearingRad(const LatLon& a, const LatLon& b) {
+  double azi1 = 0.0, azi2 = 0.0;
+  GeographicLib::Geodesic::WGS84().Inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, azi1, azi2);
+  return azi1 * GeographicLib::Math::degree();
 }
 
 }  // namespace nav

@@ -163,6 +163,7 @@ std::vector<ConfigKey> clockAndStartKeys() {
       NAV_CONFIG_KEY(start.warm_compass_offset_sd_frac),
       NAV_CONFIG_KEY(start.warm_compass_amp_sd_frac),
       NAV_CONFIG_KEY(frame.recentre_distance_m),
+      NAV_CONFIG_KEY(frame.grid_update_distance_m),
       NAV_CONFIG_KEY(limits.max_yaw_rate_dps),
       NAV_CONFIG_KEY(limits.max_speed_mps),
       NAV_CONFIG_KEY(distance.stuck_min_gps_speed_mps),

@@ -16,7 +16,8 @@ Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
       alignment_(cfg.alignment),
       sign_check_(cfg.sign_check),
       standstill_(cfg.standstill, cfg.gyro.noise_dps),
-      distance_check_(cfg.distance) {
+      distance_check_(cfg.distance),
+      declination_deg_(cfg.declination_deg) {
   if (map) {
     frame_.emplace(map->frame());
     map_frame_ = true;
@@ -65,17 +66,41 @@ void Engine::ensureFrame(const LatLon& p) {
   if (!frame_) frame_.emplace(p);  // once per drive (and at re-centring), not per sample
 }
 
+void Engine::setDeclinationDeg(double d) {
+  declination_deg_ = d;
+  compass_.setDeclinationDeg(d - radToDeg(grid_.convergence_rad));
+}
+
+void Engine::updateGrid(bool force) {
+  if (!frame_ || !filter_.positionKnown()) return;
+  const EastNorth here{filter_.state()(kEast), filter_.state()(kNorth)};
+  if (!force && grid_known_ &&
+      std::hypot(here.east_m - grid_at_.east_m, here.north_m - grid_at_.north_m) <
+          cfg_.frame.grid_update_distance_m) {
+    return;
+  }
+  const GridDistortion now = frame_->distortionAt(here);
+  // grid heading = true heading - convergence: the same true heading under the new convergence.
+  // Before the first look-up the heading was a true one (convergence taken as zero).
+  filter_.turnHeading(grid_.convergence_rad - now.convergence_rad);
+  grid_ = now;
+  grid_at_ = here;
+  grid_known_ = true;
+  compass_.setDeclinationDeg(declination_deg_ - radToDeg(grid_.convergence_rad));
+}
+
 void Engine::maybeRecentre() {
   if (map_frame_ || !frame_ || !filter_.positionKnown()) return;
   const NavVector& x = filter_.state();
   if (std::hypot(x(kEast), x(kNorth)) < cfg_.frame.recentre_distance_m) return;
-  // The new origin is the car: every position moves by minus the car's (the planes' rotation
-  // between origins 5 km apart is under 0.05 deg and is neglected).
+  // The new origin is the car: every position moves by minus the car's, and the heading turns
+  // by the old plane's convergence here (the new one's is zero at its origin).
   const LatLon here = frame_->reverse({x(kEast), x(kNorth)});
   const double de = -x(kEast), dn = -x(kNorth);
   filter_.shiftPosition(de, dn);
   history_.shift(de, dn);
   frame_.emplace(here);
+  updateGrid(true);
   alignment_.reset();
   sign_check_.reset();
   if (recorder_) recorder_->chainBreak();
@@ -87,8 +112,10 @@ void Engine::setStart(const LatLon& p, std::optional<double> heading_deg) {
   const EastNorth e = frame_->forward(p);
   filter_.startPosition(e.east_m, e.north_m, cfg_.start.position_sd_m);
   source_ = PositionSource::kDeadReckoning;
+  updateGrid(true);
   if (heading_deg) {
-    filter_.startHeading(degToRad(*heading_deg), std::pow(degToRad(cfg_.start.heading_sd_deg), 2));
+    filter_.startHeading(gridFromTrueRad(degToRad(*heading_deg)),
+                         std::pow(degToRad(cfg_.start.heading_sd_deg), 2));
     heading_source_ = HeadingSource::kExternal;
     noteHeadingStart(last_gyro_time_s_.value_or(0.0), HeadingOrigin::kStart);
   }
@@ -205,14 +232,17 @@ void Engine::afterSamplesWithoutGyro(double time_s) { afterMeasurements(time_s);
 
 void Engine::predictStep(double time_s, const MotionStep& step) {
   if (step.dt_s > 0.0) {
+    MotionStep in_plane = step;
+    in_plane.plane_scale = grid_.scale;
     if (recorder_) recorder_->beforePredict(filter_);
-    filter_.predict(step);
-    if (recorder_) recorder_->afterPredict(time_s, step, filter_);
+    filter_.predict(in_plane);
+    if (recorder_) recorder_->afterPredict(time_s, in_plane, filter_);
   }
   afterMotion(time_s, step);
 }
 
 void Engine::afterMeasurements(double time_s) {
+  updateGrid(false);
   feedMap(time_s);
   if (filter_.positionKnown()) {
     history_.push(time_s, {filter_.state()(kEast), filter_.state()(kNorth)},

@@ -39,6 +39,7 @@ void Engine::pushGps(const GpsFix& f) {
     st = gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
   }
   sample_status_.gps = st;
+  updateGrid(false);
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
     if (map_aid_) map_aid_->noteGps(f.time_s);
@@ -53,8 +54,10 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
   if (position_rejected) return;  // a multipath jump: its course is suspect
   if (std::isfinite(f.course_deg) && std::isfinite(f.speed_mps)) {
     const bool had_heading = filter_.headingKnown();
-    GpsAid::CourseStep c = gps_.proposeCourse(f.course_deg + radToDeg(turned_since_rad),
-                                              f.speed_mps, reverse_, filter_, heading_source_);
+    // The course is a true bearing: as a grid heading, less the plane's convergence here.
+    const double course_deg = radToDeg(gridFromTrueRad(degToRad(f.course_deg)) + turned_since_rad);
+    GpsAid::CourseStep c =
+        gps_.proposeCourse(course_deg, f.speed_mps, reverse_, filter_, heading_source_);
     if (c.proposal) {
       const UpdateResult r = filter_.apply(c.proposal->measurement, c.proposal->gate_chi2);
       c = gps_.recordCourse(r, filter_);

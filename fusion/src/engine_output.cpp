@@ -30,7 +30,7 @@ Estimate Engine::estimate() const {
   Estimate e;
   e.time_s = last_gyro_time_s_.value_or(0.0);
   if (filter_.headingKnown()) {
-    e.heading_deg = wrap360Deg(radToDeg(x(kTheta)));
+    e.heading_deg = wrap360Deg(radToDeg(x(kTheta) + grid_.convergence_rad));  // grid to true
     e.heading_sd_deg = radToDeg(filter_.headingSdRad());
   }
   e.gyro_bias_dps = radToDeg(x(kGyroBias));
@@ -144,9 +144,11 @@ void Engine::restoreState(const EngineState& s) {
     const EastNorth p = frame_->forward({s.lat_deg, s.lon_deg});
     filter_.startPosition(p.east_m, p.north_m, w.warm_position_sd_m);
     source_ = PositionSource::kDeadReckoning;
+    updateGrid(true);
   }
   if (s.has_heading) {
-    filter_.startHeading(degToRad(s.heading_deg), std::pow(degToRad(w.warm_heading_sd_deg), 2));
+    filter_.startHeading(gridFromTrueRad(degToRad(s.heading_deg)),
+                         std::pow(degToRad(w.warm_heading_sd_deg), 2));
     heading_source_ = HeadingSource::kExternal;
     noteHeadingStart(last_gyro_time_s_.value_or(0.0), HeadingOrigin::kWarm);
   }

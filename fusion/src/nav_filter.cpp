@@ -122,6 +122,10 @@ void NavFilter::shiftPosition(double de_m, double dn_m) {
   x_(kNorth) += dn_m;
 }
 
+void NavFilter::turnHeading(double delta_rad) {
+  if (active_.heading) x_(kTheta) = wrapPi(x_(kTheta) + delta_rad);
+}
+
 double NavFilter::rotationSince(const RotationMark& mark) const {
   const double raw = raw_rotation_rad_ - mark.raw_rad;
   const double elapsed = elapsed_s_ - mark.elapsed_s;

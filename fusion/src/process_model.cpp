@@ -42,7 +42,7 @@ void propagateHeading(NavVector& x, const MotionStep& step, const ActiveStates& 
 /// Dead reckoning along the mid-step course: p += s d (sin c, cos c), c = theta_mid + delta.
 void propagatePosition(NavVector& x, const MotionStep& step, const ActiveStates& active,
                        const OdometerConfig& o, Propagation& p) {
-  const double d = step.distance_m;
+  const double d = step.distance_m * step.plane_scale;
   const double s = x(kOdoScale);
   p.Q.diagonal(kOdoScale) = sq(o.scale_walk_sqrt_s) * step.dt_s;
   if (!active.position || d == 0.0) return;

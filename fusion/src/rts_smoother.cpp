@@ -139,7 +139,7 @@ void RtsSmoother::carryBack(std::size_t first, std::size_t k0,
     before.x(kNorth) = after(kNorth);
     const double turn = s.still ? 0.0 : trueYawRate(ref, s.yaw_rate_rad_s) * s.dt_s;
     const double mid = after(kTheta) - 0.5 * turn;
-    const double d = s.distance_m * ref(kOdoScale);
+    const double d = s.distance_m * s.plane_scale * ref(kOdoScale);
     before.x(kTheta) = wrapPi(after(kTheta) - turn);
     before.x(kEast) -= d * std::sin(mid);
     before.x(kNorth) -= d * std::cos(mid);

@@ -58,8 +58,10 @@ void Router::search(const EdgePosition& from, const RouteOptions& options, Step&
     for (EdgeIndex next : net_.outEdges(net_.edge(EdgeIndex(e)).to)) {
       if (uTurn(EdgeIndex(e), next, options.allow_uturns) || !net_.turnAllowed(EdgeIndex(e), next))
         continue;
-      wanted = step(EdgeIndex(e), next, cost);
-      if (next.value() != src) relax(next.value(), cost + net_.edge(next).length_m, e);
+      const EdgeInfo& in = net_.edge(EdgeIndex(e));
+      const double turn_m = in.has_reverse && in.reverse == next ? options.dead_end_uturn_m : 0.0;
+      wanted = step(EdgeIndex(e), next, cost + turn_m);
+      if (next.value() != src) relax(next.value(), cost + turn_m + net_.edge(next).length_m, e);
     }
   }
 }

@@ -28,19 +28,31 @@ std::vector<DriveColumn> driveColumns(const SimulatedDriveConfig& cfg) {
   return cols;
 }
 
+/// What the world sees of the simulated car, which drives in the frame's plane: its true heading
+/// (the grid heading turned by the plane's convergence) and its speed over the ellipsoid.
+struct TrueMotion {
+  double heading_deg = 0.0;
+  double speed_mps = 0.0;
+};
+
+TrueMotion trueMotion(const TruthState& s, const LocalFrame& frame) {
+  const GridDistortion g = frame.distortionAt({s.east_m, s.north_m});
+  return {wrap360Deg(s.heading_deg + radToDeg(g.convergence_rad)), s.speed_mps / g.scale};
+}
+
 /// A GPS fix's columns: position with its error, HDOP, speed and (moving) course.
-void setGpsColumns(const TruthState& s, const GpsSimulator::FixError& e, const LocalFrame& frame,
-                   const GpsErrorModel& gps, DriveLogRow& row) {
+void setGpsColumns(const TruthState& s, const TrueMotion& m, const GpsSimulator::FixError& e,
+                   const LocalFrame& frame, const GpsErrorModel& gps, DriveLogRow& row) {
   const LatLon fix = frame.reverse({s.east_m + e.east_m, s.north_m + e.north_m});
   row.set(DriveColumn::kGpsLat, fix.lat_deg);
   row.set(DriveColumn::kGpsLon, fix.lon_deg);
   row.set(DriveColumn::kGpsHdop, gps.hdop);
-  row.set(DriveColumn::kGpsSpeed, std::max(0.0, s.speed_mps + e.speed_err_mps));
-  if (s.speed_mps > 1.0) {
+  row.set(DriveColumn::kGpsSpeed, std::max(0.0, m.speed_mps + e.speed_err_mps));
+  if (m.speed_mps > 1.0) {
     // The course errs as the velocity's across-track error does.
-    const double course_noise = radToDeg(std::atan2(gps.speed_noise_mps, s.speed_mps));
+    const double course_noise = radToDeg(std::atan2(gps.speed_noise_mps, m.speed_mps));
     const double unit_err = e.speed_err_mps / std::max(gps.speed_noise_mps, 1e-9);
-    row.set(DriveColumn::kGpsCourse, wrap360Deg(s.heading_deg + course_noise * unit_err));
+    row.set(DriveColumn::kGpsCourse, wrap360Deg(m.heading_deg + course_noise * unit_err));
   }
 }
 
@@ -70,25 +82,26 @@ SimulatedDriveSummary writeDrive(Drive& drive, const LocalFrame& frame,
   DriveLogRow row;
   for (std::size_t i = 0; i < n; ++i) {
     const TruthState& s = drive.step(dt);
+    const TrueMotion m = trueMotion(s, frame);
     row.clearAll();
     row.set(DriveColumn::kTime, s.time_s);
     row.set(DriveColumn::kYawRate, sensors.gyro.measure(s.time_s, dt, s.yaw_rate_dps));
     if (cfg.write_compass) {
-      const CompassSample c = sensors.compass.measure(s.time_s, s.heading_deg);
+      const CompassSample c = sensors.compass.measure(s.time_s, m.heading_deg);
       row.set(DriveColumn::kMagX, c.mag_x);
       row.set(DriveColumn::kMagY, c.mag_y);
     }
-    row.set(DriveColumn::kSpeed, sensors.odo.measureSpeed(s.speed_mps));
-    row.set(DriveColumn::kOdometer, sensors.odo.advance(s.speed_mps * dt));
+    row.set(DriveColumn::kSpeed, sensors.odo.measureSpeed(m.speed_mps));
+    row.set(DriveColumn::kOdometer, sensors.odo.advance(m.speed_mps * dt));
     const LatLon truth = frame.reverse({s.east_m, s.north_m});
     row.set(DriveColumn::kTrueLat, truth.lat_deg);
     row.set(DriveColumn::kTrueLon, truth.lon_deg);
-    row.set(DriveColumn::kTrueHeading, s.heading_deg);
+    row.set(DriveColumn::kTrueHeading, m.heading_deg);
     if (cfg.write_gps) {
       auto e = sensors.gps.step(s.time_s);
       if (drive.inTunnel()) e.reset();  // no sky in a tunnel
       if (e) {
-        setGpsColumns(s, *e, frame, cfg.gps, row);
+        setGpsColumns(s, m, *e, frame, cfg.gps, row);
         ++sum.gps_fixes;
         if (e->outlier) ++sum.gps_outliers;
       }

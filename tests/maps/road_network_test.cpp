@@ -147,10 +147,15 @@ TEST(Router, GivenATwoWayRoadWhenTheTargetIsBehindThenNoUTurnMidBlockButAtADeadE
   Router router(net);
   RouteResult r;
   // From 50 m along 1->2 to 20 m along 2->1: no U-turn at node 2 (it has a way on), so the
-  // car drives to the dead end 3, turns there, and comes back: 50 + 100 + 100 + 20 = 270 m.
-  ASSERT_TRUE(router.route({edge(net, 10, 1), 50.0}, {edge(net, 10, 2), 20.0}, {1000.0}, r));
-  EXPECT_NEAR(r.distance_m, 270.0, 0.05);
+  // car drives to the dead end 3, turns there, and comes back: 50 + 100 + 100 + 20 = 270 m,
+  // and the room to turn (RouteOptions::dead_end_uturn_m).
+  RouteOptions options{1000.0};
+  ASSERT_TRUE(router.route({edge(net, 10, 1), 50.0}, {edge(net, 10, 2), 20.0}, options, r));
+  EXPECT_NEAR(r.distance_m, 270.0 + options.dead_end_uturn_m, 0.05);
   EXPECT_EQ(r.edges.size(), 4u);
+  options.dead_end_uturn_m = 0.0;
+  ASSERT_TRUE(router.route({edge(net, 10, 1), 50.0}, {edge(net, 10, 2), 20.0}, options, r));
+  EXPECT_NEAR(r.distance_m, 270.0, 0.05);
 }
 
 TEST(Router, GivenTurnRestrictionsWhenRoutingThenTheyAreHonoured) {

@@ -11,6 +11,13 @@
 /// (map_aid.hpp and its feedback aids). Sign checks (sign_check.hpp) watch the gyro and
 /// compass conventions against the GPS motion.
 ///
+/// Frame: positions are kept in a conformal plane (LocalFrame: the map's, else one re-centred
+/// on the car every FrameConfig::recentre_distance_m). The filter's heading is the grid
+/// heading, the direction of motion in that plane, so that dead reckoning, GPS positions and
+/// road bearings need no conversion; true directions meet it through the plane's meridian
+/// convergence where the car is (the compass's declination, the GPS course, the estimate's
+/// heading) and distances through the plane's scale. No result depends on how wide the map is.
+///
 /// Real-time rules: no member function throws; none allocates once the first matcher epoch has
 /// run (tests/fusion/no_allocation_test.cpp counts); each push is O(1). A sample that is NaN,
 /// out of range, out of order or stale is counted and skipped.
@@ -69,7 +76,7 @@ class Engine {
   /// to StartConfig's.
   void setStart(const LatLon& p, std::optional<double> heading_deg);
   /// Declination to use from now on (true = magnetic + declination), degrees east.
-  void setDeclinationDeg(double d) { compass_.setDeclinationDeg(d); }
+  void setDeclinationDeg(double d);
 
   /// The calibration, position and heading to save for the next drive.
   EngineState saveState() const;
@@ -112,6 +119,12 @@ class Engine {
   void onTimeJump(double gap_s);
   void ensureFrame(const LatLon& p);
   void maybeRecentre();
+  /// The frame's convergence and scale where the car is, looked up again once it has moved
+  /// FrameConfig::grid_update_distance_m (or `force`); the heading turned with the convergence's
+  /// change.
+  void updateGrid(bool force);
+  /// A true direction (the GPS course, a start heading) as a grid heading here, radians.
+  double gridFromTrueRad(double true_rad) const { return true_rad - grid_.convergence_rad; }
   /// The measured distance since the last gyro step (odometer increments or speed x dt).
   double takeDistance(double time_s, double dt_s);
   /// What the odometer or speedometer says the car moved since the last gyro step.
@@ -146,6 +159,10 @@ class Engine {
   StandstillDetector standstill_;
   DistanceCheck distance_check_;
   std::optional<LocalFrame> frame_;
+  GridDistortion grid_;  ///< of frame_ at grid_at_ (identity until a position is known)
+  EastNorth grid_at_;    ///< where grid_ was looked up
+  bool grid_known_ = false;
+  double declination_deg_ = 0.0;  ///< true = magnetic + this (the compass is told less gamma)
   SampleStatus sample_status_;
   bool map_frame_ = false;
   std::optional<MapAid> map_aid_;

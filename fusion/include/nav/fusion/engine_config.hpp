@@ -47,9 +47,12 @@ struct StartConfig {
 
 /// The local frame positions are kept in (without a map; with one, the map's frame).
 struct FrameConfig {
-  /// The frame is re-centred on the car when it is this far from its origin, so that the
-  /// plane's distortion stays negligible (under 0.05 deg of meridian convergence).
+  /// Without a map the frame is re-centred on the car when it is this far from its origin (the
+  /// heading carried over through the convergence, exactly), keeping the positions small.
   double recentre_distance_m = 5000.0;
+  /// The plane's convergence and scale at the car are looked up again after this distance
+  /// (they change by 0.002 deg and 1e-5 per 250 m even 500 km from the origin).
+  double grid_update_distance_m = 250.0;
 };
 
 struct EngineConfig {

@@ -79,6 +79,9 @@ class NavFilter {
   void widenPosition(double var_m2);
   /// Shifts the position by (de, dn) metres: a re-centred frame.
   void shiftPosition(double de_m, double dn_m);
+  /// Adds `delta_rad` to the heading (the frame's north turned under it; the covariance is
+  /// unchanged). Nothing when the heading is not started.
+  void turnHeading(double delta_rad);
   /// The correlated GPS error's stationary variance, m^2 (it follows the fixes' sigma).
   void setGpsBiasVariance(double var_m2) { gps_bias_var_m2_ = var_m2; }
   double gpsBiasVariance() const { return gps_bias_var_m2_; }

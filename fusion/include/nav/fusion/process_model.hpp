@@ -84,6 +84,9 @@ struct MotionStep {
   double yaw_rate_rad_s = 0.0;  ///< raw gyro reading (sign convention applied), rad/s
   double distance_m = 0.0;      ///< measured distance, negative in reverse
   bool still = false;           ///< a confirmed standstill: heading held, calibration frozen
+  /// Plane metres per metre driven where the car is (the frame's scale, LocalFrame): the
+  /// distance is stretched by it before it moves the position.
+  double plane_scale = 1.0;
 };
 
 /// Which groups of states are live: a group not yet started keeps zero covariance.

@@ -26,6 +26,10 @@ struct RouteOptions {
   /// U-turns onto the same road at intersections (never by default: the matcher asks for them
   /// only to recover where no route without one joins two fixes).
   bool allow_uturns = false;
+  /// What turning round at a dead end adds to a route, metres: the car needs room to turn, and
+  /// a fix at a dead end's last node is then matched to the road driven in, not to a U-turn
+  /// that ties with it.
+  double dead_end_uturn_m = 1.0;
 };
 
 struct RouteResult {
