@@ -218,6 +218,10 @@ EdgeProjection projectOntoEdge(const RoadNetwork& net, EdgeIndex edge, const Eas
   return r;
 }
 
+double trueBearingRad(const RoadNetwork& net, const EdgeProjection& p) {
+  return p.bearing_rad + net.frame().distortionAt(p.snapped).convergence_rad;
+}
+
 double networkRadiusM(const RoadNetwork& net) {
   double r = 0.0;
   for (std::uint32_t e = 0; e < net.edgeCount(); ++e) {

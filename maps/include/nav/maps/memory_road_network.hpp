@@ -2,8 +2,8 @@
 /// @file memory_road_network.hpp
 /// The road network held in memory: compact arrays, a Boost.Geometry R-tree over road
 /// segments, CSR adjacency. Immutable after construction; const queries are thread-safe.
-/// Positions are in one local tangent frame at the map's centre, which suits city and regional
-/// maps (the plane departs from the ellipsoid by d^3 / 2R^2: 1.5 m at 50 km from the centre).
+/// Positions are in the plane of one LocalFrame at the map's centre (conformal: its convergence
+/// and scale at any point turn and stretch plane bearings and lengths into true ones).
 
 #include <memory>
 #include <unordered_map>

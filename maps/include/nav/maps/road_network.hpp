@@ -70,5 +70,8 @@ double networkRadiusM(const RoadNetwork& net);
 EdgeProjection projectOntoEdge(const RoadNetwork& net, EdgeIndex edge, const EastNorth& p);
 /// The point and bearing at `offset_m` along the edge (clamped to its length).
 EdgeProjection pointAlongEdge(const RoadNetwork& net, EdgeIndex edge, double offset_m);
+/// The edge's bearing at a projection as a true one (clockwise from true north, radians): the
+/// grid bearing (EdgeProjection::bearing_rad) turned by the frame's convergence there.
+double trueBearingRad(const RoadNetwork& net, const EdgeProjection& p);
 
 }  // namespace nav::maps
