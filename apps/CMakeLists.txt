@@ -10,6 +10,10 @@ add_executable(navigator
   navigator/cmd_simulate.cpp
   navigator/run_options.cpp
   navigator/run_setup.cpp
+  navigator/run_job.cpp
+  navigator/match_job.cpp
+  navigator/cmd_batch.cpp
+  navigator/batch_drives.cpp
   navigator/run_replay.cpp
   navigator/run_summary.cpp
   navigator/score_print.cpp

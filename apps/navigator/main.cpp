@@ -42,6 +42,7 @@ constexpr const char* kMainHelp =
     "  simulate  make a drive log with ground truth\n"
     "  live      run the engine on live input: gpsd, an NMEA stream, sensor rows\n"
     "  report    one offline HTML page of a run: map, errors, compass, calibration, scores\n"
+    "  batch     run or match every drive of a folder on N threads sharing one map\n"
     "\n"
     "Run 'navigator COMMAND --help' for a command's options.\n"
     "Options: --help, --version\n"
@@ -103,6 +104,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return runSimulate(rest);
     if (cmd == "live") return runLive(rest);
     if (cmd == "report") return runReport(rest);
+    if (cmd == "batch") return runBatch(rest);
     std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
     return 2;
   } catch (const UsageError& e) {

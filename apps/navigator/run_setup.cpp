@@ -83,7 +83,9 @@ void findDeclination(const RunOptions& opt, RunSetup& s) {
 }  // namespace
 
 void prepareRun(RunOptions& opt, RunSetup& s) {
-  if (opt.map_path) s.map.emplace(maps::readGeoPackage(*opt.map_path));
+  if (opt.map_path && !s.map) {
+    s.map = std::make_shared<const maps::MemoryRoadNetwork>(maps::readGeoPackage(*opt.map_path));
+  }
   if (opt.state_path) {
     std::string why;
     s.state = fusion::readEngineState(*opt.state_path, why);

@@ -1,6 +1,7 @@
 #pragma once
 // navigator run, before the replay: the map, the warm-start state, where the drive starts and
 // the magnetic declination there.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -12,15 +13,17 @@
 namespace nav::cli {
 
 struct RunSetup {
-  std::optional<maps::MemoryRoadNetwork> map;
+  /// The road map (read-only; shared by the drives of a batch), null without --map.
+  std::shared_ptr<const maps::MemoryRoadNetwork> map;
   std::optional<fusion::EngineState> state;  ///< the state file's, when it could be read
   std::optional<LatLon> where;               ///< where the drive starts, when known
   double declination_deg = 0.0;
   std::string declination_note;  ///< where the declination came from
 };
 
-/// Loads the map and the state into `s`, finds the start and the declination (also into
-/// opt.engine). Throws InputError when the map does not cover the drive, UsageError for a bad
+/// Loads the map (unless `s.map` holds it already) and the state into `s`, finds the start and the
+/// declination (also into opt.engine). Throws InputError when the map does not cover the drive,
+/// UsageError for a bad
 /// --date.
 void prepareRun(RunOptions& opt, RunSetup& s);
 
