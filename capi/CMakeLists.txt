@@ -3,9 +3,9 @@
 # Every object of the five libraries goes in (so that C++ users get the whole engine); linking
 # the static libraries as well brings their usage requirements and system libraries, and pulls
 # no member twice (the objects already define every symbol).
-add_library(navigator_shared SHARED src/navigator_c.cpp
+add_library(navigator_shared SHARED src/navigator_c.cpp src/navigator_batch_c.cpp
   $<TARGET_OBJECTS:nav_core> $<TARGET_OBJECTS:nav_gps> $<TARGET_OBJECTS:nav_maps>
-  $<TARGET_OBJECTS:nav_mapmatch> $<TARGET_OBJECTS:nav_fusion>)
+  $<TARGET_OBJECTS:nav_mapmatch> $<TARGET_OBJECTS:nav_fusion> $<TARGET_OBJECTS:nav_jobs>)
 add_library(navigator::navigator ALIAS navigator_shared)
 set_target_properties(navigator_shared PROPERTIES
   OUTPUT_NAME navigator
@@ -22,7 +22,7 @@ target_include_directories(navigator_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/fusion/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(navigator_shared
-  PRIVATE nav_fusion nav_mapmatch nav_maps nav_gps nav_core
+  PRIVATE nav_jobs nav_fusion nav_mapmatch nav_maps nav_gps nav_core
   PUBLIC Eigen3::Eigen GeographicLib::GeographicLib)
 target_link_options(navigator_shared PRIVATE -Wl,--no-undefined)
 nav_set_warnings(navigator_shared)

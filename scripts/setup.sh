@@ -9,7 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev
   gdal-bin sqlite3 osmium-tool python3 bzip2 gzip
-  nlohmann-json3-dev pmccabe
+  nlohmann-json3-dev pmccabe python3-distributed
   clang libclang-rt-14-dev
   gpsd gpsd-clients
   python3-gdal libxml2-utils chromium

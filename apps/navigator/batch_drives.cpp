@@ -93,6 +93,8 @@ std::string figure(const nlohmann::json& j, const char* pointer) {
 
 }  // namespace
 
+std::optional<BatchDrive> asBatchDrive(const std::string& path) { return asDrive(path); }
+
 const char* driveKindName(DriveKind k) { return k == DriveKind::kDriveLog ? "drive_log" : "trace"; }
 
 std::vector<BatchDrive> listDrives(const std::string& drives_path) {

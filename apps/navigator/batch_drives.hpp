@@ -2,6 +2,7 @@
 // navigator batch's inputs and summary: which files are drives (by extension), the folder each
 // one's outputs go to, and OUTDIR/summary.csv and summary.json.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct BatchDrive {
   std::string stem;  ///< the file name without its extensions: the drive's output folder
   DriveKind kind = DriveKind::kDriveLog;
 };
+
+/// The drive `path` is by its extension; nothing for a file of another kind.
+std::optional<BatchDrive> asBatchDrive(const std::string& path);
 
 /// The drives of a folder (its .csv, .csv.gz, .gpx and .nmea files, sorted by name; others are
 /// ignored) or of a list file (one path a line, relative to the list's folder, # comments).

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "args.hpp"
-#include "batch_drives.hpp"
+#include "batch_job.hpp"
 #include "commands.hpp"
 #include "match_job.hpp"
 #include "nav/core/input_error.hpp"
@@ -42,15 +42,6 @@ constexpr const char* kHelp =
     "map, a missing folder, two drives with one stem).\n"
     "\n";
 
-/// What became of one drive.
-struct DriveResult {
-  bool done = false;  ///< it ran (else interrupted before it started)
-  bool ok = false;
-  std::string error;
-  double seconds = 0.0;
-  nlohmann::json summary;
-};
-
 struct BatchOptions {
   std::string map_path, drives_path, out_dir;
   std::optional<std::string> config_path;
@@ -74,70 +65,17 @@ BatchOptions readOptions(const Args& args) {
   return o;
 }
 
-/// `run` of one drive log into `dir`.
-nlohmann::json runOne(const BatchOptions& b, const BatchDrive& d, const std::string& dir,
-                      const std::shared_ptr<const maps::MemoryRoadNetwork>& map) {
-  RunOptions opt;
-  if (b.config_path) readConfigFile(*b.config_path, opt);
-  opt.drive_path = opt.drive_read_path = d.path;
-  opt.out_path = dir + "/track.csv";
-  opt.route_out = dir + "/route.csv";
-  opt.map_path = b.map_path;
-  opt.quiet = true;
-  RunSetup setup;
-  setup.map = map;
-  nlohmann::json summary;
-  if (!executeRun(opt, setup, [&](const RunReport& r) { summary = runSummaryJson(r); })) {
-    throw std::runtime_error("interrupted");
-  }
-  return summary;
-}
-
-/// `match` of one trace into `dir`.
-nlohmann::json matchOne(const BatchOptions& b, const BatchDrive& d, const std::string& dir,
-                        const maps::MemoryRoadNetwork& map) {
-  MatchOptions opt;
-  opt.map_path = b.map_path;
-  opt.gps_path = d.path;
-  opt.route_path = dir + "/route.csv";
-  opt.points_path = dir + "/points.csv";
-  const MatchOutcome out = executeMatch(opt, map, 0.0);
-  if (out.interrupted) throw std::runtime_error("interrupted");
-  if (!out.matched_any) throw std::runtime_error("nothing matched: no output written");
-  return out.summary;
-}
-
-/// One drive, whatever becomes of it: its error is kept, never thrown.
-DriveResult runDrive(const BatchOptions& b, const BatchDrive& d,
-                     const std::shared_ptr<const maps::MemoryRoadNetwork>& map) {
-  DriveResult r;
-  r.done = true;
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    const std::string dir = b.out_dir + "/" + d.stem;
-    fs::create_directories(dir);
-    r.summary = d.kind == DriveKind::kDriveLog ? runOne(b, d, dir, map) : matchOne(b, d, dir, *map);
-    OutputFile s(dir + "/summary.json");
-    s.stream() << r.summary.dump(2) << '\n';
-    s.commit();
-    r.ok = true;
-  } catch (const std::exception& e) {  // InputError, UsageError, I/O: this drive fails alone
-    r.error = e.what();
-  }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return r;
-}
-
 /// The drives on `jobs` threads, in any order; results by the drives' index.
 std::vector<DriveResult> runAll(const BatchOptions& b, const std::vector<BatchDrive>& drives,
                                 const std::shared_ptr<const maps::MemoryRoadNetwork>& map) {
+  const BatchSettings settings{b.map_path, b.config_path, b.out_dir};
   std::vector<DriveResult> results(drives.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
   std::mutex print;
   const auto work = [&] {
     for (std::size_t i; !interrupted() && (i = next.fetch_add(1)) < drives.size();) {
-      results[i] = runDrive(b, drives[i], map);
+      results[i] = runBatchDrive(settings, drives[i], map);
       const std::size_t n = ++finished;
       if (b.quiet) continue;
       const std::lock_guard<std::mutex> lock(print);
@@ -152,32 +90,6 @@ std::vector<DriveResult> runAll(const BatchOptions& b, const std::vector<BatchDr
   work();
   for (std::thread& t : threads) t.join();
   return results;
-}
-
-nlohmann::json batchJson(const BatchOptions& b, const std::vector<BatchDrive>& drives,
-                         const std::vector<DriveResult>& results, double load_s, double wall_s) {
-  nlohmann::json list = nlohmann::json::array();
-  std::size_t ok = 0, failed = 0;
-  for (std::size_t i = 0; i < drives.size(); ++i) {
-    const DriveResult& r = results[i];
-    ok += r.ok ? 1 : 0;
-    failed += r.done && !r.ok ? 1 : 0;
-    nlohmann::json d = {{"drive", drives[i].path},
-                        {"stem", drives[i].stem},
-                        {"kind", driveKindName(drives[i].kind)},
-                        {"status", !r.done ? "not run"
-                                   : r.ok  ? "ok"
-                                           : "failed"},
-                        {"seconds", r.seconds}};
-    if (!r.error.empty()) d["error"] = r.error;
-    if (r.ok) d["summary"] = r.summary;
-    list.push_back(std::move(d));
-  }
-  return {{"map", b.map_path},    {"drives_from", b.drives_path},
-          {"out", b.out_dir},     {"jobs", b.jobs},
-          {"map_load_s", load_s}, {"wall_s", wall_s},
-          {"succeeded", ok},      {"failed", failed},
-          {"drives", list}};
 }
 
 }  // namespace
@@ -210,9 +122,13 @@ int runBatch(const Argv& argv) {
   fs::create_directories(opt.out_dir);
   const std::vector<DriveResult> results = runAll(opt, drives, map);
   const auto t2 = std::chrono::steady_clock::now();
+  nlohmann::json entries = nlohmann::json::array();
+  for (std::size_t i = 0; i < drives.size(); ++i)
+    entries.push_back(driveEntry(drives[i], results[i]));
   const nlohmann::json summary =
-      batchJson(opt, drives, results, std::chrono::duration<double>(t1 - t0).count(),
-                std::chrono::duration<double>(t2 - t1).count());
+      batchSummary({opt.map_path, opt.config_path, opt.out_dir}, opt.drives_path, opt.jobs,
+                   std::chrono::duration<double>(t1 - t0).count(),
+                   std::chrono::duration<double>(t2 - t1).count(), entries);
   writeBatchSummary(opt.out_dir, summary);
   if (opt.json) {
     std::cout << summary.dump(2) << '\n';

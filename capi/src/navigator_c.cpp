@@ -17,6 +17,7 @@
 #include "nav/fusion/engine_state.hpp"
 #include "nav/maps/geopackage.hpp"
 #include "nav/maps/memory_road_network.hpp"
+#include "nav_batch_c.hpp"
 
 #ifndef NAV_VERSION_TEXT
 #define NAV_VERSION_TEXT "0.0.0"
@@ -34,9 +35,14 @@ struct nav_engine {
   std::string error;
 };
 
-namespace {
+namespace {}  // namespace
 
+namespace nav::capi {
 thread_local std::string t_create_error;
+}  // namespace nav::capi
+
+namespace {
+using nav::capi::t_create_error;
 
 /// Runs `f` on a valid handle; turns every exception into a status and the handle's error text.
 template <class F>

@@ -12,15 +12,22 @@ the install prefix this package sits in (<prefix>/share/navigator/python/navigat
 
 `replay_drive_log(path)` runs a recorded drive log (docs/INTERFACES.md) through an engine and
 yields the estimate after every gyro row, as `navigator run` writes its TRACK rows.
+
+Fleets: `Map(path)` loads a road map once; `Map.run(drive_log, out_dir)` and `Map.match(trace,
+out_dir)` do what `navigator batch` does for one drive (outputs in out_dir/<stem>/, the drive's
+summary entry returned as a dict); `list_drives()` and `finish_batch()` list a batch's drives
+and write its summary the same way. `python3 -m navigator.fleet` runs them on a Dask cluster.
 """
 import csv
 import ctypes
+import json
 import glob
 import gzip
 import math
 import os
 
-__all__ = ["Engine", "GpsFix", "Estimate", "NavigatorError", "replay_drive_log", "library_path"]
+__all__ = ["Engine", "GpsFix", "Estimate", "NavigatorError", "replay_drive_log", "library_path",
+           "Map", "list_drives", "finish_batch"]
 
 NAN = float("nan")
 ABI_VERSION = 1
@@ -93,6 +100,20 @@ def _library():
                        ("nav_set_start", [p, d, d, d]), ("nav_set_declination", [p, d]),
                        ("nav_save_state", [p, ctypes.c_char_p]),
                        ("nav_restore_state", [p, ctypes.c_char_p])):
+        f = getattr(lib, name)
+        f.restype, f.argtypes = i, args
+    cp = ctypes.POINTER(ctypes.c_void_p)  # char** (read as a pointer, freed with nav_free)
+    lib.nav_map_open.restype = p
+    lib.nav_map_open.argtypes = [ctypes.c_char_p]
+    lib.nav_map_close.argtypes = [p]
+    lib.nav_map_load_seconds.restype = d
+    lib.nav_map_load_seconds.argtypes = [p]
+    lib.nav_free.argtypes = [ctypes.c_void_p]
+    for name, args in (("nav_batch_list", [ctypes.c_char_p, cp]),
+                       ("nav_batch_drive", [p, ctypes.c_char_p, ctypes.c_char_p,
+                                            ctypes.c_char_p, cp]),
+                       ("nav_batch_finish", [ctypes.c_char_p, ctypes.c_char_p,
+                                             ctypes.c_char_p, i, d, d, ctypes.c_char_p, cp])):
         f = getattr(lib, name)
         f.restype, f.argtypes = i, args
     if lib.nav_abi_version() != ABI_VERSION:
@@ -172,6 +193,84 @@ class Engine:
         e = Estimate()
         self._check(self._lib.nav_get_estimate(self._h, ctypes.byref(e)))
         return e
+
+
+def _json_call(lib, fn, *args):
+    """Calls a nav_batch_* function whose last argument receives a JSON text; returns it parsed."""
+    out = ctypes.c_void_p()
+    status = fn(*args, ctypes.byref(out))
+    if status != 0:
+        raise NavigatorError(lib.nav_last_error(None).decode() or "status %d" % status)
+    try:
+        return json.loads(ctypes.string_at(out.value).decode())
+    finally:
+        lib.nav_free(out)
+
+
+class Map:
+    """A road map loaded once (nav_map), shared read-only by any number of threads."""
+
+    def __init__(self, path):
+        self._lib = _library()
+        self.path = os.fspath(path)
+        self._h = self._lib.nav_map_open(_path(path))
+        if not self._h:
+            raise NavigatorError(self._lib.nav_last_error(None).decode())
+        self.load_s = self._lib.nav_map_load_seconds(self._h)
+
+    def close(self):
+        if self._h:
+            self._lib.nav_map_close(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+    def process(self, drive_path, out_dir, config_path=None):
+        """One drive as `navigator batch` runs it (by its extension): the summary entry, a dict
+        with drive, stem, kind, status ("ok" or "failed"), seconds, error and summary."""
+        return _json_call(self._lib, self._lib.nav_batch_drive, self._h, _path(drive_path),
+                          _path(out_dir), _path(config_path))
+
+    def run(self, drive_log_path, out_dir, config_path=None):
+        """`navigator run --map` of a drive log into out_dir/<stem>/ (see process())."""
+        if not _kind_is(drive_log_path, "drive_log"):
+            raise NavigatorError("%s: not a drive log (.csv, .csv.gz)" % drive_log_path)
+        return self.process(drive_log_path, out_dir, config_path)
+
+    def match(self, trace_path, out_dir):
+        """`navigator match` of a GPS trace into out_dir/<stem>/ (see process())."""
+        if not _kind_is(trace_path, "trace"):
+            raise NavigatorError("%s: not a GPS trace (.gpx, .nmea)" % trace_path)
+        return self.process(trace_path, out_dir)
+
+
+def _kind_is(path, kind):
+    name = os.path.basename(os.fspath(path))
+    suffixes = (".csv", ".csv.gz") if kind == "drive_log" else (".gpx", ".nmea")
+    return any(name.endswith(s) and len(name) > len(s) for s in suffixes)
+
+
+def list_drives(drives_path):
+    """The drives of a folder or a list file as `navigator batch --drives` takes them: a list of
+    dicts with path, stem and kind."""
+    lib = _library()
+    return _json_call(lib, lib.nav_batch_list, _path(drives_path))
+
+
+def finish_batch(map_path, drives_from, out_dir, jobs, map_load_s, wall_s, entries):
+    """Writes out_dir/summary.json and summary.csv from the drives' entries (in the drives'
+    order), as `navigator batch` does; returns the summary object. Loads no map."""
+    lib = _library()
+    return _json_call(lib, lib.nav_batch_finish, _path(map_path), _path(drives_from),
+                      _path(out_dir), int(jobs), float(map_load_s), float(wall_s),
+                      json.dumps(entries).encode())
 
 
 def _cell(row, col, name):

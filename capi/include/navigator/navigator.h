@@ -136,10 +136,56 @@ int nav_save_state(const nav_engine* h, const char* path);
 int nav_restore_state(nav_engine* h, const char* path);
 
 /**
- * The last error on `h` (or, for h == NULL, the last failed nav_engine_create() of this
- * thread): a message naming the file and the problem; "" when there was none.
+ * The last error on `h` (or, for h == NULL, the last failed call of this thread that has no
+ * engine handle: nav_engine_create(), nav_map_open(), nav_batch_*()): a message naming the file
+ * and the problem; "" when there was none.
  */
 const char* nav_last_error(const nav_engine* h);
+
+/* ---- Fleets: one map, many drives (what `navigator batch` does) -------------------------- */
+
+/** A road map loaded once and shared read-only: any number of threads may use it at once. */
+typedef struct nav_map nav_map;
+
+/** Loads a map made by `navigator import`. NULL on failure (nav_last_error(NULL) says why). */
+nav_map* nav_map_open(const char* map_gpkg);
+/** Frees the map (NULL is allowed); no nav_batch_drive() may be running on it. */
+void nav_map_close(nav_map* map);
+/** Seconds nav_map_open() took to load the map. */
+double nav_map_load_seconds(const nav_map* map);
+
+/**
+ * The drives of a folder or of a list file, as `navigator batch --drives` takes them: a JSON
+ * array of {"path", "stem", "kind"} ("drive_log" or "trace") in `*list_json`, to be freed with
+ * nav_free(). NAV_EIO (and nav_last_error(NULL)) for a missing folder or list, a listed file of
+ * another kind, two drives with one stem, or none at all.
+ */
+int nav_batch_list(const char* drives_path, char** list_json);
+
+/**
+ * Runs one drive as `navigator batch` does: a drive log (.csv, .csv.gz) replayed as `navigator
+ * run --map`, a GPS trace (.gpx, .nmea) matched as `navigator match`, the outputs written to
+ * `out_dir`/<stem>/ (`config_or_null`: engine settings for a drive log). Returns NAV_OK with the
+ * drive's summary entry in `*entry_json` (JSON: drive, stem, kind, status "ok" or "failed",
+ * seconds, error, summary; free it with nav_free()) whether the drive succeeded or not: a bad
+ * drive is an entry, not an error. NAV_EINVAL for a NULL argument, NAV_EIO for a file of
+ * another kind. Calls on different threads may share `map`.
+ */
+int nav_batch_drive(const nav_map* map, const char* drive_path, const char* out_dir,
+                    const char* config_or_null, char** entry_json);
+
+/**
+ * Writes `out_dir`/summary.json and summary.csv as `navigator batch` does, from the drives'
+ * entries (a JSON array of nav_batch_drive()'s entries, in the drives' order) and the batch's
+ * figures (the map's path and load time, the list or folder of drives, the workers, the wall
+ * time); the summary object in `*summary_json` (free with nav_free()). No map is loaded.
+ */
+int nav_batch_finish(const char* map_path, const char* drives_from, const char* out_dir,
+                     int jobs, double map_load_s, double wall_s, const char* entries_json,
+                     char** summary_json);
+
+/** Frees a string the library returned (NULL is allowed). */
+void nav_free(char* text);
 
 #ifdef __cplusplus
 }
