@@ -83,6 +83,45 @@ void BM_OnlineStepLatency(benchmark::State& state) {
 }
 BENCHMARK(BM_OnlineStepLatency)->Unit(benchmark::kMillisecond);
 
+/// The matcher fed raw GPS that jumps 500 m for 5 fixes every minute (issue 16): each jump
+/// is a search from every candidate over the whole distance bound, unless the epoch's work
+/// budget (MatchConfig::max_settled_per_s) ends it with a break and a restart.
+void BM_OnlineStepLatencyGpsJumps(benchmark::State& state) {
+  auto obs = observations(1);
+  for (std::size_t i = 60; i < obs.size(); i += 60) {
+    for (std::size_t k = i; k < std::min(i + 5, obs.size()); ++k) {
+      obs[k].position.east_m += 353.6;
+      obs[k].position.north_m += 353.6;
+    }
+  }
+  mapmatch::deriveCourses(obs, {});
+  mapmatch::MatchConfig cfg;
+  if (state.range(0) == 0) cfg.max_settled_per_s = 0.0;  // unbounded, as before
+  std::vector<double> ns;
+  ns.reserve(obs.size() * 64);
+  for (auto _ : state) {
+    mapmatch::OnlineMatcher m(kubicka(), cfg);
+    for (const auto& o : obs) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(m.push(o));
+      ns.push_back(
+          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  mapmatch::OnlineMatcher counted(kubicka(), cfg);
+  for (const auto& o : obs) counted.push(o);
+  state.counters["breaks"] = static_cast<double>(counted.breaks());
+  state.counters["over_budget"] = static_cast<double>(counted.overBudget());
+  bench::reportLatency(state, ns);
+  state.SetLabel(state.range(0) ? "500-m jumps every minute, work budget on"
+                                : "500-m jumps every minute, no budget");
+}
+BENCHMARK(BM_OnlineStepLatencyGpsJumps)
+    ->ArgName("budget")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
 void BM_MatchWholeProcess(benchmark::State& state) {
   static const std::string map = [] {
     const std::string p = "/tmp/navigator_bench_kubicka.gpkg";

@@ -238,6 +238,7 @@ std::vector<ConfigKey> mapMatchKeys() {
       NAV_CONFIG_KEY(map.match.route_factor),
       NAV_CONFIG_KEY(map.match.route_slack_m),
       NAV_CONFIG_KEY(map.match.max_speed_mps),
+      NAV_CONFIG_KEY(map.match.max_settled_per_s),
       NAV_CONFIG_KEY(map.match.backtrack_tolerance_m),
       NAV_CONFIG_KEY(map.match.backtrack_penalty_per_m),
       NAV_CONFIG_KEY(map.match.standing_odometer_m),

@@ -71,7 +71,17 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
   bool any = false;
   for (std::size_t i = 0; i < prev.size(); ++i) {
     if (prev[i].score == kNegInf) continue;
-    router_.routeToMany({prev[i].proj.edge, prev[i].proj.offset_m}, targets_, options, dist_);
+    if (budgeted_ && budget_left_ == 0) {
+      over_budget_ = true;
+      break;
+    }
+    maps::RouteOptions budgeted = options;
+    if (budgeted_) budgeted.max_settled = budget_left_;
+    router_.routeToMany({prev[i].proj.edge, prev[i].proj.offset_m}, targets_, budgeted, dist_);
+    if (budgeted_) {
+      budget_left_ -= std::min(budget_left_, router_.lastSettled());
+      over_budget_ = over_budget_ || router_.lastHitBudget();
+    }
     for (std::size_t j = 0; j < cur.size(); ++j) {
       if (!std::isfinite(dist_[j])) continue;
       const double t = transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion);
@@ -118,6 +128,13 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
   motion.turn_rad = turn_rad;
   motion.turn_scale_rad = degToRad(cfg_.turn_scale_deg);
   const double bound = routeBoundM(a, b, moved_m);
+  const double gap_s = std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s
+                           ? b.time_s - a.time_s
+                           : 1.0;
+  budgeted_ = cfg_.max_settled_per_s > 0.0;
+  budget_left_ =
+      budgeted_ ? static_cast<std::size_t>(cfg_.max_settled_per_s * std::max(gap_s, 1.0)) : 0;
+  over_budget_ = false;
   targets_.clear();
   for (const Candidate& c : cur) targets_.push_back({c.proj.edge, c.proj.offset_m});
   dist_.assign(targets_.size(), 0.0);

@@ -46,6 +46,8 @@ class HmmStepper {
   static void normalise(std::vector<Candidate>& cur);
 
   maps::Router& router() { return router_; }
+  /// Whether the last link() ran out of its work budget (MatchConfig::max_settled_per_s).
+  bool lastLinkOverBudget() const { return over_budget_; }
 
  private:
   /// Adds the path through `p` (index `i`) with log transition `transition` to `c`'s Viterbi
@@ -67,6 +69,9 @@ class HmmStepper {
   std::vector<maps::EdgePosition> targets_;
   std::vector<double> dist_;
   maps::RouteResult route_;
+  std::size_t budget_left_ = 0;  ///< router edges the current link() may still settle
+  bool budgeted_ = false;
+  bool over_budget_ = false;
 };
 
 }  // namespace nav::mapmatch::detail

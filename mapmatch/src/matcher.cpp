@@ -108,6 +108,7 @@ class OfflineDecoder {
     const Link link = hmm_.link(a, b, moved, odometer, turn, cand_[prev], cand_[t]);
     if (link == Link::kBacktrack) ++res_.backtracks;
     if (link == Link::kUTurn) ++res_.uturns;
+    if (hmm_.lastLinkOverBudget()) ++res_.over_budget;
     if (link == Link::kNone) {
       ++res_.breaks;
       closePiece(prev);

@@ -27,6 +27,7 @@ class OnlineState {
   std::vector<Slot> ring;  ///< the last lag + 2 epochs that had candidates (lag back + prev)
   std::vector<Candidate> scratch;
   std::size_t breaks = 0;
+  std::size_t over_budget = 0;
   /// Everything reset() forgets (the ring's candidates keep their capacity): assigned {}.
   struct Progress {
     std::size_t head = 0;  ///< slot of the newest
@@ -59,6 +60,7 @@ class OnlineState {
                                 slot.obs.position.north_m - prev.obs.position.north_m);
       if (p.odo_ok) moved = p.odo_since;
       l = hmm.link(prev.obs, slot.obs, moved, p.odo_ok, p.turn_since, prev.cand, slot.cand);
+      if (hmm.lastLinkOverBudget()) ++over_budget;
     }
     if (l == Link::kNone) {
       if (p.filled > 0) ++breaks;
@@ -117,6 +119,7 @@ OnlineMatcher::~OnlineMatcher() = default;
 void OnlineMatcher::reset() { s_->p = {}; }
 
 std::size_t OnlineMatcher::breaks() const { return s_->breaks; }
+std::size_t OnlineMatcher::overBudget() const { return s_->over_budget; }
 const OnlineMatch& OnlineMatcher::lagged() const { return s_->p.delayed; }
 
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {

@@ -29,9 +29,21 @@ bool Router::uTurn(EdgeIndex from, EdgeIndex to, bool allow_uturns) const {
   return false;
 }
 
+double Router::turnCostM(EdgeIndex from, EdgeIndex to, const RouteOptions& options) const {
+  const EdgeInfo& in = net_.edge(from);
+  return in.has_reverse && in.reverse == to ? options.dead_end_uturn_m : 0.0;
+}
+
+bool Router::budgetSpent(const RouteOptions& options) {
+  if (options.max_settled == 0 || settled_ < options.max_settled) return false;
+  hit_budget_ = true;
+  return true;
+}
+
 template <class Step>
 void Router::search(const EdgePosition& from, const RouteOptions& options, Step&& step) {
   settled_ = 0;
+  hit_budget_ = false;
   if (++generation_ == 0) {  // wrapped: clear the stamps once every 4 billion queries
     std::fill(seen_.begin(), seen_.end(), 0);
     generation_ = 1;
@@ -54,12 +66,12 @@ void Router::search(const EdgePosition& from, const RouteOptions& options, Step&
     heap_.pop_back();
     if (seen_[e] == generation_ && cost > dist_[e]) continue;  // stale entry
     if (cost >= wanted || cost > options.max_distance_m) break;
+    if (budgetSpent(options)) break;
     ++settled_;
     for (EdgeIndex next : net_.outEdges(net_.edge(EdgeIndex(e)).to)) {
       if (uTurn(EdgeIndex(e), next, options.allow_uturns) || !net_.turnAllowed(EdgeIndex(e), next))
         continue;
-      const EdgeInfo& in = net_.edge(EdgeIndex(e));
-      const double turn_m = in.has_reverse && in.reverse == next ? options.dead_end_uturn_m : 0.0;
+      const double turn_m = turnCostM(EdgeIndex(e), next, options);
       wanted = step(EdgeIndex(e), next, cost + turn_m);
       if (next.value() != src) relax(next.value(), cost + turn_m + net_.edge(next).length_m, e);
     }
@@ -112,6 +124,7 @@ void Router::routeToMany(const EdgePosition& from, std::span<const EdgePosition>
     if (distances[i] == inf) ++open;
   }
   settled_ = 0;
+  hit_budget_ = false;
   if (open == 0) return;
   double worst_found = 0.0;  // once every target is found, a cost beyond them all ends it
   search(from, options, [&](EdgeIndex, EdgeIndex next, double cost) {

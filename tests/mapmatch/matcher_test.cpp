@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -165,6 +167,48 @@ TEST(Matcher, GivenATimeGapWhenTheCarDroveOnThenTheGapIsBridgedByRouting) {
   const auto nodes = routeNodes(net, r.pieces);
   ASSERT_EQ(nodes.size(), 3u);
   EXPECT_EQ(nodes.back().node.value(), 3);
+}
+
+// A GPS jump on a dense grid: a search over the whole distance bound from every candidate, unless
+// the link's work budget ends it. GIVEN a 10 x 10 grid of 100-m blocks and fixes 1 s apart that
+// jump 600 m along a street, WHEN matched with a budget of 20 settled edges a second THEN the jump
+// is a break counted as over budget; with no budget the search links it (the whole bound searched).
+TEST(Matcher, GivenAGpsJumpWhenTheLinkRunsOutOfItsWorkBudgetThenItBreaksInsteadOfSearching) {
+  GridDrawer g;
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 10; ++c) g.node(100 * r + c + 1, 100.0 * c, 100.0 * r);
+  }
+  std::int64_t way = 1000;
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 10; ++c) {
+      const std::int64_t n = 100 * r + c + 1;
+      if (c < 9) g.road(way++, {n, n + 1});
+      if (r < 9) g.road(way++, {n, n + 100});
+    }
+  }
+  const maps::MemoryRoadNetwork net = g.build();
+  const EastNorth o0 = net.geometry(*test::edgeOf(net, 1000, 1))[0];
+  std::vector<Observation> obs;
+  for (const auto& [t, e, n] : std::vector<std::array<double, 3>>{
+           {0, 20, 1}, {1, 35, 1}, {2, 50, 1}, {3, 650, 1}, {4, 665, 1}}) {
+    Observation o;
+    o.time_s = t;
+    o.position = {o0.east_m + e, o0.north_m + n};
+    obs.push_back(o);
+  }
+  MatchConfig tight;
+  tight.max_settled_per_s = 20.0;
+  const MatchResult cut = matchTrace(net, obs, tight);
+  EXPECT_EQ(cut.over_budget, 1u);
+  EXPECT_EQ(cut.breaks, 1u);
+  EXPECT_EQ(cut.pieces.size(), 2u);
+  MatchConfig unbounded;
+  unbounded.max_settled_per_s = 0.0;
+  const MatchResult searched = matchTrace(net, obs, unbounded);
+  EXPECT_EQ(searched.over_budget, 0u);
+  EXPECT_EQ(searched.breaks, 0u);
+  // the default budget (4,000 a second) is far above what this grid needs
+  EXPECT_EQ(matchTrace(net, obs).over_budget, 0u);
 }
 
 namespace {

@@ -43,6 +43,12 @@ struct MatchConfig {
   double route_factor = 2.0;  ///< routes longer than factor * moved + slack are not searched
   double route_slack_m = 200.0;
   double max_speed_mps = 55.0;  ///< bounds routes across time gaps
+  /// Work budget of linking two epochs: this many router edges settled (summed over every
+  /// search from every candidate) per second between them, at least one second's worth
+  /// (0: none). A GPS jump that would search the whole distance bound from every candidate
+  /// ends as a break and a restart instead, so one epoch's cost stays flat; sparse fixes get
+  /// room in proportion to their spacing (the work per second of drive stays the same).
+  double max_settled_per_s = 4000.0;
   /// A fix this far (or 2 sigma) behind the last one is standstill jitter, not a loop round.
   double backtrack_tolerance_m = 10.0;
   /// Log-probability cost per metre of such a backward link: jitter of a metre or two is cheap,
@@ -88,11 +94,12 @@ struct RoutePiece {
 struct MatchResult {
   std::vector<MatchedEpoch> epochs;
   std::vector<RoutePiece> pieces;
-  std::size_t unmatched = 0;   ///< epochs far from every road
-  std::size_t spikes = 0;      ///< multipath spikes left out (counted in unmatched too)
-  std::size_t breaks = 0;      ///< places where no route joined two epochs
-  std::size_t backtracks = 0;  ///< epochs linked backwards (standstill jitter)
-  std::size_t uturns = 0;      ///< epochs linked only by a U-turn at an intersection
+  std::size_t unmatched = 0;    ///< epochs far from every road
+  std::size_t spikes = 0;       ///< multipath spikes left out (counted in unmatched too)
+  std::size_t breaks = 0;       ///< places where no route joined two epochs
+  std::size_t backtracks = 0;   ///< epochs linked backwards (standstill jitter)
+  std::size_t uturns = 0;       ///< epochs linked only by a U-turn at an intersection
+  std::size_t over_budget = 0;  ///< links cut short by MatchConfig::max_settled_per_s
 };
 
 /// How a course is derived from the fixes themselves when the trace gives none.

@@ -48,6 +48,8 @@ class OnlineMatcher {
   /// Forgets the history (a new drive, a long outage).
   void reset();
   std::size_t breaks() const;
+  /// Links cut short by the work budget (MatchConfig::max_settled_per_s).
+  std::size_t overBudget() const;
 
  private:
   std::unique_ptr<detail::OnlineState> s_;

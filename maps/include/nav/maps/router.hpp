@@ -30,6 +30,9 @@ struct RouteOptions {
   /// a fix at a dead end's last node is then matched to the road driven in, not to a U-turn
   /// that ties with it.
   double dead_end_uturn_m = 1.0;
+  /// A work budget: the search stops after settling this many edges (0: no limit), whatever
+  /// it has not reached then counts as not reached (lastHitBudget()).
+  std::size_t max_settled = 0;
 };
 
 struct RouteResult {
@@ -52,9 +55,15 @@ class Router {
                    const RouteOptions& options, std::span<double> distances);
   /// Edges settled by the last query (its work).
   std::size_t lastSettled() const { return settled_; }
+  /// Whether the last query stopped at RouteOptions::max_settled.
+  bool lastHitBudget() const { return hit_budget_; }
 
  private:
   bool uTurn(EdgeIndex from, EdgeIndex to, bool allow_uturns) const;
+  /// What turning from `from` onto `to` adds to a route (turning round: the room it needs).
+  double turnCostM(EdgeIndex from, EdgeIndex to, const RouteOptions& options) const;
+  /// The search has settled its budget's worth of edges (noted in hit_budget_).
+  bool budgetSpent(const RouteOptions& options);
   /// The one Dijkstra over edges both queries run: from the end of `from`'s edge, settling
   /// edges in order of the cost at their end. For every allowed step from a settled edge `e`
   /// (cost at its end) onto `next`, `step(e, next, cost)` is called and returns the cost
@@ -68,6 +77,7 @@ class Router {
   std::uint32_t generation_ = 0;
   std::vector<std::pair<double, std::uint32_t>> heap_;
   std::size_t settled_ = 0;
+  bool hit_budget_ = false;
 };
 
 }  // namespace nav::maps
