@@ -12,6 +12,7 @@ add_library(nav_jobs STATIC
   navigator/match_job.cpp
   navigator/batch_drives.cpp
   navigator/batch_job.cpp
+  navigator/map_area.cpp
   navigator/score_print.cpp
   navigator/track_export.cpp
   navigator/trace_observations.cpp

@@ -17,3 +17,9 @@ nav_add_bench(bench_maps maps_bench.cpp nav::maps)
 nav_add_bench(bench_match match_bench.cpp nav::mapmatch nav::gps nav::maps)
 nav_add_bench(bench_engine engine_bench.cpp nav::fusion nav::sim nav::maps)
 nav_add_bench(bench_soak soak_bench.cpp nav::fusion nav::sim nav::maps)
+
+# Copies of a small OSM extract as one large one, fresh ids each (bench/large_map.sh).
+find_package(Osmium REQUIRED)
+add_executable(tile_osm tile_osm.cpp)
+target_link_libraries(tile_osm PRIVATE Osmium::Osmium)
+nav_set_warnings(tile_osm)

@@ -34,13 +34,13 @@ nlohmann::json runOne(const BatchSettings& b, const BatchDrive& d, const std::st
 
 /// `match` of one trace into `dir`.
 nlohmann::json matchOne(const BatchSettings& b, const BatchDrive& d, const std::string& dir,
-                        const maps::MemoryRoadNetwork& map) {
+                        const std::shared_ptr<const maps::MemoryRoadNetwork>& map) {
   MatchOptions opt;
   opt.map_path = b.map_path;
   opt.gps_path = d.path;
   opt.route_path = dir + "/route.csv";
   opt.points_path = dir + "/points.csv";
-  const MatchOutcome out = executeMatch(opt, map, 0.0);
+  const MatchOutcome out = executeMatch(opt, [&](const gps::GpsTrace&) { return map; });
   if (out.interrupted) throw std::runtime_error("interrupted");
   if (!out.matched_any) throw std::runtime_error("nothing matched: no output written");
   return out.summary;
@@ -57,7 +57,7 @@ DriveResult runBatchDrive(const BatchSettings& settings, const BatchDrive& drive
     const std::string dir = settings.out_dir + "/" + drive.stem;
     std::filesystem::create_directories(dir);
     r.summary = drive.kind == DriveKind::kDriveLog ? runOne(settings, drive, dir, map)
-                                                   : matchOne(settings, drive, dir, *map);
+                                                   : matchOne(settings, drive, dir, map);
     OutputFile s(dir + "/summary.json");
     s.stream() << r.summary.dump(2) << '\n';
     s.commit();

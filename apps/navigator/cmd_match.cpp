@@ -49,6 +49,7 @@ MatchOptions readOptions(const Args& args) {
   o.use_heading = !args.has("no-heading");
   o.json = args.has("json");
   o.report_path = args.value("report");
+  if (auto m = args.value("map-load")) o.map_load = parseMapLoad(*m);
   if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
@@ -75,9 +76,9 @@ void printSummary(const nlohmann::json& j) {
               j["matched"].get<std::size_t>(), t["kept"].get<std::size_t>(),
               j["pieces"].get<std::size_t>(), j["breaks"].get<std::size_t>(),
               j["far_from_roads"].get<std::size_t>());
-  std::printf("map load %.3f s, reading and matching %.3f s (%.0f fixes/s)\n",
-              j["map_load_s"].get<double>(), j["match_s"].get<double>(),
-              j["fixes_per_s"].get<double>());
+  std::printf("map load %.3f s (%zu roads), reading and matching %.3f s (%.0f fixes/s)\n",
+              j["map_load_s"].get<double>(), j["map_roads"].get<std::size_t>(),
+              j["match_s"].get<double>(), j["fixes_per_s"].get<double>());
 }
 
 }  // namespace
@@ -85,6 +86,9 @@ void printSummary(const nlohmann::json& j) {
 int runMatch(const Argv& argv) {
   Args args("match",
             {{"map", "MAP.gpkg", "road map made by navigator import; required"},
+             {"map-load", "auto|whole|area",
+              "area: only the roads around the trace; auto (default): area for maps of 32 MiB "
+              "or more"},
              {"gps", "TRACE", "GPS trace: .gpx, NMEA or drive log; required"},
              {"route-out", "ROUTE.csv", "matched route; required"},
              {"out", "POINTS.csv", "one row per fix with its match"},
@@ -105,11 +109,13 @@ int runMatch(const Argv& argv) {
   if (opt.points_path) outputs.push_back(*opt.points_path);
   if (opt.report_path) outputs.push_back(*opt.report_path);
   refuseOutputOverInput({opt.map_path, opt.gps_path}, outputs);
-  const auto t0 = std::chrono::steady_clock::now();
-  const maps::MemoryRoadNetwork net(maps::readGeoPackage(opt.map_path));
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const MatchOutcome out = executeMatch(opt, net, load_s);
+  const MatchOutcome out = executeMatch(opt, [&](const gps::GpsTrace& trace) {
+    std::vector<LatLon> where;
+    if (readsByArea(opt.map_path, opt.map_load)) {
+      for (const GpsFix& f : trace.fixes) where.push_back({f.lat_deg, f.lon_deg});
+    }
+    return loadMapFor(opt.map_path, opt.map_load, where);
+  });
   if (out.interrupted) return interruptedExitStatus();
   if (out.matched_any) summaryToStandardErrorIfStreamed(outputs);
   if (opt.json) {

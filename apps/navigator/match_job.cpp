@@ -43,8 +43,8 @@ void writePoints(std::ostream& o, const gps::GpsTrace& trace, const maps::RoadNe
 
 /// The summary's figures as one JSON object (`match --json`).
 nlohmann::json summaryJson(const MatchOptions& opt, const gps::GpsTrace& trace,
-                           const mapmatch::MatchResult& res, std::size_t kept, double load_s,
-                           double match_s) {
+                           const mapmatch::MatchResult& res, std::size_t map_roads,
+                           std::size_t kept, double load_s, double match_s) {
   std::size_t matched = 0;
   for (const auto& e : res.epochs) matched += e.matched ? 1 : 0;
   const gps::NmeaCounts& n = trace.nmea;
@@ -65,6 +65,8 @@ nlohmann::json summaryJson(const MatchOptions& opt, const gps::GpsTrace& trace,
                             {"breaks", res.breaks},
                             {"far_from_roads", res.unmatched},
                             {"map_load_s", load_s},
+                            {"map_roads", map_roads},
+                            {"over_budget", res.over_budget},
                             {"match_s", match_s},
                             {"fixes_per_s", static_cast<double>(kept) / std::max(match_s, 1e-9)}};
   return j;
@@ -95,10 +97,13 @@ MatchedTrace matchedTrace(const MatchOptions& opt, const gps::GpsTrace& trace,
 
 }  // namespace
 
-MatchOutcome executeMatch(const MatchOptions& opt, const maps::MemoryRoadNetwork& net,
-                          double load_s) {
-  const auto t1 = std::chrono::steady_clock::now();
+MatchOutcome executeMatch(const MatchOptions& opt, const MapForTrace& map_for) {
   const gps::GpsTrace trace = gps::readGpsTrace(opt.gps_path);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::shared_ptr<const maps::MemoryRoadNetwork> map = map_for(trace);
+  const maps::MemoryRoadNetwork& net = *map;
+  const auto t1 = std::chrono::steady_clock::now();
+  const double load_s = std::chrono::duration<double>(t1 - t0).count();
   std::vector<std::size_t> fix_index;
   const std::vector<mapmatch::Observation> obs =
       traceObservations(trace, net, {opt.every, 0, opt.use_heading, opt.quality}, fix_index);
@@ -124,7 +129,7 @@ MatchOutcome executeMatch(const MatchOptions& opt, const maps::MemoryRoadNetwork
     }
     files.commitAll();
   }
-  out.summary = summaryJson(opt, trace, res, obs.size(), load_s,
+  out.summary = summaryJson(opt, trace, res, net.roadCount(), obs.size(), load_s,
                             std::chrono::duration<double>(t2 - t1).count());
   return out;
 }

@@ -3,11 +3,15 @@
 // outputs committed, the summary returned. `match` prints it; `batch` runs many of these on
 // threads that share one map.
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
+#include "map_area.hpp"
 #include "nav/gps/fix_quality.hpp"
+#include "nav/gps/trace.hpp"
 #include "nav/mapmatch/matcher.hpp"
 #include "nav/maps/memory_road_network.hpp"
 
@@ -21,6 +25,7 @@ struct MatchOptions {
   bool use_heading = true;
   bool json = false;  ///< --json: the summary as one JSON object
   std::optional<std::string> report_path;
+  MapLoad map_load = MapLoad::kAuto;  ///< --map-load
   mapmatch::MatchConfig cfg;
   gps::FixQualityConfig quality;
 };
@@ -32,9 +37,12 @@ struct MatchOutcome {
   nlohmann::json summary;    ///< the `match --json` object
 };
 
-/// Reads `opt.gps_path`, matches it on `net` and commits the outputs when anything matched.
-/// `load_s` is the map's load time, for the summary. Throws InputError for a bad trace.
-MatchOutcome executeMatch(const MatchOptions& opt, const maps::MemoryRoadNetwork& net,
-                          double load_s);
+/// Gives the map for a trace (read whole, by the trace's area, or one already loaded).
+using MapForTrace =
+    std::function<std::shared_ptr<const maps::MemoryRoadNetwork>(const gps::GpsTrace&)>;
+
+/// Reads `opt.gps_path`, matches it on the map `map_for` gives for it and commits the outputs
+/// when anything matched. Throws InputError for a bad trace or map.
+MatchOutcome executeMatch(const MatchOptions& opt, const MapForTrace& map_for);
 
 }  // namespace nav::cli

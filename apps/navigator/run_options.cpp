@@ -1,5 +1,7 @@
 #include "run_options.hpp"
 
+#include "map_area.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -54,6 +56,9 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"drive", "DRIVE.csv", "recorded drive log (CSV v1); required"},
       {"out", "TRACK.csv", "track output, one row per gyro sample; required"},
       {"map", "MAP.gpkg", "road map: online matching, road heading and position feedback"},
+      {"map-load", "auto|whole|area",
+       "area: only the roads around the drive's GPS fixes; auto (default): area for maps of "
+       "32 MiB or more"},
       {"route-out", "ROUTE.csv", "matched route (needs --map)"},
       {"geojson", "G.json",
        "estimated track, GPS fixes and (with --map) matched route as RFC 7946 GeoJSON"},
@@ -92,6 +97,7 @@ void readPaths(const Args& args, RunOptions& o) {
   o.drive_read_path = o.drive_path;
   o.out_path = print_only ? args.value("out").value_or("") : args.required("out");
   o.map_path = args.value("map");
+  if (auto m = args.value("map-load")) o.map_load = parseMapLoad(*m);
   o.geojson_path = args.value("geojson");
   o.report_path = args.value("report");
   o.route_out = args.value("route-out");

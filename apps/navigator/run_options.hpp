@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "map_area.hpp"
 #include "nav/fusion/config_file.hpp"
 #include "nav/fusion/engine.hpp"
 
@@ -24,6 +25,7 @@ struct RunOptions {
   std::string drive_read_path;
   std::string out_path;
   std::optional<std::string> map_path;
+  MapLoad map_load = MapLoad::kAuto;       ///< --map-load
   std::optional<std::string> report_path;  ///< --report
   std::optional<std::string> config_path;
   std::optional<std::string> route_out;

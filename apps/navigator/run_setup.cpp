@@ -26,6 +26,22 @@ std::optional<GpsFix> firstFix(const RunOptions& o) {
   return std::nullopt;
 }
 
+/// Every position the drive is known at (--start, the state's, the GPS fixes): the area of
+/// the map to load.
+std::vector<LatLon> drivePositions(const RunOptions& o, const RunSetup& s) {
+  std::vector<LatLon> out;
+  if (o.start_lat) out.push_back({*o.start_lat, *o.start_lon});
+  if (s.state && s.state->has_position) out.push_back({s.state->lat_deg, s.state->lon_deg});
+  if (o.gps_off) return out;
+  DriveLogReader r(LineInput(o.drive_read_path, o.drive_path));
+  DriveLogRow row;
+  while (r.next(row)) {
+    auto f = gpsFromRow(row);
+    if (f && checkGpsFix(*f) == SampleCheck::kOk) out.push_back({f->lat_deg, f->lon_deg});
+  }
+  return out;
+}
+
 /// Where the drive starts: --start, else the first GPS fix, else the state file's position.
 std::optional<LatLon> startPoint(const RunOptions& opt, const RunSetup& s) {
   if (opt.start_lat) return LatLon{*opt.start_lat, *opt.start_lon};
@@ -83,13 +99,15 @@ void findDeclination(const RunOptions& opt, RunSetup& s) {
 }  // namespace
 
 void prepareRun(RunOptions& opt, RunSetup& s) {
-  if (opt.map_path && !s.map) {
-    s.map = std::make_shared<const maps::MemoryRoadNetwork>(maps::readGeoPackage(*opt.map_path));
-  }
   if (opt.state_path) {
     std::string why;
     s.state = fusion::readEngineState(*opt.state_path, why);
     if (!s.state) std::cerr << "navigator run: warning: " << why << "; cold start\n";
+  }
+  if (opt.map_path && !s.map) {
+    s.map = loadMapFor(
+        *opt.map_path, opt.map_load,
+        readsByArea(*opt.map_path, opt.map_load) ? drivePositions(opt, s) : std::vector<LatLon>{});
   }
   s.where = startPoint(opt, s);
   checkMapCovers(opt, s);

@@ -1,10 +1,13 @@
 #include <sqlite3.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include "nav/core/input_error.hpp"
 #include "nav/maps/geopackage.hpp"
@@ -175,17 +178,38 @@ void checkMap(Db& db, MapInfo& info) {
   }
 }
 
-RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw InputError(path, 0, "cannot open the map: no such file");
-  Db db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, readOnlyUri(path));
-  db.exec("PRAGMA trusted_schema = OFF");  // no schema code of the file runs with side effects
-  checkMap(db, info);
-  RoadNetworkData data;
-  Stmt q(db,
-         "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph, "
-         "tunnel FROM roads ORDER BY fid");
+bool hasRoadIndex(Db& db) {
+  Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE name = 'rtree_roads_geom'");
+  return t.row() && t.int64(0) == 1;
+}
+
+/// Whether any point of `r` lies in `box` (a road that only crosses it with no vertex inside
+/// is not wanted: the matcher needs the roads near the car's positions).
+bool meets(const RoadRecord& r, const GeoBox& box) {
+  return std::any_of(r.points.begin(), r.points.end(), [&](const LatLon& p) {
+    return p.lat_deg >= box.min_lat && p.lat_deg <= box.max_lat && p.lon_deg >= box.min_lon &&
+           p.lon_deg <= box.max_lon;
+  });
+}
+
+constexpr const char* kRoadColumns =
+    "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph, "
+    "tunnel FROM roads";
+
+/// Every road, or those of `area`, into `data` (when `keep`) and the counts of `info`.
+void readRoads(Db& db, const std::optional<GeoBox>& area, bool keep, MapInfo& info,
+               RoadNetworkData& data) {
+  const std::string& path = db.path();
+  const bool indexed = area && hasRoadIndex(db);
+  const std::string sql =
+      std::string(kRoadColumns) +
+      (indexed ? " WHERE fid IN (SELECT id FROM rtree_roads_geom WHERE maxx >= ?1 AND minx <= ?2 "
+                 "AND maxy >= ?3 AND miny <= ?4)"
+               : "") +
+      " ORDER BY fid";
+  Stmt q(db, sql.c_str());
+  if (indexed)
+    q.bind(1, area->min_lon).bind(2, area->max_lon).bind(3, area->min_lat).bind(4, area->max_lat);
   RoadRecord r;
   while (q.row()) {
     r.fid = q.int64(0);
@@ -206,6 +230,7 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
     r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);
     r.tunnel = q.int64(9) != 0;
     checkRoadNumbers(path, r);
+    if (area && !meets(r, *area)) continue;
     if (r.tunnel) ++info.tunnels;
     ++info.roads;
     info.edges += r.oneway == Oneway::kBoth ? 2 : 1;
@@ -213,9 +238,29 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
     ++info.roads_by_class[static_cast<std::size_t>(r.road_class)];
     if (keep) data.roads.push_back(r);
   }
-  if (info.roads == 0) throw InputError(path, 0, "the map has no roads");
-  Stmt n(db, "SELECT count(*) FROM nodes");
-  if (n.row()) info.nodes = static_cast<std::size_t>(n.int64(0));
+}
+
+RoadNetworkData load(const std::string& path, MapInfo& info, bool keep,
+                     const std::optional<GeoBox>& area = std::nullopt) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(path, 0, "cannot open the map: no such file");
+  Db db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, readOnlyUri(path));
+  db.exec("PRAGMA trusted_schema = OFF");  // no schema code of the file runs with side effects
+  checkMap(db, info);
+  RoadNetworkData data;
+  readRoads(db, area, keep, info, data);
+  if (info.roads == 0) {
+    if (!area) throw InputError(path, 0, "the map has no roads");
+    char box[160];
+    std::snprintf(box, sizeof(box), "no road of the map lies in %.5f,%.5f .. %.5f,%.5f",
+                  area->min_lat, area->min_lon, area->max_lat, area->max_lon);
+    throw InputError(path, 0, std::string(box) + ": this map does not cover the drive");
+  }
+  if (!area) {  // a count over the whole table: not for an area read
+    Stmt n(db, "SELECT count(*) FROM nodes");
+    if (n.row()) info.nodes = static_cast<std::size_t>(n.int64(0));
+  }
   Stmt tr(db, "SELECT from_way, via_node, to_way, kind FROM turn_restrictions");
   while (tr.row()) {
     ++info.restrictions;
@@ -232,6 +277,11 @@ RoadNetworkData load(const std::string& path, MapInfo& info, bool keep) {
 RoadNetworkData readGeoPackage(const std::string& path, MapInfo* info) {
   MapInfo local;
   return load(path, info ? *info : local, true);
+}
+
+RoadNetworkData readGeoPackageArea(const std::string& path, const GeoBox& area, MapInfo* info) {
+  MapInfo local;
+  return load(path, info ? *info : local, true, area);
 }
 
 MapInfo inspectGeoPackage(const std::string& path) {

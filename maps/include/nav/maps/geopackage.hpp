@@ -46,6 +46,18 @@ struct WriteStopped {};
 /// (optional) receives the summary.
 RoadNetworkData readGeoPackage(const std::string& path, MapInfo* info = nullptr);
 
+/// A latitude/longitude box, degrees.
+struct GeoBox {
+  double min_lat = 0, min_lon = 0, max_lat = 0, max_lon = 0;
+};
+
+/// Like readGeoPackage, but only the roads whose extent meets `area` (found through the map's
+/// R-tree index, rtree_roads_geom: the cost follows the area, not the map; a copy without the
+/// index is scanned), and every turn restriction. Throws InputError as readGeoPackage does,
+/// and when no road meets the area.
+RoadNetworkData readGeoPackageArea(const std::string& path, const GeoBox& area,
+                                   MapInfo* info = nullptr);
+
 /// Only the summary (no roads kept in memory).
 MapInfo inspectGeoPackage(const std::string& path);
 
