@@ -67,6 +67,7 @@ nlohmann::json summaryJson(const MatchOptions& opt, const gps::GpsTrace& trace,
                             {"map_load_s", load_s},
                             {"map_roads", map_roads},
                             {"over_budget", res.over_budget},
+                            {"window_peak_epochs", res.window_peak_epochs},
                             {"match_s", match_s},
                             {"fixes_per_s", static_cast<double>(kept) / std::max(match_s, 1e-9)}};
   return j;

@@ -52,7 +52,10 @@ std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_s
 }
 
 /// The Viterbi decoder over a whole trace, piece by piece (a piece ends where no route links
-/// two epochs).
+/// two epochs). Windowed: every kSettleEvery epochs it looks back for the newest epoch that
+/// every surviving path passes through; the decisions up to there are final (the best path at
+/// the end passes through it too), so they are written out and their candidates freed. Memory
+/// then follows the window, not the trace, and the result is the full decoder's.
 class OfflineDecoder {
  public:
   OfflineDecoder(const maps::RoadNetwork& net, const std::vector<Observation>& obs,
@@ -71,6 +74,10 @@ class OfflineDecoder {
         continue;
       }
       hmm_.findCandidates(obs_[t], cand_[t]);
+      if (!cand_[t].empty()) {
+        ++held_;
+        res_.window_peak_epochs = std::max(res_.window_peak_epochs, held_);
+      }
       if (cand_[t].empty()) {
         ++res_.unmatched;  // far from every road: skipped, the piece goes on past it
         continue;
@@ -83,6 +90,7 @@ class OfflineDecoder {
       }
       piece_epochs_.push_back(t);
       prev = t;
+      if (piece_epochs_.size() - decided_ >= kSettleEvery) settleConverged();
     }
     if (prev) closePiece(*prev);
     return std::move(res_);
@@ -127,13 +135,7 @@ class OfflineDecoder {
         best = static_cast<int>(j);
       }
     }
-    const int piece = static_cast<int>(res_.pieces.size());
-    for (std::size_t k = piece_epochs_.size(); k-- > 0 && best >= 0;) {
-      const std::size_t t = piece_epochs_[k];
-      const Candidate& c = cand_[t][static_cast<std::size_t>(best)];
-      matchEpoch(t, c, piece);
-      best = c.back;
-    }
+    decide(piece_epochs_.size() - 1, best);
     // The route: shortest paths between consecutive matched epochs.
     std::vector<RoutePoint> points;
     for (std::size_t t : piece_epochs_) {
@@ -145,7 +147,52 @@ class OfflineDecoder {
          routeThrough(net_, points, jitter, cfg_.route_factor * 1e4 + cfg_.route_slack_m)) {
       res_.pieces.push_back(std::move(rp));
     }
+    std::vector<Candidate>().swap(cand_[last]);  // the piece is done: its last epoch too
+    --held_;
     piece_epochs_.clear();
+    decided_ = 0;
+  }
+
+  /// Epochs of the piece from index `k` (candidate `best`) back to the first undecided one
+  /// take their decision; the candidates of those before `k` are freed.
+  void decide(std::size_t k, int best) {
+    const int piece = static_cast<int>(res_.pieces.size());
+    const std::size_t first = decided_;
+    for (std::size_t i = k + 1; i-- > first && best >= 0;) {
+      const std::size_t t = piece_epochs_[i];
+      const Candidate& c = cand_[t][static_cast<std::size_t>(best)];
+      matchEpoch(t, c, piece);
+      best = c.back;
+    }
+    for (std::size_t i = first; i < k; ++i) {
+      std::vector<Candidate>().swap(cand_[piece_epochs_[i]]);
+      --held_;
+    }
+    decided_ = k + 1;  // epoch k keeps its candidates: the next epochs point into them
+  }
+
+  /// Looks back (at most kMaxLookBack epochs) for the newest epoch all surviving paths share.
+  void settleConverged() {
+    const std::size_t n = piece_epochs_.size();
+    alive_.clear();
+    const std::vector<Candidate>& newest = cand_[piece_epochs_[n - 1]];
+    for (std::size_t j = 0; j < newest.size(); ++j) {
+      if (newest[j].score != kNegInf) alive_.push_back(static_cast<int>(j));
+    }
+    const std::size_t stop = n > kMaxLookBack ? std::max(decided_, n - kMaxLookBack) : decided_;
+    for (std::size_t k = n - 1; k > stop && !alive_.empty(); --k) {
+      const std::vector<Candidate>& here = cand_[piece_epochs_[k]];
+      back_.clear();
+      for (int j : alive_) {
+        const int b = here[static_cast<std::size_t>(j)].back;
+        if (b >= 0 && std::find(back_.begin(), back_.end(), b) == back_.end()) back_.push_back(b);
+      }
+      if (back_.size() == 1) {
+        if (k - 1 >= decided_) decide(k - 1, back_[0]);
+        return;
+      }
+      alive_.swap(back_);
+    }
   }
 
   void matchEpoch(std::size_t t, const Candidate& c, int piece) {
@@ -170,6 +217,11 @@ class OfflineDecoder {
   HmmStepper hmm_;
   MatchResult res_;
   std::vector<std::size_t> piece_epochs_;
+  std::size_t decided_ = 0;  ///< piece_epochs_[0, decided_) have their final match
+  std::size_t held_ = 0;     ///< epochs whose candidates are held
+  std::vector<int> alive_, back_;
+  static constexpr std::size_t kSettleEvery = 32;
+  static constexpr std::size_t kMaxLookBack = 4096;
 };
 
 }  // namespace

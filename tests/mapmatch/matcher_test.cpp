@@ -241,6 +241,19 @@ TEST(MatcherKubicka,
   }
 }
 
+// Streaming offline matching (issue 16): the decoder's window, not the trace, holds candidates.
+TEST(MatcherKubicka, GivenThe1500FixDriveWhenMatchedThenCandidatesAreHeldForAFewDozenEpochsOnly) {
+  const maps::RoadNetworkData data = importExtract("kubicka/derived_00000000.osm.pbf");
+  const maps::MemoryRoadNetwork net(data);
+  const gps::GpsTrace trace = gps::readGpsTrace(dataPath("kubicka/00000000.gpx"));
+  const MatchResult res = matchTrace(net, observationsOf(trace, net));
+  ASSERT_GE(res.epochs.size(), 1500u);
+  std::printf("[kubicka] %zu fixes, candidates held for at most %zu epochs at once\n",
+              res.epochs.size(), res.window_peak_epochs);
+  EXPECT_GT(res.window_peak_epochs, 32u);  // decisions are checked every 32 epochs
+  EXPECT_LT(res.window_peak_epochs, 150u);
+}
+
 TEST(MatcherGraphHopper, GivenTheNoviSadTraceWhenMatchedThenItsThreeStreetsComeInOrder) {
   const maps::RoadNetworkData data = importExtract("graphhopper/issue-70.osm.gz");
   const maps::MemoryRoadNetwork net(data);

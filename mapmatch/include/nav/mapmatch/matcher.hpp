@@ -100,6 +100,9 @@ struct MatchResult {
   std::size_t backtracks = 0;   ///< epochs linked backwards (standstill jitter)
   std::size_t uturns = 0;       ///< epochs linked only by a U-turn at an intersection
   std::size_t over_budget = 0;  ///< links cut short by MatchConfig::max_settled_per_s
+  /// The most epochs whose candidates were held at once: the decoder's window (its decisions
+  /// are final, and their candidates freed, once every surviving path shares an epoch).
+  std::size_t window_peak_epochs = 0;
 };
 
 /// How a course is derived from the fixes themselves when the trace gives none.
