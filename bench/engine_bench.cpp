@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <optional>
 
 #include "nav/fusion/engine.hpp"
 #include "nav/maps/geopackage.hpp"
@@ -27,37 +29,13 @@ const std::string& monacoMap() {
   return p;
 }
 
-void BM_EngineStepWithMap(benchmark::State& state) {
-  const maps::MemoryRoadNetwork net(maps::readGeoPackage(monacoMap()));
-  std::vector<double> ns;
-  for (auto _ : state) {
-    fusion::Engine engine({}, &net);
-    sim::RoadDrive drive(net, {}, 7);
-    sim::GyroSimulator gyro({}, 8);
-    sim::OdometerSimulator odo({}, 9);
-    ns.clear();
-    ns.reserve(30000);
-    for (int i = 0; i < 30000; ++i) {  // 50 minutes at 10 Hz
-      const sim::TruthState& s = drive.step(0.1);
-      const auto t0 = std::chrono::steady_clock::now();
-      engine.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
-      if (i % 10 == 0) {
-        if (s.time_s < 600.0 || s.time_s > 1200.0) engine.pushGps(bench::truthFix(net, s));
-      }
-      engine.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
-      benchmark::DoNotOptimize(engine.estimate());
-      ns.push_back(
-          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
-    }
-  }
-  bench::reportLatency(state, ns);
-  state.SetLabel("speed + gyro (+ GPS at 1 Hz) push and estimate, matcher epoch every 1 s");
-}
-BENCHMARK(BM_EngineStepWithMap)->Unit(benchmark::kMillisecond)->Iterations(3);
+/// The GPS fix of the drive's 1-Hz epoch at `s`, or nothing (withheld).
+using FixAt =
+    std::function<std::optional<GpsFix>(const maps::RoadNetwork&, const sim::TruthState&)>;
 
-/// Issue 16's worst case: every minute the receiver jumps 500 m for 5 s (multipath, a bad
-/// almanac), 50 minutes at 10 Hz with the map: the step's tail must stay flat.
-void BM_EngineStepWithMapGpsJumps(benchmark::State& state) {
+/// Per-step latency of a 50-minute 10-Hz drive on Monaco with the map: speed and gyro every
+/// step, the fix `fix_at` gives once a second.
+void engineStepLatency(benchmark::State& state, const FixAt& fix_at) {
   const maps::MemoryRoadNetwork net(maps::readGeoPackage(monacoMap()));
   std::vector<double> ns;
   for (auto _ : state) {
@@ -69,19 +47,10 @@ void BM_EngineStepWithMapGpsJumps(benchmark::State& state) {
     ns.reserve(30000);
     for (int i = 0; i < 30000; ++i) {
       const sim::TruthState& s = drive.step(0.1);
-      GpsFix fix;
-      if (i % 10 == 0) {
-        fix = bench::truthFix(net, s);
-        const double into_minute_s = std::fmod(s.time_s, 60.0);
-        if (s.time_s > 60.0 && into_minute_s < 5.0) {  // 500 m north-east, held 5 s
-          const LatLon off = net.frame().reverse({s.east_m + 353.6, s.north_m + 353.6});
-          fix.lat_deg = off.lat_deg;
-          fix.lon_deg = off.lon_deg;
-        }
-      }
+      const std::optional<GpsFix> fix = i % 10 == 0 ? fix_at(net, s) : std::nullopt;
       const auto t0 = std::chrono::steady_clock::now();
       engine.pushSpeed({s.time_s, odo.measureSpeed(s.speed_mps), false});
-      if (i % 10 == 0) engine.pushGps(fix);
+      if (fix) engine.pushGps(*fix);
       engine.pushGyro({s.time_s, gyro.measure(s.time_s, 0.1, s.yaw_rate_dps)});
       benchmark::DoNotOptimize(engine.estimate());
       ns.push_back(
@@ -89,7 +58,32 @@ void BM_EngineStepWithMapGpsJumps(benchmark::State& state) {
     }
   }
   bench::reportLatency(state, ns);
-  state.SetLabel("as above, GPS 500 m off for 5 s every minute");
+}
+
+void BM_EngineStepWithMap(benchmark::State& state) {
+  engineStepLatency(
+      state, [](const maps::RoadNetwork& net, const sim::TruthState& s) -> std::optional<GpsFix> {
+        if (s.time_s >= 600.0 && s.time_s <= 1200.0) return std::nullopt;  // a 10-minute outage
+        return bench::truthFix(net, s);
+      });
+  state.SetLabel("speed + gyro (+ GPS at 1 Hz) push and estimate, matcher epoch every 1 s");
+}
+BENCHMARK(BM_EngineStepWithMap)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// Issue 16's worst case: every minute the receiver jumps 500 m for 5 s (multipath, a bad
+/// almanac): the step's tail must stay flat.
+void BM_EngineStepWithMapGpsJumps(benchmark::State& state) {
+  engineStepLatency(
+      state, [](const maps::RoadNetwork& net, const sim::TruthState& s) -> std::optional<GpsFix> {
+        GpsFix fix = bench::truthFix(net, s);
+        if (s.time_s > 60.0 && std::fmod(s.time_s, 60.0) < 5.0) {  // 500 m north-east, held 5 s
+          const LatLon off = net.frame().reverse({s.east_m + 353.6, s.north_m + 353.6});
+          fix.lat_deg = off.lat_deg;
+          fix.lon_deg = off.lon_deg;
+        }
+        return fix;
+      });
+  state.SetLabel("as above without the outage, GPS 500 m off for 5 s every minute");
 }
 BENCHMARK(BM_EngineStepWithMapGpsJumps)->Unit(benchmark::kMillisecond)->Iterations(3);
 

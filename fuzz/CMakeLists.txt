@@ -22,7 +22,8 @@ nav_fuzzer(state SOURCES fuzz_state.cpp LIBS nav::fusion)
 nav_fuzzer(config
   SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/run_options.cpp
           ${PROJECT_SOURCE_DIR}/apps/navigator/args.cpp
-  LIBS nav::fusion)
+          ${PROJECT_SOURCE_DIR}/apps/navigator/map_area.cpp
+  LIBS nav::fusion nav::maps)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)
 nav_fuzzer(geopackage SOURCES fuzz_geopackage.cpp LIBS nav::maps)
 nav_fuzzer(osm_xml SOURCES fuzz_osm_xml.cpp LIBS nav::maps)

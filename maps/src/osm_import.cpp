@@ -11,8 +11,6 @@
 #include <filesystem>
 #include <optional>
 #include <osmium/handler.hpp>
-#include <osmium/handler/node_locations_for_ways.hpp>
-#include <osmium/index/map/flex_mem.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/visitor.hpp>
 #include <unordered_map>
@@ -84,6 +82,59 @@ std::optional<TurnRestriction> restrictionMembers(const osmium::Relation& r) {
   return t;
 }
 
+/// The road class of a way the navigator drives on, nothing for any other way.
+std::optional<RoadClass> drivableClass(const osmium::Way& w, const OsmImportOptions& opt) {
+  const char* hw = w.tags()["highway"];
+  if (!hw) return std::nullopt;
+  const auto cls = roadClassFromHighway(hw, opt.include_service);
+  if (!cls || isOneOf(w.tags()["area"], {"yes"})) return std::nullopt;
+  return cls;
+}
+
+/// First pass: the ids of every node of a drivable way, sorted, each once.
+class NeededNodes : public osmium::handler::Handler {
+ public:
+  explicit NeededNodes(const OsmImportOptions& opt) : opt_(opt) {}
+  void way(const osmium::Way& w) {
+    if (!drivableClass(w, opt_)) return;
+    for (const osmium::NodeRef& nr : w.nodes()) ids.push_back(nr.ref());
+  }
+  void finish() {
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    ids.shrink_to_fit();
+  }
+  std::vector<osmium::object_id_type> ids;
+
+ private:
+  const OsmImportOptions& opt_;
+};
+
+/// Second pass: the locations of the needed nodes only (16 bytes each, not per node of the
+/// file), given to the drivable ways' node references.
+class NeededLocations : public osmium::handler::Handler {
+ public:
+  explicit NeededLocations(const std::vector<osmium::object_id_type>& ids)
+      : ids_(ids), at_(ids.size()) {}
+  void node(const osmium::Node& n) {
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), n.id());
+    if (it != ids_.end() && *it == n.id())
+      at_[static_cast<std::size_t>(it - ids_.begin())] = n.location();
+  }
+  void way(osmium::Way& w) {
+    for (osmium::NodeRef& nr : w.nodes()) {
+      const auto it = std::lower_bound(ids_.begin(), ids_.end(), nr.ref());
+      nr.set_location(it != ids_.end() && *it == nr.ref()
+                          ? at_[static_cast<std::size_t>(it - ids_.begin())]
+                          : osmium::Location());
+    }
+  }
+
+ private:
+  const std::vector<osmium::object_id_type>& ids_;
+  std::vector<osmium::Location> at_;
+};
+
 class RoadHandler : public osmium::handler::Handler {
  public:
   RoadHandler(const OsmImportOptions& opt, OsmImportStats& stats) : opt_(opt), stats_(stats) {}
@@ -92,10 +143,8 @@ class RoadHandler : public osmium::handler::Handler {
 
   void way(const osmium::Way& w) {
     ++stats_.ways_read;
-    const char* hw = w.tags()["highway"];
-    if (!hw) return;
-    const auto cls = roadClassFromHighway(hw, opt_.include_service);
-    if (!cls || isOneOf(w.tags()["area"], {"yes"})) return;
+    const auto cls = drivableClass(w, opt_);
+    if (!cls) return;
     ++stats_.drivable_ways;
     // Runs of nodes with a location: an extract cuts ways at its border.
     RawWay cur;
@@ -182,20 +231,27 @@ void closeLeakedInput(const std::vector<int>& before, const struct stat& input) 
   }
 }
 
-/// Reads the whole file through `handler`, node locations added to the ways.
+/// Reads the file twice: the drivable ways' node ids, then everything through `handler` with
+/// those nodes' locations added to the ways. Memory follows the road network's nodes, not the
+/// file's (a country's extract has ten times more nodes than its roads use).
 void readOsmFile(const std::string& path, const struct stat& input, RoadHandler& handler,
-                 const ProgressFn& progress) {
+                 const OsmImportOptions& opt, const ProgressFn& progress) {
   const std::vector<int> fds_before = openDescriptors();
   try {
-    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
-    Index index;
-    osmium::handler::NodeLocationsForWays<Index> locations(index);
-    locations.ignore_errors();  // nodes outside the extract: counted by the handler
+    const double size = static_cast<double>(std::max<std::uint64_t>(fileSize(path), 1));
+    NeededNodes needed(opt);
+    osmium::io::Reader ways(path, osmium::osm_entity_bits::way);
+    while (osmium::memory::Buffer buffer = ways.read()) {
+      osmium::apply(buffer, needed);
+      if (progress) progress(0.3 * static_cast<double>(ways.offset()) / size);
+    }
+    ways.close();
+    needed.finish();
+    NeededLocations locations(needed.ids);
     osmium::io::Reader reader(path);
-    const std::uint64_t size = std::max<std::uint64_t>(fileSize(path), 1);
     while (osmium::memory::Buffer buffer = reader.read()) {
       osmium::apply(buffer, locations, handler);
-      if (progress) progress(static_cast<double>(reader.offset()) / static_cast<double>(size));
+      if (progress) progress(0.3 + 0.7 * static_cast<double>(reader.offset()) / size);
     }
     reader.close();
   } catch (const InputError&) {
@@ -219,7 +275,7 @@ RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
   if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, "cannot open the file");
   if (osmium::io::File(path).format() == osmium::io::file_format::pbf) checkPbfBlobHeaders(path);
   RoadHandler handler(opt, stats);
-  readOsmFile(path, st, handler, progress);
+  readOsmFile(path, st, handler, opt, progress);
   if (stats.ways_read == 0 && stats.nodes_read == 0) {
     throw InputError(path, 0, "no OpenStreetMap data in the file");
   }

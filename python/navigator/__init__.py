@@ -132,19 +132,19 @@ def _path(p):
     return None if p is None else os.fsencode(p)
 
 
-class Engine:
-    """One engine (not thread-safe). Use it as a context manager, or call close()."""
+class _Handle:
+    """A library handle freed by close(), by leaving a `with` block or by the collector."""
 
-    def __init__(self, map_path=None, config_path=None):
-        self._lib = _library()
-        self._h = self._lib.nav_engine_create(_path(map_path), _path(config_path))
-        if not self._h:
+    _h = None
+
+    def _open(self, handle, destroy):
+        if not handle:
             raise NavigatorError(self._lib.nav_last_error(None).decode())
-        self._est = Estimate()
+        self._h, self._destroy = handle, destroy
 
     def close(self):
         if self._h:
-            self._lib.nav_engine_destroy(self._h)
+            self._destroy(self._h)
             self._h = None
 
     def __enter__(self):
@@ -155,6 +155,16 @@ class Engine:
 
     def __del__(self):
         self.close()
+
+
+class Engine(_Handle):
+    """One engine (not thread-safe). Use it as a context manager, or call close()."""
+
+    def __init__(self, map_path=None, config_path=None):
+        self._lib = _library()
+        self._open(self._lib.nav_engine_create(_path(map_path), _path(config_path)),
+                   self._lib.nav_engine_destroy)
+        self._est = Estimate()
 
     def _check(self, status):
         if status != 0:
@@ -207,30 +217,14 @@ def _json_call(lib, fn, *args):
         lib.nav_free(out)
 
 
-class Map:
+class Map(_Handle):
     """A road map loaded once (nav_map), shared read-only by any number of threads."""
 
     def __init__(self, path):
         self._lib = _library()
         self.path = os.fspath(path)
-        self._h = self._lib.nav_map_open(_path(path))
-        if not self._h:
-            raise NavigatorError(self._lib.nav_last_error(None).decode())
+        self._open(self._lib.nav_map_open(_path(path)), self._lib.nav_map_close)
         self.load_s = self._lib.nav_map_load_seconds(self._h)
-
-    def close(self):
-        if self._h:
-            self._lib.nav_map_close(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
     def process(self, drive_path, out_dir, config_path=None):
         """One drive as `navigator batch` runs it (by its extension): the summary entry, a dict
