@@ -88,7 +88,8 @@ int runSimulate(const Argv& argv) {
              {"duration", "S", "seconds to drive (default 1800, at most 30 days)"},
              {"seed", "N", "random seed (default 1)"},
              {"scenario", "NAME",
-              "urban (default), paper, body-effect, urban-canyon, highway or gyro-only"},
+              "urban (default), paper, body-effect, urban-canyon, highway, ramps (exits and slip "
+              "roads) or gyro-only"},
              {"truth-route", "GT.csv", "the driven route as from_node_id,to_node_id"},
              {"gps-outage", "A:B", "no GPS fix with A <= time_s < B", true},
              {"date", "YYYY-MM-DD", "date for the compass's declination (default today)"},
@@ -112,7 +113,8 @@ int runSimulate(const Argv& argv) {
   cfg.compass.horizontal_field_ut = dec.horizontal_nt / 1000.0;
   sim::RoadDriveConfig road;
   road.prefer_highways = name == "highway";
-  if (road.prefer_highways) road.stop_probability = 0.02;
+  road.prefer_links = name == "ramps";
+  if (road.prefer_highways || road.prefer_links) road.stop_probability = 0.02;
   sim::RoadDrive drive(net, road, cfg.seed);
   sim::SimulatedDriveSummary sum;
   OutputSet files;  // both outputs, or neither

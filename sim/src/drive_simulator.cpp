@@ -162,9 +162,10 @@ SimulatedDriveConfig scenario(const std::string& name) {
     c.gyro.bias_walk_dps_sqrt_s = 0.002;
     c.gyro.scale_error = 0.01;
     c.gyro.noise_dps = 0.1;
-  } else if (name != "highway" && name != "urban" && !name.empty()) {
-    throw std::invalid_argument("unknown scenario '" + name +
-                                "' (urban, paper, body-effect, urban-canyon, highway, gyro-only)");
+  } else if (name != "highway" && name != "ramps" && name != "urban" && !name.empty()) {
+    throw std::invalid_argument(
+        "unknown scenario '" + name +
+        "' (urban, paper, body-effect, urban-canyon, highway, ramps, gyro-only)");
   }
   return c;
 }

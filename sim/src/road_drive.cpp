@@ -39,9 +39,14 @@ double classSpeed(maps::RoadClass c) {
   }
 }
 
-double classWeight(maps::RoadClass c, bool highways) {
+bool isLink(maps::RoadClass c) {
+  return c >= maps::RoadClass::kMotorwayLink && c <= maps::RoadClass::kTertiaryLink;
+}
+
+double classWeight(maps::RoadClass c, bool highways, bool links) {
   const double v = classSpeed(c);
-  return highways ? v * v * v : v;
+  if (links && isLink(c)) return 1e6;  // whenever a ramp leaves, take it
+  return highways || links ? v * v * v : v;
 }
 
 }  // namespace
@@ -106,7 +111,7 @@ EdgeIndex RoadDrive::chooseNext(EdgeIndex e) {
     const bool uturn = net_.edge(e).has_reverse && net_.edge(e).reverse == n;
     if (uturn || !net_.turnAllowed(e, n)) continue;
     options.push_back(n);
-    w.push_back(classWeight(net_.edge(n).road_class, cfg_.prefer_highways));
+    w.push_back(classWeight(net_.edge(n).road_class, cfg_.prefer_highways, cfg_.prefer_links));
   }
   if (options.empty()) {  // dead end: turn round
     return net_.edge(e).has_reverse ? net_.edge(e).reverse : outs.empty() ? e : outs[0];

@@ -28,6 +28,10 @@ struct RoadDriveConfig {
   double lateral_accel_mps2 = 2.0;  ///< comfort limit on bends
   double min_turn_radius_m = 5.5;
   bool prefer_highways = false;
+  /// Take ramps and slip roads (motorway_link ... tertiary_link) wherever one leaves, and fast
+  /// roads otherwise: exits, entries and frontage roads, where parallel roads split at shallow
+  /// angles (issue 12's hard case).
+  bool prefer_links = false;
 };
 
 class RoadDrive {
