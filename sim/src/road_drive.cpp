@@ -51,8 +51,77 @@ double classWeight(maps::RoadClass c, bool highways, bool links) {
 
 }  // namespace
 
+/// The edges a car on `e` may take next: the allowed turns at its end, or the turn round at a
+/// dead end.
+template <class F>
+void forEachNext(const maps::RoadNetwork& net, EdgeIndex e, F&& f) {
+  bool any = false;
+  for (EdgeIndex n : net.outEdges(net.edge(e).to)) {
+    const bool uturn = net.edge(e).has_reverse && net.edge(e).reverse == n;
+    if (uturn || !net.turnAllowed(e, n)) continue;
+    any = true;
+    f(n);
+  }
+  if (!any && net.edge(e).has_reverse) f(net.edge(e).reverse);
+}
+
+std::vector<bool> mainComponent(const maps::RoadNetwork& net) {
+  // Tarjan's algorithm, iterative (a country's roads would overflow a recursive one).
+  const std::size_t n = net.edgeCount();
+  constexpr std::uint32_t kUnseen = UINT32_MAX;
+  std::vector<std::uint32_t> index(n, kUnseen), low(n, 0), comp(n, kUnseen);
+  std::vector<bool> on_stack(n, false);
+  std::vector<std::uint32_t> stack;
+  std::vector<std::pair<std::uint32_t, std::vector<std::uint32_t>>> frames;
+  std::uint32_t next_index = 0, comps = 0;
+  std::vector<std::size_t> comp_size;
+  for (std::uint32_t root = 0; root < n; ++root) {
+    if (index[root] != kUnseen) continue;
+    const auto open = [&](std::uint32_t v) {
+      index[v] = low[v] = next_index++;
+      stack.push_back(v);
+      on_stack[v] = true;
+      std::vector<std::uint32_t> succ;
+      forEachNext(net, EdgeIndex(v), [&](EdgeIndex w) { succ.push_back(w.value()); });
+      frames.emplace_back(v, std::move(succ));
+    };
+    open(root);
+    while (!frames.empty()) {
+      auto& [v, succ] = frames.back();
+      if (!succ.empty()) {
+        const std::uint32_t w = succ.back();
+        succ.pop_back();
+        if (index[w] == kUnseen) {
+          open(w);
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      const std::uint32_t done = v;
+      frames.pop_back();
+      if (!frames.empty()) low[frames.back().first] = std::min(low[frames.back().first], low[done]);
+      if (low[done] != index[done]) continue;
+      comp_size.push_back(0);
+      for (std::uint32_t w = kUnseen; w != done;) {
+        w = stack.back();
+        stack.pop_back();
+        on_stack[w] = false;
+        comp[w] = comps;
+        ++comp_size.back();
+      }
+      ++comps;
+    }
+  }
+  const auto biggest = static_cast<std::uint32_t>(
+      std::max_element(comp_size.begin(), comp_size.end()) - comp_size.begin());
+  std::vector<bool> main(n, false);
+  for (std::size_t e = 0; e < n; ++e) main[e] = comp[e] == biggest;
+  return main;
+}
+
 RoadDrive::RoadDrive(const maps::RoadNetwork& net, const RoadDriveConfig& cfg, std::uint64_t seed)
-    : net_(net), cfg_(cfg), rng_(seed) {
+    : net_(net), cfg_(cfg), rng_(seed), in_main_(mainComponent(net)) {
   for (double& p : err_phase_) p = std::uniform_real_distribution<double>(0.0, 2.0 * kPi)(rng_);
   if (net.edgeCount() == 0) throw std::invalid_argument("RoadDrive: the map has no roads");
   // Start on a longish edge of a real road, in the open: a car is not parked in a tunnel.
@@ -61,7 +130,7 @@ RoadDrive::RoadDrive(const maps::RoadNetwork& net, const RoadDriveConfig& cfg, s
   EdgeIndex start = EdgeIndex(pick(rng_));
   for (int tries = 0; tries < 1000; ++tries) {
     const EdgeIndex e(pick(rng_));
-    if (net.edge(e).length_m > 100.0 && !net.edge(e).tunnel &&
+    if (in_main_[e.value()] && net.edge(e).length_m > 100.0 && !net.edge(e).tunnel &&
         net.outEdges(net.edge(e).to).size() >= 2) {
       start = e;
       break;
@@ -107,15 +176,13 @@ EdgeIndex RoadDrive::chooseNext(EdgeIndex e) {
   const auto outs = net_.outEdges(net_.edge(e).to);
   std::vector<double> w;
   std::vector<EdgeIndex> options;
-  for (EdgeIndex n : outs) {
-    const bool uturn = net_.edge(e).has_reverse && net_.edge(e).reverse == n;
-    if (uturn || !net_.turnAllowed(e, n)) continue;
+  const bool from_main = in_main_[e.value()];
+  forEachNext(net_, e, [&](EdgeIndex n) {
+    if (from_main && !in_main_[n.value()]) return;  // a road that leads out of the map
     options.push_back(n);
     w.push_back(classWeight(net_.edge(n).road_class, cfg_.prefer_highways, cfg_.prefer_links));
-  }
-  if (options.empty()) {  // dead end: turn round
-    return net_.edge(e).has_reverse ? net_.edge(e).reverse : outs.empty() ? e : outs[0];
-  }
+  });
+  if (options.empty()) return outs.empty() ? e : outs[0];  // off the main part: anything on
   std::discrete_distribution<std::size_t> d(w.begin(), w.end());
   return options[d(rng_)];
 }

@@ -233,4 +233,37 @@ TEST(EngineWithMap, GivenAGyroOnlyCarOnARingRoadWhenRoadHeadingOnBendsIsFedThenT
   EXPECT_LT(heading.worst_error_m, off.worst_error_m);
 }
 
+// A simulated car never has to leave the map: an extract cut at its border leaves a one-way
+// road leading out (here 3 -> 9, a dead end), and the drive keeps to the part from which every
+// road can be reached again.
+TEST(SimulatedDrive, GivenAOneWayRoadThatLeadsOutWhenTheMainPartIsFoundThenItIsNotInIt) {
+  test::GridDrawer g;
+  g.node(1, 0, 0);
+  g.node(2, 200, 0);
+  g.node(3, 200, 200);
+  g.node(4, 0, 200);
+  g.node(9, 400, 200);
+  g.road(10, {1, 2});
+  g.road(11, {2, 3});
+  g.road(12, {3, 4});
+  g.road(13, {4, 1});
+  g.node(5, -100, 0);
+  g.road(15, {1, 5});  // a two-way dead end: the car turns round there, both ways round join
+  g.road(14, {3, 9}, maps::Oneway::kForward);  // out of the extract, no way back
+  const maps::MemoryRoadNetwork net = g.build();
+  const std::vector<bool> main = sim::mainComponent(net);
+  ASSERT_EQ(main.size(), net.edgeCount());
+  std::size_t in = 0;
+  for (std::size_t e = 0; e < net.edgeCount(); ++e) {
+    const bool spur = net.edge(EdgeIndex(static_cast<std::uint32_t>(e))).way_id.value() == 14;
+    EXPECT_EQ(main[e], !spur) << "edge " << e;
+    in += main[e] ? 1 : 0;
+  }
+  EXPECT_EQ(in, 10u);  // both directions of the five two-way roads
+  // and an hour's drive on it never takes the spur
+  sim::RoadDrive drive(net, {}, 3);
+  for (int i = 0; i < 36000; ++i) drive.step(0.1);
+  for (EdgeIndex e : drive.drivenEdges()) EXPECT_NE(net.edge(e).way_id.value(), 14);
+}
+
 }  // namespace nav::fusion

@@ -24,7 +24,9 @@ namespace nav::fusion {
 
 struct MapAidConfig {
   double epoch_interval_s = 1.0;       ///< one matcher epoch per this much time
-  std::size_t lag_epochs = 5;          ///< the route output's fixed-lag decision trails this many
+  /// The route output's fixed-lag decision trails this many epochs: long enough for roads
+  /// that part at a shallow angle (a motorway and its exit ramp) to separate.
+  std::size_t lag_epochs = 10;
   double min_confidence = 0.9;         ///< posterior needed to feed back
   double min_speed_mps = 2.0;          ///< no feedback when crawling (the bearing means little)
   double min_match_sigma_m = 3.0;      ///< the matcher's position sigma: the filter's sd, at least

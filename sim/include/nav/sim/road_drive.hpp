@@ -34,6 +34,12 @@ struct RoadDriveConfig {
   bool prefer_links = false;
 };
 
+/// The edges of the largest strongly connected part of the network's edge graph (a step from
+/// an edge onto one the car may take next, a dead end's turn round included): from any of them
+/// the car can reach every other. An extract cut at its border leaves one-way roads that lead
+/// out and never back; a simulated drive keeps to this part, so it never has to leave the map.
+std::vector<bool> mainComponent(const maps::RoadNetwork& net);
+
 class RoadDrive {
  public:
   RoadDrive(const maps::RoadNetwork& net, const RoadDriveConfig& cfg, std::uint64_t seed);
@@ -72,6 +78,7 @@ class RoadDrive {
   const maps::RoadNetwork& net_;
   RoadDriveConfig cfg_;
   std::mt19937_64 rng_;
+  std::vector<bool> in_main_;  ///< mainComponent() of the network
   TruthState s_;
   std::vector<EdgeIndex> route_;
   std::size_t cursor_ = 0;  ///< index in route_ of the current edge
