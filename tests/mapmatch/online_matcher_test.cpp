@@ -139,3 +139,69 @@ TEST(OnlineMatcher, GivenAForkThatGpsCannotSplitWhenTheGyroSaysLeftThenTheLeftBr
 }
 
 }  // namespace nav::mapmatch
+
+namespace nav::mapmatch {
+namespace {
+
+/// Where the ramp is `along_m` past the split at `split` (it leaves at `angle_rad` right of east).
+EastNorth onRamp(const EastNorth& split, double along_m, double angle_rad) {
+  return {split.east_m + along_m * std::cos(angle_rad),
+          split.north_m - along_m * std::sin(angle_rad)};
+}
+
+}  // namespace
+
+// Issue 12's motorway exit: a one-lane motorway_link leaves a one-way motorway at a shallow
+// angle (3 deg). GIVEN a car on the ramp at 25 m/s with 1-Hz fixes on it (sigma 5 m), its
+// odometer and its gyro's turn at the split, the fixes 3 m off across the road WHEN matched
+// online THEN the ramp is the match within two fixes of the point where the roads are 10 m
+// apart, and stays so; and the lagged decision (the route output's) follows.
+TEST(OnlineMatcher, GivenAShallowRampSplitWhenTheCarTakesItThenTheRampIsMatchedWithinTwoFixes) {
+  const double angle = degToRad(3.0);
+  test::GridDrawer g;
+  g.node(1, 0, 0);
+  g.node(2, 400, 0);
+  g.node(3, 1400, 0);
+  const EastNorth far = onRamp({400, 0}, 1000.0, angle);
+  g.node(4, far.east_m, far.north_m);
+  g.road(100, {1, 2}, maps::Oneway::kForward, maps::RoadClass::kMotorway);  // split at 2,
+  g.road(101, {2, 3}, maps::Oneway::kForward, maps::RoadClass::kMotorway);  // as import does
+  g.road(200, {2, 4}, maps::Oneway::kForward, maps::RoadClass::kMotorwayLink);
+  const maps::MemoryRoadNetwork net = g.build();
+  const EastNorth o = net.geometry(*test::edgeOf(net, 100, 1))[0];
+  OnlineMatcher m(net);
+  const double speed = 25.0;
+  const double separated_at_m = 10.0 / std::tan(angle);  // 191 m past the split
+  int first_ramp_fix = -1, ten_m_fix = -1;
+  for (int k = 0; k < 30; ++k) {
+    const double s = 100.0 + speed * k;  // distance along the route from node 1
+    Observation obs;
+    obs.time_s = k;
+    const EastNorth p = s <= 400.0 ? EastNorth{s, 0.0} : onRamp({400, 0}, s - 400.0, angle);
+    const double noise_m = 3.0 * std::sin(1.7 * k);  // across the road, deterministic
+    obs.position = {o.east_m + p.east_m, o.north_m + p.north_m + noise_m};
+    obs.sigma_m = 5.0;
+    obs.heading_rad = s <= 400.0 ? kPi / 2 : kPi / 2 + angle;
+    obs.heading_sd_rad = degToRad(3.0);
+    obs.distance_since_prev_m = k == 0 ? kUnknown : speed;
+    const double before = 100.0 + speed * (k - 1);
+    obs.turn_since_prev_rad = k > 0 && before <= 400.0 && s > 400.0 ? angle : 0.0;
+    const OnlineMatch r = m.push(obs);
+    ASSERT_TRUE(r.matched) << "fix " << k;
+    const bool ramp = net.edge(r.edge).way_id.value() == 200;
+    if (s > 400.0 + separated_at_m && ten_m_fix < 0) ten_m_fix = k;
+    if (ramp && first_ramp_fix < 0) first_ramp_fix = k;
+    if (first_ramp_fix >= 0) {
+      EXPECT_TRUE(ramp) << "fix " << k << " went back to the motorway";
+    }
+  }
+  ASSERT_GE(ten_m_fix, 0);
+  ASSERT_GE(first_ramp_fix, 0) << "never matched to the ramp";
+  std::printf("[shallow ramp] roads 10 m apart at fix %d; ramp matched from fix %d\n", ten_m_fix,
+              first_ramp_fix);
+  EXPECT_LE(first_ramp_fix, ten_m_fix + 2);
+  ASSERT_TRUE(m.lagged().matched);
+  EXPECT_EQ(net.edge(m.lagged().edge).way_id.value(), 200) << "the route output keeps the motorway";
+}
+
+}  // namespace nav::mapmatch
