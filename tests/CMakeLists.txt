@@ -81,7 +81,11 @@ set(nav_python_env "")
 if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE nav_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(nav_python_env "LD_PRELOAD=${nav_libasan} ASAN_OPTIONS=detect_leaks=0 ")
+  # libstdc++ too: the runtime intercepts __cxa_throw only if it is there from the start (the
+  # interpreter, a C program, loads it late with the library), else the first C++ throw aborts.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                  OUTPUT_VARIABLE nav_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(nav_python_env "LD_PRELOAD='${nav_libasan} ${nav_libstdcxx}' ASAN_OPTIONS=detect_leaks=0 ")
 endif()
 target_compile_definitions(test_capi PRIVATE
   NAV_PYTHON_ENV="${nav_python_env}"
