@@ -10,6 +10,7 @@ add_library(nav_jobs STATIC
   navigator/run_summary.cpp
   navigator/run_job.cpp
   navigator/match_job.cpp
+  navigator/match_config.cpp
   navigator/batch_drives.cpp
   navigator/batch_job.cpp
   navigator/map_area.cpp

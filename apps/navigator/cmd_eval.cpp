@@ -152,6 +152,7 @@ int runEval(const Argv& argv) {
              {"gps", "TRACE", "with --every: the GPS trace to match (GPX, NMEA or drive log)"},
              {"every", "N,N,...",
               "with --gps, --gt-route and --map: match every N-th fix from each offset"},
+             {"config", "FILE", "with --every: matcher settings (map.match.* keys, as run's)"},
              {"json", "", "print the scores as one JSON object"}},
             argv);
   if (args.helpRequested()) {

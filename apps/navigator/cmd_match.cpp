@@ -11,6 +11,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "match_config.hpp"
 #include "match_job.hpp"
 #include "nav/core/angles.hpp"
 #include "nav/core/output_file.hpp"
@@ -50,6 +51,7 @@ MatchOptions readOptions(const Args& args) {
   o.json = args.has("json");
   o.report_path = args.value("report");
   if (auto m = args.value("map-load")) o.map_load = parseMapLoad(*m);
+  if (auto c = args.value("config")) o.cfg = readMatchConfig(*c);
   if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
@@ -72,10 +74,12 @@ void printSummary(const nlohmann::json& j) {
     std::printf("nmea: %zu sentences without a checksum (kept), %zu lines not NMEA (skipped)\n",
                 no_checksum, not_nmea);
   }
-  std::printf("matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road)\n",
-              j["matched"].get<std::size_t>(), t["kept"].get<std::size_t>(),
-              j["pieces"].get<std::size_t>(), j["breaks"].get<std::size_t>(),
-              j["far_from_roads"].get<std::size_t>());
+  std::printf(
+      "matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road, %zu off the "
+      "road)\n",
+      j["matched"].get<std::size_t>(), t["kept"].get<std::size_t>(), j["pieces"].get<std::size_t>(),
+      j["breaks"].get<std::size_t>(), j["far_from_roads"].get<std::size_t>(),
+      j["off_road"].get<std::size_t>());
   std::printf("map load %.3f s (%zu roads), reading and matching %.3f s (%.0f fixes/s)\n",
               j["map_load_s"].get<double>(), j["map_roads"].get<std::size_t>(),
               j["match_s"].get<double>(), j["fixes_per_s"].get<double>());
@@ -93,6 +97,7 @@ int runMatch(const Argv& argv) {
              {"route-out", "ROUTE.csv", "matched route; required"},
              {"out", "POINTS.csv", "one row per fix with its match"},
              {"every", "N", "keep fixes 0, N, 2N, ... (default 1)"},
+             {"config", "FILE", "matcher settings: the map.match.* keys of a run config file"},
              {"radius", "M", "candidate search radius, metres (default 50)"},
              {"sigma", "M", "GPS 1-sigma when the trace gives no quality (default 5)"},
              {"no-heading", "", "do not compare the course with the road's bearing"},

@@ -9,6 +9,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "match_config.hpp"
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
 #include "nav/core/route_score.hpp"
@@ -115,6 +116,8 @@ nlohmann::json evalEvery(const Args& args, bool json) {
   const std::vector<Segment> truth = readTruthRouteCsv(args.required("gt-route"));
   if (trace.fixes.empty()) throw InputError(args.required("gps"), 0, "the trace has no fix");
   const TruthGeometry geometry = truthGeometry(data, net, truth);
+  const auto config = args.value("config");
+  const mapmatch::MatchConfig cfg = config ? readMatchConfig(*config) : mapmatch::MatchConfig{};
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
     std::printf(
@@ -129,7 +132,7 @@ nlohmann::json evalEvery(const Args& args, bool json) {
       std::vector<std::size_t> index;
       const auto obs = traceObservations(trace, net, {every, offset, true, {}}, index);
       if (obs.size() < 2) continue;
-      const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, {});
+      const mapmatch::MatchResult res = mapmatch::matchTrace(net, obs, cfg);
       const auto cut = trimmedTruth(truth, geometry, obs.front().position, obs.back().position);
       const RouteScore s = mapmatch::scoreRouteOnMap(data, cut, matchedSegments(net, res));
       acc_sum += s.accuracy();

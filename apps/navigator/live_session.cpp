@@ -52,6 +52,7 @@ LiveSession::LiveSession(const LiveOptions& opt)
     year_ = *y;
   }
   engine_.emplace(cfg, map_ ? &*map_ : nullptr);
+  route_points_ = mapmatch::RouteDecisions(cfg.map.match.offroad_break_min_epochs);
   declination_known_ = opt.declination_deg.has_value();
   if (opt.start) {
     declinationAt(*opt.start);
@@ -107,9 +108,9 @@ void LiveSession::finish(const GpsSource* gps, bool interrupted_by_signal, bool 
   out_.flush();
   if (opt_.route_out && map_) {
     const mapmatch::OnlineMatch& m = engine_->lastMatch();
-    if (m.matched) route_points_.push_back({m.edge, m.offset_m, false, m.travelled_m});
+    route_points_.add(m);
     OutputFile route(*opt_.route_out);
-    const auto pieces = mapmatch::routeThrough(*map_, route_points_, 10.0, 20000.0);
+    const auto pieces = mapmatch::routeThrough(*map_, route_points_.points(), 10.0, 20000.0);
     mapmatch::writeRouteCsv(route.stream(), mapmatch::routeNodes(*map_, pieces));
     route.commit();
   }
@@ -147,7 +148,7 @@ void LiveSession::noteRoute() {
   if (!opt_.route_out || engine_->matcherEpochs() == last_epoch_) return;
   last_epoch_ = engine_->matcherEpochs();
   const mapmatch::OnlineMatch& m = engine_->laggedMatch();
-  if (m.matched) route_points_.push_back({m.edge, m.offset_m, false, m.travelled_m});
+  route_points_.add(m);
 }
 
 void LiveSession::writeRow(double time_s) {

@@ -75,7 +75,7 @@ class LiveSession {
   std::optional<LiveOutput> nmea_out_;
   std::string nmea_text_;
   fusion::SpeedFromFixes gps_speed_;
-  std::vector<mapmatch::RoutePoint> route_points_;
+  mapmatch::RouteDecisions route_points_;
   std::vector<double> latency_ms_;
   std::size_t last_epoch_ = 0, rows_ = 0, fixes_ = 0;
   double year_ = 0.0;

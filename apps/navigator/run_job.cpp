@@ -16,7 +16,7 @@ namespace {
 void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
                   const fusion::Engine& engine, TrackExport& exported, OutputSet& outputs) {
   if (setup.map && (opt.route_out || opt.geojson_path)) {
-    const auto pieces = mapmatch::routeThrough(*setup.map, replay.route_points, 10.0, 20000.0);
+    const auto pieces = mapmatch::routeThrough(*setup.map, replay.route_points.points(), 10.0, 20000.0);
     if (opt.route_out) {
       mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
                               mapmatch::routeNodes(*setup.map, pieces));

@@ -53,6 +53,7 @@ class Replay {
   Replay(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink)
       : opt_(opt), engine_(engine), sink_(sink), smoother_(opt.engine.process()) {
     if (opt.smooth) engine_.setRecorder(&smoother_);
+    result_.route_points = mapmatch::RouteDecisions(opt.engine.map.match.offroad_break_min_epochs);
   }
   ~Replay() { engine_.setRecorder(nullptr); }
   ReplayResult run();
@@ -120,7 +121,7 @@ ReplayResult Replay::run() {
   // The fixed-lag decisions trail by the matcher's lag: the drive's last metres come from the
   // newest (filtered) match.
   const mapmatch::OnlineMatch& m = engine_.lastMatch();
-  if (m.matched) result_.route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
+  result_.route_points.add(m);
   if (opt_.smooth) flushSmoothed();
   return result_;
 }
@@ -205,7 +206,7 @@ void Replay::noteRoute() {
   if (engine_.matcherEpochs() == last_epoch_) return;
   last_epoch_ = engine_.matcherEpochs();
   const mapmatch::OnlineMatch& m = engine_.laggedMatch();
-  if (m.matched) result_.route_points.push_back({m.edge, m.offset_m, false, m.travelled_m});
+  result_.route_points.add(m);
 }
 
 void Replay::flushSmoothed() {

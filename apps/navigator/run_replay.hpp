@@ -53,7 +53,7 @@ struct ReplayResult {
   std::size_t rows = 0;
   std::size_t gps_withheld = 0;
   double first_s = 0.0, last_s = 0.0;
-  std::vector<mapmatch::RoutePoint> route_points;  ///< the matcher's decisions, for route output
+  mapmatch::RouteDecisions route_points;  ///< the matcher's decisions, for route output
   bool interrupted = false;
   std::size_t smoothed_steps = 0;  ///< steps the backward pass smoothed (0 without --smooth)
 };

@@ -18,12 +18,16 @@ double logSumExp(double a, double b) {
 HmmStepper::HmmStepper(const maps::RoadNetwork& net, const MatchConfig& cfg)
     : net_(net), cfg_(cfg), router_(net) {
   found_.reserve(256);
-  targets_.reserve(cfg.max_candidates);
-  dist_.reserve(cfg.max_candidates);
+  targets_.reserve(maxCandidates());
+  dist_.reserve(maxCandidates());
   route_.edges.reserve(256);
 }
 
-void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& out) {
+std::size_t HmmStepper::maxCandidates() const {
+  return 2 * cfg_.max_candidates + (cfg_.offroad_sigmas > 0.0 ? 1 : 0);
+}
+
+void HmmStepper::findCandidates(const Observation& o, double gap_s, std::vector<Candidate>& out) {
   out.clear();
   const double radius =
       std::min(cfg_.search_radius_m, std::max(5.0 * o.sigma_m, cfg_.min_search_radius_m));
@@ -34,7 +38,13 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
   const auto better = [&](const maps::EdgeProjection& a, const maps::EdgeProjection& b) {
     return emission(a) > emission(b);
   };
-  const std::size_t keep = std::min(found_.size(), cfg_.max_candidates);
+  // Long gaps: the car may be on any of more roads near the fix (not a fixed k).
+  std::size_t k = cfg_.max_candidates;
+  if (cfg_.extra_candidate_every_s > 0.0 && std::isfinite(gap_s) && gap_s > 1.0) {
+    k += std::min(cfg_.max_candidates,
+                  static_cast<std::size_t>((gap_s - 1.0) / cfg_.extra_candidate_every_s));
+  }
+  const std::size_t keep = std::min(found_.size(), k);
   std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(keep),
                     found_.end(), better);
   for (std::size_t i = 0; i < keep; ++i) {
@@ -42,6 +52,14 @@ void HmmStepper::findCandidates(const Observation& o, std::vector<Candidate>& ou
     c.proj = found_[i];
     c.emission = emission(found_[i]);
     out.push_back(c);
+  }
+  if (cfg_.offroad_sigmas > 0.0) {
+    Candidate off;
+    off.offroad = true;
+    off.proj.snapped = o.position;
+    off.proj.bearing_rad = o.heading_rad;
+    off.emission = offroadEmissionLogLikelihood(o, cfg_);
+    out.push_back(off);
   }
 }
 
@@ -70,7 +88,7 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
                              double extra_cost) {
   bool any = false;
   for (std::size_t i = 0; i < prev.size(); ++i) {
-    if (prev[i].score == kNegInf) continue;
+    if (prev[i].score == kNegInf || prev[i].offroad) continue;
     if (budgeted_ && budget_left_ == 0) {
       over_budget_ = true;
       break;
@@ -82,9 +100,13 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
       budget_left_ -= std::min(budget_left_, router_.lastSettled());
       over_budget_ = over_budget_ || router_.lastHitBudget();
     }
-    for (std::size_t j = 0; j < cur.size(); ++j) {
+    for (std::size_t j = 0; j < targets_.size(); ++j) {
       if (!std::isfinite(dist_[j])) continue;
-      const double t = transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion);
+      const double t =
+          transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion) +
+          implausibleSpeedLogLikelihood(dist_[j], net_.edge(prev[i].proj.edge).road_class,
+                                        net_.edge(cur[j].proj.edge).road_class, motion.gap_s,
+                                        cfg_.plausible_speed_slack_m, motion.beta_m);
       accumulate(prev[i], static_cast<int>(i), cur[j], t - extra_cost);
       any = true;
     }
@@ -98,9 +120,9 @@ bool HmmStepper::backtrackPass(const std::vector<Candidate>& prev, std::vector<C
   back.turn_rad = kUnknown;  // a jitter backwards says nothing of the turn
   bool any = false;
   for (Candidate& c : cur) {
-    if (c.score != kNegInf && !every_candidate) continue;
+    if (c.offroad || (c.score != kNegInf && !every_candidate)) continue;
     for (std::size_t i = 0; i < prev.size(); ++i) {
-      if (prev[i].score == kNegInf ||
+      if (prev[i].score == kNegInf || prev[i].offroad ||
           !router_.route({c.proj.edge, c.proj.offset_m}, {prev[i].proj.edge, prev[i].proj.offset_m},
                          {tolerance_m, false}, route_)) {
         continue;
@@ -114,29 +136,33 @@ bool HmmStepper::backtrackPass(const std::vector<Candidate>& prev, std::vector<C
   return any;
 }
 
-Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m, bool odometer,
-                      double turn_rad, const std::vector<Candidate>& prev,
-                      std::vector<Candidate>& cur) {
-  for (Candidate& c : cur) {
-    c.score = kNegInf;
-    c.forward = kNegInf;
-    c.back = -1;
-  }
+Motion HmmStepper::motionBetween(const Observation& a, const Observation& b, double moved_m,
+                                 bool odometer, double turn_rad) const {
   Motion motion;
+  const bool timed = std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s;
+  motion.gap_s = timed ? b.time_s - a.time_s : kUnknown;
   motion.moved_m = moved_m;
-  motion.beta_m = odometer ? cfg_.odometer_beta_m : cfg_.beta_m;
+  // The transition's scale, time-scaled: beta + beta_per_s x (gap - 1 s).
+  const double beyond_s = timed ? std::max(0.0, motion.gap_s - 1.0) : 0.0;
+  motion.beta_m = odometer ? cfg_.odometer_beta_m + cfg_.odometer_beta_per_s * beyond_s
+                           : cfg_.beta_m + cfg_.beta_per_s * beyond_s;
   motion.turn_rad = turn_rad;
   motion.turn_scale_rad = degToRad(cfg_.turn_scale_deg);
-  const double bound = routeBoundM(a, b, moved_m);
-  const double gap_s = std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s
-                           ? b.time_s - a.time_s
-                           : 1.0;
+  return motion;
+}
+
+Link HmmStepper::roadLinks(const Observation& a, const Observation& b, bool odometer,
+                           const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                           const Motion& motion) {
+  const double bound = routeBoundM(a, b, motion.moved_m);
   budgeted_ = cfg_.max_settled_per_s > 0.0;
-  budget_left_ =
-      budgeted_ ? static_cast<std::size_t>(cfg_.max_settled_per_s * std::max(gap_s, 1.0)) : 0;
+  const double budget_s = std::isfinite(motion.gap_s) ? std::max(motion.gap_s, 1.0) : 1.0;
+  budget_left_ = budgeted_ ? static_cast<std::size_t>(cfg_.max_settled_per_s * budget_s) : 0;
   over_budget_ = false;
   targets_.clear();
-  for (const Candidate& c : cur) targets_.push_back({c.proj.edge, c.proj.offset_m});
+  for (const Candidate& c : cur) {
+    if (!c.offroad) targets_.push_back({c.proj.edge, c.proj.offset_m});
+  }
   dist_.assign(targets_.size(), 0.0);
   const bool forward = forwardPass(prev, cur, motion, {bound, false}, 0.0);
   // Standstill jitter: a fix a few metres behind the last one has no forward route short
@@ -147,13 +173,69 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
   // fix moved less than its error) every candidate gets the backward link too and Viterbi
   // weighs it against those routes.
   const double tolerance_m = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
-  const bool standing = odometer ? moved_m < cfg_.standing_odometer_m : moved_m <= tolerance_m;
+  const bool standing =
+      odometer ? motion.moved_m < cfg_.standing_odometer_m : motion.moved_m <= tolerance_m;
   const bool backward = backtrackPass(prev, cur, motion, tolerance_m, standing);
   if (forward) return Link::kForward;
   if (backward) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.
   return forwardPass(prev, cur, motion, {bound, true}, cfg_.uturn_penalty) ? Link::kUTurn
                                                                            : Link::kNone;
+}
+
+Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m, bool odometer,
+                      double turn_rad, const std::vector<Candidate>& prev,
+                      std::vector<Candidate>& cur) {
+  for (Candidate& c : cur) {
+    c.score = kNegInf;
+    c.forward = kNegInf;
+    c.back = -1;
+  }
+  const Motion motion = motionBetween(a, b, moved_m, odometer, turn_rad);
+  const Link road = roadLinks(a, b, odometer, prev, cur, motion);
+  // The off-road state goes on beside the road links; where no road links, it carries the
+  // piece only for a car that was off the road already (else the piece breaks, as before).
+  const bool was_off = !prev.empty() && prev.back().offroad && prev.back().score == 0.0;
+  if (road == Link::kNone && !was_off) {
+    for (Candidate& c : cur) c.score = c.forward = kNegInf;
+    return Link::kNone;
+  }
+  const bool off = offroadPass(a, b, prev, cur, motion);
+  if (road != Link::kNone) return road;
+  return off ? Link::kOffRoad : Link::kNone;
+}
+
+bool HmmStepper::offroadPass(const Observation& a, const Observation& b,
+                             const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                             const Motion& motion) {
+  const double gap_s = std::isfinite(motion.gap_s) ? motion.gap_s : 1.0;  // untimed: 1 s
+  // Across a long gap the straight line says too little: no off-road link at all there (it
+  // would skip the route's length between the epochs).
+  if (cfg_.offroad_sigmas <= 0.0 || gap_s > cfg_.offroad_max_gap_s) return false;
+  // Off the road the car's path is unknown: only a straight line longer than the distance it
+  // moved (beyond the fixes' errors) counts against a link.
+  const double tolerance_m = 2.0 * std::hypot(a.sigma_m, b.sigma_m);
+  const auto link_cost = [&](const EastNorth& from, const EastNorth& to) {
+    const double straight = std::hypot(to.east_m - from.east_m, to.north_m - from.north_m);
+    return -std::max(0.0, straight - motion.moved_m - tolerance_m) / motion.beta_m;
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < prev.size(); ++i) {
+    if (prev[i].score == kNegInf) continue;
+    const EastNorth& from = prev[i].offroad ? a.position : prev[i].proj.snapped;
+    for (Candidate& c : cur) {
+      if (prev[i].offroad == c.offroad && !c.offroad) continue;  // road to road: done above
+      const EastNorth& to = c.offroad ? b.position : c.proj.snapped;
+      // Time off the road costs offroad_per_s: all of the gap between two off-road epochs,
+      // half of it on the way off or back.
+      const bool stay = prev[i].offroad == c.offroad;
+      const double off_s = stay ? gap_s : 0.5 * gap_s;
+      const double cost = cfg_.offroad_per_s * off_s + (stay ? 0.0 : cfg_.offroad_switch_penalty);
+      accumulate(prev[i], static_cast<int>(i), c, link_cost(from, to) - cost);
+      any = true;
+    }
+  }
+  return any;
 }
 
 void HmmStepper::start(std::vector<Candidate>& cur) {
@@ -193,6 +275,48 @@ double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p
     e += -0.5 * dh * dh;
   }
   return e;
+}
+
+double plausibleSpeedMps(maps::RoadClass c) {
+  using maps::RoadClass;
+  switch (c) {
+    case RoadClass::kMotorway:
+    case RoadClass::kMotorwayLink:
+      return 45.0;
+    case RoadClass::kTrunk:
+    case RoadClass::kTrunkLink:
+      return 38.0;
+    case RoadClass::kPrimary:
+    case RoadClass::kPrimaryLink:
+      return 33.0;
+    case RoadClass::kSecondary:
+    case RoadClass::kSecondaryLink:
+      return 30.0;
+    case RoadClass::kTertiary:
+    case RoadClass::kTertiaryLink:
+      return 27.0;
+    case RoadClass::kUnclassified:
+    case RoadClass::kResidential:
+      return 22.0;
+    case RoadClass::kLivingStreet:
+    case RoadClass::kService:
+      return 15.0;
+    case RoadClass::kCount:
+      break;
+  }
+  return 45.0;
+}
+
+double implausibleSpeedLogLikelihood(double route_m, maps::RoadClass a, maps::RoadClass b,
+                                     double gap_s, double slack_m, double beta_m) {
+  if (!std::isfinite(gap_s) || gap_s <= 0.0) return 0.0;
+  const double plausible_m = std::max(plausibleSpeedMps(a), plausibleSpeedMps(b)) * gap_s + slack_m;
+  return -std::max(0.0, route_m - plausible_m) / beta_m;
+}
+
+double offroadEmissionLogLikelihood(const Observation& o, const MatchConfig& cfg) {
+  const double z = std::max(cfg.offroad_sigmas * o.sigma_m, cfg.offroad_min_distance_m) / o.sigma_m;
+  return -0.5 * z * z;
 }
 
 double transitionLogLikelihood(double route_m, const maps::EdgeProjection& a,

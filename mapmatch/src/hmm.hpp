@@ -19,20 +19,25 @@ struct Candidate {
   double score = kNegInf;    ///< Viterbi log score
   double forward = kNegInf;  ///< forward log probability (for the posterior)
   int back = -1;
+  bool offroad = false;  ///< the off-road state (no edge): always the last candidate of an epoch
 };
 
 double logSumExp(double a, double b);
 
 /// How two epochs were linked.
-enum class Link { kNone, kForward, kBacktrack, kUTurn };
+enum class Link { kNone, kForward, kBacktrack, kUTurn, kOffRoad };
 
 class HmmStepper {
  public:
   HmmStepper(const maps::RoadNetwork& net, const MatchConfig& cfg);
 
-  /// Candidates of `o` with their emissions, best first, at most cfg.max_candidates.
+  /// Candidates of `o` with their emissions, best first, at most cfg.max_candidates roads (more
+  /// at long gaps: `gap_s`, the time since the previous epoch), then the off-road state when
+  /// MatchConfig::offroad_sigmas > 0 (the only candidate of a fix far from every road).
   /// Allocation-free once the buffers have grown to the largest candidate set seen.
-  void findCandidates(const Observation& o, std::vector<Candidate>& out);
+  void findCandidates(const Observation& o, double gap_s, std::vector<Candidate>& out);
+  /// The most candidates findCandidates() returns (for reserving).
+  std::size_t maxCandidates() const;
 
   /// Links `cur` to `prev` (scores and forward probabilities of `cur` set, back-pointers into
   /// `prev`). `moved_m`: distance the car moved (odometer or straight line), `odometer`: whether
@@ -53,11 +58,24 @@ class HmmStepper {
   /// Adds the path through `p` (index `i`) with log transition `transition` to `c`'s Viterbi
   /// score and forward probability.
   static void accumulate(const Candidate& p, int i, Candidate& c, double transition);
+  /// What the car did between epochs `a` and `b`, with the transition's scales.
+  Motion motionBetween(const Observation& a, const Observation& b, double moved_m, bool odometer,
+                       double turn_rad) const;
+  /// Links `cur` to `prev` on the road: forward routes, standstill jitter backwards, else a
+  /// penalised U-turn at an intersection; kNone when nothing links.
+  Link roadLinks(const Observation& a, const Observation& b, bool odometer,
+                 const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
+                 const Motion& motion);
   /// How far a route between the two epochs may be searched.
   double routeBoundM(const Observation& a, const Observation& b, double moved_m) const;
   /// Links every candidate of `cur` reachable forward from `prev`; false if none is.
   bool forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                    const Motion& motion, const maps::RouteOptions& options, double extra_cost);
+  /// Links the off-road state: entering it from a road candidate, staying in it, leaving it
+  /// for a road candidate (each at the straight-line distance against the distance moved);
+  /// none across a gap longer than MatchConfig::offroad_max_gap_s.
+  bool offroadPass(const Observation& a, const Observation& b, const std::vector<Candidate>& prev,
+                   std::vector<Candidate>& cur, const Motion& motion);
   /// Links the unlinked candidates of `cur` (every candidate with `every_candidate`: a car
   /// that stands) backwards to `prev` within `tolerance_m`.
   bool backtrackPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,

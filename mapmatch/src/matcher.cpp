@@ -36,6 +36,9 @@ void deriveCourses(std::vector<Observation>& obs, const CourseFromFixes& cfg) {
 
 namespace {
 
+/// Seconds from epoch `a` to `b` (NaN without times).
+double gapS(const Observation& a, const Observation& b) { return b.time_s - a.time_s; }
+
 /// Multipath spikes: a fix far from both neighbours while they agree with each other.
 std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_sigmas) {
   std::vector<bool> spike(obs.size(), false);
@@ -73,15 +76,14 @@ class OfflineDecoder {
         ++res_.unmatched;
         continue;
       }
-      hmm_.findCandidates(obs_[t], cand_[t]);
+      hmm_.findCandidates(obs_[t], prev ? gapS(obs_[*prev], obs_[t]) : kUnknown, cand_[t]);
       if (!cand_[t].empty()) {
         ++held_;
         res_.window_peak_epochs = std::max(res_.window_peak_epochs, held_);
       }
-      if (cand_[t].empty()) {
-        ++res_.unmatched;  // far from every road: skipped, the piece goes on past it
-        continue;
-      }
+      const bool far = cand_[t].empty() || (cand_[t].size() == 1 && cand_[t][0].offroad);
+      if (far) ++res_.unmatched;  // far from every road: off the road, or skipped without it
+      if (cand_[t].empty()) continue;
       const Link link = prev ? linkEpochs(*prev, t) : Link::kNone;
       if (link == Link::kNone) {
         HmmStepper::start(cand_[t]);
@@ -136,10 +138,16 @@ class OfflineDecoder {
       }
     }
     decide(piece_epochs_.size() - 1, best);
-    // The route: shortest paths between consecutive matched epochs.
+    // The route: shortest paths between consecutive matched epochs; a stay off the road
+    // breaks it (the car left the network there and came back).
     std::vector<RoutePoint> points;
+    std::size_t off = 0;
     for (std::size_t t : piece_epochs_) {
-      points.push_back({res_.epochs[t].edge, res_.epochs[t].offset_m, false});
+      const MatchedEpoch& m = res_.epochs[t];
+      if (m.offroad && !points.empty()) ++off;
+      if (!m.matched) continue;
+      points.push_back({m.edge, m.offset_m, off >= cfg_.offroad_break_min_epochs});
+      off = 0;
     }
     const double jitter =
         std::max(cfg_.backtrack_tolerance_m, 2.0 * cfg_.min_search_radius_m / 5.0);
@@ -197,13 +205,18 @@ class OfflineDecoder {
 
   void matchEpoch(std::size_t t, const Candidate& c, int piece) {
     MatchedEpoch& m = res_.epochs[t];
+    m.candidates = cand_[t].size();
+    if (c.offroad) {
+      m.offroad = true;
+      ++res_.offroad;
+      return;
+    }
     m.matched = true;
     m.edge = c.proj.edge;
     m.offset_m = c.proj.offset_m;
     m.snapped = c.proj.snapped;
     m.distance_m = c.proj.distance_m;
     m.bearing_rad = c.proj.bearing_rad;
-    m.candidates = cand_[t].size();
     double norm = kNegInf;
     for (const Candidate& o : cand_[t]) norm = logSumExp(norm, o.forward);
     m.confidence = std::exp(c.forward - norm);

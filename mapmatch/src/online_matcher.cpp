@@ -17,8 +17,8 @@ class OnlineState {
  public:
   OnlineState(const maps::RoadNetwork& n, const MatchConfig& c, std::size_t l)
       : net(n), cfg(c), lag(l), hmm(n, cfg), ring(l + 2) {
-    for (Slot& s : ring) s.cand.reserve(cfg.max_candidates);
-    scratch.reserve(cfg.max_candidates);
+    for (Slot& s : ring) s.cand.reserve(hmm.maxCandidates());
+    scratch.reserve(hmm.maxCandidates());
   }
   const maps::RoadNetwork& net;
   MatchConfig cfg;
@@ -91,17 +91,22 @@ class OnlineState {
 
   void fill(OnlineMatch& m, const Slot& s, std::size_t i) const {
     const Candidate& c = s.cand[i];
-    m.matched = true;
     m.time_s = s.obs.time_s;
+    m.candidates = s.cand.size();
+    m.travelled_m = s.travelled_m;
+    m.confidence = std::exp(c.forward);
+    if (c.offroad) {  // off the road: no edge, the engine takes no road measurement
+      m.offroad = true;
+      m.snapped = s.obs.position;
+      return;
+    }
+    m.matched = true;
     m.edge = c.proj.edge;
     m.way_id = net.edge(c.proj.edge).way_id;
     m.offset_m = c.proj.offset_m;
     m.snapped = c.proj.snapped;
     m.bearing_rad = c.proj.bearing_rad;
-    m.candidates = s.cand.size();
-    m.travelled_m = s.travelled_m;
     double second = 0.0;
-    m.confidence = std::exp(c.forward);
     for (std::size_t k = 0; k < s.cand.size(); ++k) {
       if (k != i) second = std::max(second, std::exp(s.cand[k].forward));
     }
@@ -125,7 +130,8 @@ const OnlineMatch& OnlineMatcher::lagged() const { return s_->p.delayed; }
 const OnlineMatch& OnlineMatcher::push(const Observation& o) {
   detail::OnlineState& s = *s_;
   s.noteMotion(o);
-  s.hmm.findCandidates(o, s.scratch);
+  s.hmm.findCandidates(o, s.p.filled > 0 ? o.time_s - s.ring[s.p.head].obs.time_s : kUnknown,
+                       s.scratch);
   s.p.current = {};
   s.p.current.time_s = o.time_s;
   if (s.scratch.empty()) return s.p.current;  // far from every road: not forced onto one

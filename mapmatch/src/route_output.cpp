@@ -8,6 +8,14 @@
 #include "nav/maps/router.hpp"
 
 namespace nav::mapmatch {
+
+void RouteDecisions::add(const OnlineMatch& m) {
+  if (m.offroad && !points_.empty()) ++off_road_epochs_;
+  if (!m.matched) return;
+  points_.push_back({m.edge, m.offset_m, off_road_epochs_ >= min_off_road_epochs_, m.travelled_m});
+  off_road_epochs_ = 0;
+}
+
 namespace {
 
 /// Edge length over its plane polyline length: turns plane steps into offsets along the edge.

@@ -16,12 +16,27 @@ namespace nav::mapmatch {
 double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
                              const MatchConfig& cfg);
 
+/// The highest speed a car plausibly keeps on a road of class `c`, m/s (a legal limit with a
+/// margin; OSM's `maxspeed` is not in the map).
+double plausibleSpeedMps(maps::RoadClass c);
+
+/// log-likelihood cost of a route of `route_m` between roads of classes `a` and `b` over
+/// `gap_s` seconds: -(its excess over the plausible speed's distance + `slack_m`) / `beta_m`,
+/// 0 when within it or without a time.
+double implausibleSpeedLogLikelihood(double route_m, maps::RoadClass a, maps::RoadClass b,
+                                     double gap_s, double slack_m, double beta_m);
+
+/// log p(observation | car off the road): a constant, that of a fix max(offroad_sigmas sigma,
+/// offroad_min_distance_m) from a road whose bearing it matches (MatchConfig).
+double offroadEmissionLogLikelihood(const Observation& o, const MatchConfig& cfg);
+
 /// What the car did between two epochs, for the transition.
 struct Motion {
   double moved_m = 0.0;          ///< distance driven (odometer) or the straight line
   double beta_m = 5.0;           ///< the scale of |route - moved| (MatchConfig::beta_m...)
   double turn_rad = kUnknown;    ///< the gyro's heading change, NaN without a gyro
   double turn_scale_rad = 0.26;  ///< the scale of the turn mismatch
+  double gap_s = kUnknown;       ///< seconds between the epochs (NaN: untimed)
 };
 
 /// log p(candidate b | candidate a): Laplace in the route length against the distance moved,

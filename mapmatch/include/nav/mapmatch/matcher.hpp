@@ -34,8 +34,21 @@ struct MatchConfig {
   double search_radius_m = 50.0;  ///< candidates within min(this, max(5 sigma, the minimum))
   double min_search_radius_m = 30.0;
   std::size_t max_candidates = 8;
+  /// At a gap of more than a second between epochs, one more candidate per this many seconds
+  /// (at most max_candidates more): sparse fixes leave the car on any of more roads (0: none).
+  double extra_candidate_every_s = 10.0;
   double beta_m = 5.0;           ///< transition scale: exp(-|route - moved| / beta)
   double odometer_beta_m = 2.0;  ///< the same when the car's odometer gives the distance
+  /// The scale grows with the time between the epochs beyond a second, by this much per
+  /// second (the straight line, and to a lesser degree the odometer, tell less of the route
+  /// the longer the gap)...
+  double beta_per_s = 0.0;
+  double odometer_beta_per_s = 0.0;
+  /// A route longer than the plausible speed of its end roads' classes allows over the gap
+  /// (maps::plausibleSpeedMps, plus this slack) costs its excess / beta on top: sparse fixes
+  /// do not jump onto a distant fast road, or round a long detour, at a speed the car cannot
+  /// have driven.
+  double plausible_speed_slack_m = 50.0;
   double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
   /// Log-probability cost of a tunnel candidate for a GPS fix (receivers see no satellites in
   /// tunnels; a fix says the car is not in one).
@@ -62,6 +75,25 @@ struct MatchConfig {
   /// Transition scale of the difference between the road's change of bearing and the gyro's
   /// change of heading: exp(-|difference| / scale).
   double turn_scale_deg = 15.0;
+  /// The off-road state (car parks, fuel stations, yards): as likely as a road this many sigma
+  /// from the fix, or offroad_min_distance_m if further (0: no off-road state)...
+  double offroad_sigmas = 5.0;
+  double offroad_min_distance_m = 20.0;
+  /// ... and entered and left at this log-probability cost each (a brief excursion of the fixes
+  /// stays on the road; a car that drives where no road is, at odds with the road's bearing,
+  /// odometer and turns, leaves it).
+  double offroad_switch_penalty = 20.0;
+  /// The off-road state is entered, kept and left only between epochs at most this far apart:
+  /// across a longer gap a road route the fixes do not follow closely is a route, not a car
+  /// park, and a stay off the road would skip the route's length.
+  double offroad_max_gap_s = 10.0;
+  /// Log-probability cost per second off the road (the time between two off-road epochs, half
+  /// of it on the way off or back): a long stretch of the route cannot be skipped cheaply by
+  /// leaving the road, and a car is seldom off it.
+  double offroad_per_s = 1.0;
+  /// A stay off the road of this many epochs breaks the route (a new piece after it); a
+  /// shorter one is skipped like a fix far from every road.
+  std::size_t offroad_break_min_epochs = 3;
   /// A fix further than this many sigma (plus half their spacing) from the midpoint of its two
   /// neighbours is a multipath spike: left unmatched (offline matching).
   double spike_sigmas = 4.0;
@@ -73,7 +105,8 @@ struct MatchConfig {
 
 /// The match of one epoch.
 struct MatchedEpoch {
-  bool matched = false;
+  bool matched = false;  ///< on a road (false off the road and far from every road)
+  bool offroad = false;  ///< in the off-road state (a car park beside the road, say)
   EdgeIndex edge;
   double offset_m = 0.0;
   EastNorth snapped;
@@ -94,7 +127,8 @@ struct RoutePiece {
 struct MatchResult {
   std::vector<MatchedEpoch> epochs;
   std::vector<RoutePiece> pieces;
-  std::size_t unmatched = 0;    ///< epochs far from every road
+  std::size_t unmatched = 0;    ///< epochs far from every road (off the road, or left out)
+  std::size_t offroad = 0;      ///< epochs in the off-road state (those far from every road too)
   std::size_t spikes = 0;       ///< multipath spikes left out (counted in unmatched too)
   std::size_t breaks = 0;       ///< places where no route joined two epochs
   std::size_t backtracks = 0;   ///< epochs linked backwards (standstill jitter)

@@ -14,7 +14,8 @@
 namespace nav::mapmatch {
 
 struct OnlineMatch {
-  bool matched = false;
+  bool matched = false;  ///< on a road
+  bool offroad = false;  ///< in the off-road state (matched is false then)
   double time_s = kUnknown;
   EdgeIndex edge;
   OsmWayId way_id;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nav/mapmatch/matcher.hpp"
+#include "nav/mapmatch/online_matcher.hpp"
 
 namespace nav::mapmatch {
 
@@ -24,6 +25,27 @@ struct RoutePoint {
   /// a route between two points much longer than what the car drove between them is a
   /// wrong decision, not a loop it drove.
   double travelled_m = kUnknown;
+};
+
+/// Collects the online matcher's decisions (the lagged ones, then the newest at the end of a
+/// drive) as route points: a stay in the off-road state between two road decisions starts a
+/// new piece there (ROUTE.csv's `piece`) when it lasted `min_off_road_epochs` decisions (a
+/// single off-road decision between road ones is a wrong one, skipped like a fix far from
+/// every road).
+class RouteDecisions {
+ public:
+  explicit RouteDecisions(std::size_t min_off_road_epochs = 3)
+      : min_off_road_epochs_(min_off_road_epochs) {}
+  /// Adds a decision: a road match becomes a point; an off-road one marks a stay off the road;
+  /// one with neither (no road near, none yet) adds nothing.
+  void add(const OnlineMatch& m);
+  const std::vector<RoutePoint>& points() const { return points_; }
+  std::size_t size() const { return points_.size(); }
+
+ private:
+  std::vector<RoutePoint> points_;
+  std::size_t min_off_road_epochs_;
+  std::size_t off_road_epochs_ = 0;  ///< off-road decisions since the last point
 };
 
 /// When a point only a detour reaches is an outlier of the decisions, not a loop the car drove,
