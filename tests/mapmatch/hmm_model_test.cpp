@@ -73,3 +73,41 @@ TEST(HmmTransition, GivenAGyroTurnThenTheRoadsTurnIsComparedWithIt) {
 }
 
 }  // namespace nav::mapmatch
+
+namespace nav::mapmatch {
+
+TEST(
+    HmmOffRoad,
+    GivenTheDefaultsWhenTheFixIsGoodOrPoorThenOffTheRoadIsAsLikelyAsARoadFiveSigmaOrTwentyMetresAway) {
+  Observation o;
+  MatchConfig cfg;
+  o.sigma_m = 5.0;  // 5 sigma = 25 m: as likely as a road 25 m away (-12.5)
+  EXPECT_DOUBLE_EQ(offroadEmissionLogLikelihood(o, cfg), -12.5);
+  o.sigma_m = 3.0;  // 5 sigma = 15 m is less than the 20-m floor: as a road 20 m away
+  EXPECT_NEAR(offroadEmissionLogLikelihood(o, cfg), -0.5 * (20.0 / 3.0) * (20.0 / 3.0), 1e-12);
+  EXPECT_NEAR(offroadEmissionLogLikelihood(o, cfg),
+              emissionLogLikelihood(o, candidate(20.0, 0.0), false, cfg), 1e-12);
+}
+
+TEST(HmmPlausibleSpeed, GivenAThirtySecondGapWhenTheRouteOutrunsTheRoadClassThenItPaysTheExcess) {
+  using maps::RoadClass;
+  // GIVEN residential streets at both ends: 22 m/s x 30 s + 50 m slack = 710 m plausible
+  EXPECT_DOUBLE_EQ(implausibleSpeedLogLikelihood(700.0, RoadClass::kResidential,
+                                                 RoadClass::kResidential, 30.0, 50.0, 5.0),
+                   0.0);
+  EXPECT_DOUBLE_EQ(implausibleSpeedLogLikelihood(810.0, RoadClass::kResidential,
+                                                 RoadClass::kResidential, 30.0, 50.0, 5.0),
+                   -20.0);
+  // WHEN one end is a motorway (45 m/s): 1,400 m are plausible
+  EXPECT_DOUBLE_EQ(implausibleSpeedLogLikelihood(810.0, RoadClass::kResidential,
+                                                 RoadClass::kMotorway, 30.0, 50.0, 5.0),
+                   0.0);
+  // THEN without a time nothing is known, nothing is charged
+  EXPECT_DOUBLE_EQ(implausibleSpeedLogLikelihood(1e5, RoadClass::kService, RoadClass::kService,
+                                                 kUnknown, 50.0, 5.0),
+                   0.0);
+  EXPECT_LT(plausibleSpeedMps(RoadClass::kService), plausibleSpeedMps(RoadClass::kResidential));
+  EXPECT_LT(plausibleSpeedMps(RoadClass::kPrimary), plausibleSpeedMps(RoadClass::kMotorwayLink));
+}
+
+}  // namespace nav::mapmatch

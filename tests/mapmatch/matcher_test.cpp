@@ -141,6 +141,32 @@ TEST(Matcher, GivenJitterBackwardsOnATwoWayDeadEndWhenMatchedThenTheRouteIsTheSt
   EXPECT_EQ(path, "12345") << "a q b c d, no U-turn";
 }
 
+TEST(Matcher, GivenTwelveParallelRoadsWhenTheFixesAreFarApartInTimeThenMoreOfThemAreCandidates) {
+  // GIVEN twelve one-way streets side by side, 2 m apart, all within the search radius
+  GridDrawer g;
+  for (int k = 0; k < 12; ++k) {
+    g.node(100 + k, 0, 2.0 * k);
+    g.node(200 + k, 400, 2.0 * k);
+    g.road(10 + k, {100 + k, 200 + k}, maps::Oneway::kForward);
+  }
+  const maps::MemoryRoadNetwork net = g.build();
+  const EastNorth o0 = net.geometry(*test::edgeOf(net, 10, 100))[0];
+  const auto trace = [&](double gap_s) {
+    std::vector<Observation> obs(2);
+    obs[0].time_s = 0.0;
+    obs[0].position = {o0.east_m + 50.0, o0.north_m + 11.0};
+    obs[1].time_s = gap_s;
+    obs[1].position = {o0.east_m + 60.0, o0.north_m + 11.0};
+    return obs;
+  };
+  // WHEN the second fix comes 1 s, then 41 s after the first
+  const MatchResult close = matchTrace(net, trace(1.0));
+  const MatchResult sparse = matchTrace(net, trace(41.0));
+  // THEN 8 roads (and the off-road state) at 1 s, 8 + 40 / 10 = 12 roads at 41 s
+  EXPECT_EQ(close.epochs[1].candidates, 9u);
+  EXPECT_EQ(sparse.epochs[1].candidates, 13u);
+}
+
 TEST(Matcher, GivenATimeGapWhenTheCarDroveOnThenTheGapIsBridgedByRouting) {
   GridDrawer g;
   g.node(1, 0, 0);

@@ -17,7 +17,7 @@ double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p
                              const MatchConfig& cfg);
 
 /// The highest speed a car plausibly keeps on a road of class `c`, m/s (a legal limit with a
-/// margin; OSM's `maxspeed` is not in the map).
+/// margin; the edges do not carry the map's `maxspeed` yet).
 double plausibleSpeedMps(maps::RoadClass c);
 
 /// log-likelihood cost of a route of `route_m` between roads of classes `a` and `b` over
