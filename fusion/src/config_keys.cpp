@@ -238,6 +238,7 @@ std::vector<ConfigKey> mapMatchKeys() {
       NAV_CONFIG_KEY(map.match.odometer_beta_per_s),
       NAV_CONFIG_KEY(map.match.plausible_speed_slack_m),
       NAV_CONFIG_KEY(map.match.heading_sd_deg),
+      NAV_CONFIG_KEY(map.match.lane_width_m),
       NAV_CONFIG_KEY(map.match.tunnel_penalty),
       NAV_CONFIG_KEY(map.match.route_factor),
       NAV_CONFIG_KEY(map.match.route_slack_m),

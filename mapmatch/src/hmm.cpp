@@ -33,7 +33,8 @@ void HmmStepper::findCandidates(const Observation& o, double gap_s, std::vector<
       std::min(cfg_.search_radius_m, std::max(5.0 * o.sigma_m, cfg_.min_search_radius_m));
   net_.nearestEdges(o.position, radius, found_);
   const auto emission = [&](const maps::EdgeProjection& p) {
-    return emissionLogLikelihood(o, p, net_.edge(p.edge).tunnel, cfg_);
+    const maps::EdgeInfo& edge = net_.edge(p.edge);
+    return emissionLogLikelihood(o, p, edge.tunnel, cfg_, edge.lanes);
   };
   const auto better = [&](const maps::EdgeProjection& a, const maps::EdgeProjection& b) {
     return emission(a) > emission(b);
@@ -264,9 +265,22 @@ void HmmStepper::normalise(std::vector<Candidate>& cur) {
 namespace nav::mapmatch {
 
 double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
-                             const MatchConfig& cfg) {
-  const double z = p.distance_m / o.sigma_m;
-  double e = -0.5 * z * z;
+                             const MatchConfig& cfg, int lanes) {
+  double e = 0.0;
+  if (lanes <= 1 || cfg.lane_width_m <= 0.0) {
+    const double z = p.distance_m / o.sigma_m;
+    e = -0.5 * z * z;
+  } else {
+    // log of (1/n) sum_k N(cross - c_k; sigma), c_k the lane centres, relative to the peak.
+    const int n = std::min(lanes, maps::kMaxLanes);
+    const double cross = p.distance_m;  // the mixture is symmetric: the side does not matter
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double z = (cross - (k - 0.5 * (n - 1)) * cfg.lane_width_m) / o.sigma_m;
+      sum += std::exp(-0.5 * z * z);
+    }
+    e = std::log(std::max(sum / n, 1e-300));
+  }
   if (o.gps && tunnel) e -= cfg.tunnel_penalty;
   if (std::isfinite(o.heading_rad)) {
     const double sd =

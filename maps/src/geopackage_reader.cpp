@@ -139,6 +139,8 @@ void checkRoadNumbers(const std::string& path, const RoadRecord& r) {
   if (!std::isfinite(r.maxspeed_kph) || r.maxspeed_kph < 0.0 || r.maxspeed_kph > 1000.0) {
     throw bad("maxspeed_kph is not a speed limit");
   }
+  if (r.lanes < 0 || r.lanes > kMaxLanes)
+    throw bad("lanes is not a lane count (0.." + std::to_string(kMaxLanes) + ")");
 }
 
 /// Opens read-only and checks that this is a navigator map of our schema version.
@@ -194,7 +196,7 @@ bool meets(const RoadRecord& r, const GeoBox& box) {
 
 constexpr const char* kRoadColumns =
     "SELECT fid, geom, way_id, node_ids, length_m, oneway, road_class, name, maxspeed_kph, "
-    "tunnel FROM roads";
+    "tunnel, lanes FROM roads";
 
 /// Every road, or those of `area`, into `data` (when `keep`) and the counts of `info`.
 void readRoads(Db& db, const std::optional<GeoBox>& area, bool keep, MapInfo& info,
@@ -229,6 +231,7 @@ void readRoads(Db& db, const std::optional<GeoBox>& area, bool keep, MapInfo& in
     r.name = std::string(q.text(7));
     r.maxspeed_kph = q.isNull(8) ? 0.0 : q.real(8);
     r.tunnel = q.int64(9) != 0;
+    r.lanes = static_cast<int>(q.isNull(10) ? 0 : q.int64(10));
     checkRoadNumbers(path, r);
     if (area && !meets(r, *area)) continue;
     if (r.tunnel) ++info.tunnels;

@@ -45,7 +45,7 @@ CREATE TABLE roads (
   fid INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL, geom LINESTRING,
   way_id INTEGER NOT NULL, node_ids TEXT NOT NULL, length_m REAL NOT NULL,
   oneway INTEGER NOT NULL, road_class TEXT NOT NULL, name TEXT, maxspeed_kph REAL,
-  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL, tunnel INTEGER NOT NULL);
+  from_node INTEGER NOT NULL, to_node INTEGER NOT NULL, tunnel INTEGER NOT NULL, lanes INTEGER);
 CREATE TABLE nodes (node_id INTEGER PRIMARY KEY NOT NULL, lat REAL NOT NULL, lon REAL NOT NULL);
 CREATE TABLE edges (
   edge_id INTEGER PRIMARY KEY NOT NULL, road_fid INTEGER NOT NULL, forward INTEGER NOT NULL,
@@ -165,7 +165,8 @@ class MapTables {
       : db_(db),
         road_(db,
               "INSERT INTO roads (fid, geom, way_id, node_ids, length_m, oneway, road_class, "
-              "name, maxspeed_kph, from_node, to_node, tunnel) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)"),
+              "name, maxspeed_kph, from_node, to_node, tunnel, lanes) VALUES "
+              "(?,?,?,?,?,?,?,?,?,?,?,?,?)"),
         rtree_(db, "INSERT INTO rtree_roads_geom VALUES (?,?,?,?,?)"),
         edge_(db, "INSERT INTO edges VALUES (?,?,?,?,?,?)"),
         node_(db, "INSERT OR IGNORE INTO nodes VALUES (?,?,?)") {}
@@ -186,6 +187,11 @@ class MapTables {
     }
     road_.bind(10, r.node_ids.front().value()).bind(11, r.node_ids.back().value());
     road_.bind(12, static_cast<std::int64_t>(r.tunnel));
+    if (r.lanes > 0) {
+      road_.bind(13, static_cast<std::int64_t>(r.lanes));
+    } else {
+      road_.bindNull(13);
+    }
     road_.step();
     rtree_.bind(1, fid_).bind(2, env[0]).bind(3, env[1]).bind(4, env[2]).bind(5, env[3]).step();
     edges(r);

@@ -105,6 +105,7 @@ void MemoryRoadNetwork::addRoad(const RoadRecord& r, std::uint32_t road,
     e.road = road;
     e.forward = forward;
     e.tunnel = r.tunnel;
+    e.lanes = static_cast<std::uint8_t>(r.lanes);
     e.reverse = EdgeIndex(static_cast<std::uint32_t>(edges_.size()));
     edges_.push_back(e);
     if (forward) {

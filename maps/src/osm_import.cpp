@@ -29,6 +29,7 @@ struct RawWay {
   RoadClass road_class;
   std::string name;
   double maxspeed_kph;
+  int lanes;
   bool tunnel;
 };
 
@@ -48,6 +49,14 @@ Oneway onewayOf(const osmium::TagList& tags, RoadClass cls) {
   if (isOneOf(tags["junction"], {"roundabout", "circular"})) return Oneway::kForward;
   if (cls == RoadClass::kMotorway || cls == RoadClass::kMotorwayLink) return Oneway::kForward;
   return Oneway::kBoth;
+}
+
+/// OSM `lanes`: a whole number of lanes, 1..kMaxLanes (the first of "2;3"), else 0 (unknown).
+int lanesOf(const char* v) {
+  if (!v) return 0;
+  int n = 0;
+  const auto r = std::from_chars(v, v + std::strlen(v), n);
+  return r.ec == std::errc() && n >= 1 && n <= kMaxLanes ? n : 0;
 }
 
 double maxspeedOf(const char* v) {
@@ -159,6 +168,7 @@ class RoadHandler : public osmium::handler::Handler {
     const char* name = w.tags()["name"];
     cur.name = name ? name : (w.tags()["ref"] ? w.tags()["ref"] : "");
     cur.maxspeed_kph = maxspeedOf(w.tags()["maxspeed"]);
+    cur.lanes = lanesOf(w.tags()["lanes"]);
     cur.tunnel = isOneOf(w.tags()["tunnel"], {"yes", "building_passage", "covered"}) ||
                  isOneOf(w.tags()["covered"], {"yes"});
     for (const osmium::NodeRef& nr : w.nodes()) {
@@ -310,6 +320,7 @@ RoadNetworkData importOsm(const std::string& path, const OsmImportOptions& opt,
       r.road_class = w.road_class;
       r.name = w.name;
       r.maxspeed_kph = w.maxspeed_kph;
+      r.lanes = w.lanes;
       r.tunnel = w.tunnel;
       out.roads.push_back(std::move(r));
       start = i;

@@ -51,7 +51,7 @@ TEST_F(JsonSummary, GivenAMapATraceAndADriveLogWhenInspectedAsJsonThenEachSaysWh
   ASSERT_EQ(map.exit_code, 0) << map.errors;
   EXPECT_EQ(map.json["kind"], "map");
   EXPECT_EQ(numberAt(map.json, "/roads"), numberAt(import_, "/roads"));
-  EXPECT_EQ(numberAt(map.json, "/schema_version"), 2.0);
+  EXPECT_EQ(numberAt(map.json, "/schema_version"), 3.0);
 
   const JsonResult trace =
       runJson(navigator() + " inspect --json " + dataPath("kubicka/00000000.nmea"));

@@ -111,3 +111,30 @@ TEST(HmmPlausibleSpeed, GivenAThirtySecondGapWhenTheRouteOutrunsTheRoadClassThen
 }
 
 }  // namespace nav::mapmatch
+
+namespace nav::mapmatch {
+
+TEST(HmmLanes, GivenAThreeLaneRoadWhenTheFixIsInItsOuterLaneThenItIsAMixtureOverTheLanes) {
+  Observation o;
+  o.sigma_m = 3.0;
+  const MatchConfig cfg;  // lanes 3.5 m wide
+  // GIVEN one lane (or none known): the plain Gaussian
+  EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(3.5, 0.0), false, cfg, 1),
+                   emissionLogLikelihood(o, candidate(3.5, 0.0), false, cfg));
+  EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(3.5, 0.0), false, cfg, 0),
+                   -0.5 * (3.5 / 3.0) * (3.5 / 3.0));
+  // WHEN the road has three lanes (centres -3.5, 0, 3.5 m) and the fix is 3.5 m off its line
+  const auto g = [](double d) { return std::exp(-0.5 * (d / 3.0) * (d / 3.0)); };
+  const double three = emissionLogLikelihood(o, candidate(3.5, 0.0), false, cfg, 3);
+  // THEN it is log((g(7) + g(3.5) + g(0)) / 3) = -0.646: likelier than 3.5 m off a one-lane
+  // road (-0.681), less likely than on a one-lane road's line (0: a third of the cars are in
+  // that lane); 20 m off a six-lane road is far likelier than 20 m off a one-lane one
+  EXPECT_NEAR(three, std::log((g(7.0) + g(3.5) + g(0.0)) / 3.0), 1e-12);
+  EXPECT_NEAR(three, -0.646, 1e-3);
+  EXPECT_GT(three, emissionLogLikelihood(o, candidate(3.5, 0.0), false, cfg, 1));
+  EXPECT_LT(three, emissionLogLikelihood(o, candidate(0.0, 0.0), false, cfg, 1));
+  EXPECT_GT(emissionLogLikelihood(o, candidate(20.0, 0.0), false, cfg, 6),
+            emissionLogLikelihood(o, candidate(20.0, 0.0), false, cfg, 1) + 10.0);
+}
+
+}  // namespace nav::mapmatch

@@ -186,6 +186,40 @@ TEST(GeoPackage, GivenAnImportedMapWhenReadBackThenEveryRoadIsIdentical) {
   EXPECT_NE(info.attribution.find("OpenStreetMap contributors"), std::string::npos);
 }
 
+TEST(OsmImport, GivenWaysTaggedWithLanesWhenImportedThenTheMapKeepsTheCountAndGdalSeesIt) {
+  // GIVEN four ways: lanes=3 (one-way), lanes=2;3 (a list: its first), lanes=wide (not a
+  // count), and none
+  TempDir dir;
+  std::string xml = "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n";
+  for (int i = 0; i < 8; ++i) {
+    xml += "<node id='" + std::to_string(i + 1) + "' lat='43.7' lon='" +
+           std::to_string(7.4 + 0.001 * i) + "' version='1'/>\n";
+  }
+  const char* lanes[] = {"<tag k='lanes' v='3'/><tag k='oneway' v='yes'/>",
+                         "<tag k='lanes' v='2;3'/>", "<tag k='lanes' v='wide'/>", ""};
+  for (int w = 0; w < 4; ++w) {
+    xml += "<way id='" + std::to_string(10 + w) + "' version='1'><nd ref='" +
+           std::to_string(2 * w + 1) + "'/><nd ref='" + std::to_string(2 * w + 2) +
+           "'/><tag k='highway' v='primary'/>" + lanes[w] + "</way>\n";
+  }
+  const std::string osm = dir.write("lanes.osm", xml + "</osm>\n");
+  // WHEN imported and read back
+  const std::string map = dir.file("lanes.gpkg");
+  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " + osm + " --out " + map).exit_code,
+            0);
+  const RoadNetworkData back = readGeoPackage(map);
+  ASSERT_EQ(back.roads.size(), 4u);
+  // THEN the counts are 3, 2, unknown, unknown; the edges carry them; GDAL reads the column
+  EXPECT_EQ(back.roads[0].lanes, 3);
+  EXPECT_EQ(back.roads[1].lanes, 2);
+  EXPECT_EQ(back.roads[2].lanes, 0);
+  EXPECT_EQ(back.roads[3].lanes, 0);
+  const MemoryRoadNetwork net(back);
+  EXPECT_EQ(net.edge(EdgeIndex(0)).lanes, 3);
+  const auto ogr = runCommand("ogrinfo -ro -al -q -where \"way_id = 10\" " + map + " roads");
+  EXPECT_NE(ogr.output.find("lanes (Integer64) = 3"), std::string::npos) << ogr.output;
+}
+
 TEST(OsmImport, GivenATruncatedFileWhenImportedThenExit2AndNothingIsLeftBehind) {
   TempDir dir;
   const std::string cut = dir.file("cut.osm.pbf");
@@ -230,7 +264,7 @@ TEST(InspectMap, GivenTheMonacoMapWhenInspectedThenCountsLengthsAndExtentArePrin
             0);
   const auto r = runCommand(navigator() + " inspect " + map);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("schema version: 2"), std::string::npos);
+  EXPECT_NE(r.output.find("schema version: 3"), std::string::npos);
   EXPECT_NE(r.output.find("motorway"), std::string::npos);
   EXPECT_NE(r.output.find("extent: lat 43.7"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("OpenStreetMap contributors"), std::string::npos);

@@ -12,9 +12,12 @@ namespace nav::mapmatch {
 /// log p(observation | car on candidate `p`): Gaussian in the distance to the road in units of
 /// the fix's sigma, and in the observed heading against the road's bearing (sd: the
 /// observation's, else MatchConfig::heading_sd_deg); a GPS fix on a tunnel edge costs
-/// MatchConfig::tunnel_penalty (no satellites in a tunnel).
+/// MatchConfig::tunnel_penalty (no satellites in a tunnel). A road of `lanes` lanes (the map's
+/// `lanes`, 0 or 1: one) is a mixture over them: the car is in any of its lanes, equally
+/// likely, MatchConfig::lane_width_m apart and centred on the road's line: a fix in the outer
+/// lane of a wide road is not taken for one far off its line.
 double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
-                             const MatchConfig& cfg);
+                             const MatchConfig& cfg, int lanes = 1);
 
 /// The highest speed a car plausibly keeps on a road of class `c`, m/s (a legal limit with a
 /// margin; the edges do not carry the map's `maxspeed` yet).

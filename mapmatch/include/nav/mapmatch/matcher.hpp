@@ -50,6 +50,8 @@ struct MatchConfig {
   /// have driven.
   double plausible_speed_slack_m = 50.0;
   double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
+  /// Width of a lane, for the roads whose lanes the map knows (0: every road is its line).
+  double lane_width_m = 3.5;
   /// Log-probability cost of a tunnel candidate for a GPS fix (receivers see no satellites in
   /// tunnels; a fix says the car is not in one).
   double tunnel_penalty = 6.0;

@@ -14,7 +14,7 @@
 namespace nav::maps {
 
 /// Schema version written by this build; readers refuse any other.
-inline constexpr int kMapSchemaVersion = 2;
+inline constexpr int kMapSchemaVersion = 3;
 
 /// What `navigator inspect MAP.gpkg` reports.
 struct MapInfo {

@@ -28,6 +28,9 @@ enum class RoadClass : std::uint8_t {
 
 inline constexpr std::size_t kRoadClassCount = static_cast<std::size_t>(RoadClass::kCount);
 
+/// The most lanes a road may have in the map (OSM `lanes` above it is taken for a tagging error).
+inline constexpr int kMaxLanes = 16;
+
 /// The OSM `highway` value of a class ("motorway", "primary_link", ...).
 std::string_view roadClassName(RoadClass c);
 /// The class of an OSM `highway` value, or nullopt when a car does not drive it (footway,

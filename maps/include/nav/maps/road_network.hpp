@@ -27,6 +27,8 @@ struct EdgeInfo {
   EdgeIndex reverse;       ///< the same road the other way, if drivable (else itself)
   bool has_reverse = false;
   bool tunnel = false;  ///< no sky: a GPS fix is evidence against it
+  /// Lanes across the road (OSM `lanes`: both directions of a two-way road), 0 when not tagged.
+  std::uint8_t lanes = 0;
 };
 
 /// Where a point falls on an edge.

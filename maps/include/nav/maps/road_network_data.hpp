@@ -27,6 +27,7 @@ struct RoadRecord {
   RoadClass road_class = RoadClass::kUnclassified;
   std::string name;
   double maxspeed_kph = 0.0;  ///< 0 when not tagged
+  int lanes = 0;              ///< OSM `lanes`: both directions of a two-way road; 0 when not tagged
   bool tunnel = false;        ///< tunnel=yes (or building_passage, covered): no GPS inside
 };
 
