@@ -159,6 +159,9 @@ int runEval(const Argv& argv) {
     std::cout << kHelp << args.optionsHelp();
     return 0;
   }
+  if (args.has("config") && !args.has("every")) {
+    throw UsageError("option --config sets the matcher of --every; give --every too");
+  }
   if (args.has("every") || args.has("gps")) {
     const bool json_every = args.has("json");
     const nlohmann::json j = evalEvery(args, json_every);

@@ -46,6 +46,28 @@ TEST_F(JsonSummary, GivenAMatchWhenAskedForJsonThenItHoldsTheTextsCounts) {
   EXPECT_EQ(readFile(dir_.file("a.csv")), readFile(dir_.file("b.csv")));
 }
 
+TEST_F(JsonSummary, GivenAMatcherConfigWhenMatchedThenItsKeysApplyAndABadOneIsRefused) {
+  const std::string base = navigator() + " match --json --map " + map_ + " --gps " +
+                           dataPath("kubicka/00000000.nmea") + " --route-out " +
+                           dir_.file("c.csv") + " --config ";
+  // GIVEN a config that turns the off-road state off and one that narrows the search to 1 m
+  const JsonResult no_off = runJson(base + dir_.write("off.cfg", "map.match.offroad_sigmas = 0\n"));
+  ASSERT_EQ(no_off.exit_code, 0) << no_off.errors;
+  EXPECT_EQ(numberAt(no_off.json, "/off_road"), 0.0);
+  EXPECT_EQ(numberAt(no_off.json, "/matched"), 1500.0);
+  const JsonResult narrow =
+      runJson(base + dir_.write("narrow.cfg", "map.match.search_radius_m = 1\n"));
+  ASSERT_EQ(narrow.exit_code, 0) << narrow.errors;
+  // THEN the narrow search leaves most fixes off every road (the fixes are metres off it)
+  EXPECT_LT(numberAt(narrow.json, "/matched"), 1000.0);
+  // AND an unknown key is exit 2 with the file and the line
+  const CommandResult bad =
+      runCommand("(" + base + dir_.write("bad.cfg", "# matcher\nmap.match.no_such_key = 1\n") +
+                 "; echo rc=$?)");
+  EXPECT_NE(bad.output.find("rc=2"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("bad.cfg:2"), std::string::npos) << bad.output;
+}
+
 TEST_F(JsonSummary, GivenAMapATraceAndADriveLogWhenInspectedAsJsonThenEachSaysWhatItIs) {
   const JsonResult map = runJson(navigator() + " inspect --json " + map_);
   ASSERT_EQ(map.exit_code, 0) << map.errors;
