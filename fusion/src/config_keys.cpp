@@ -256,6 +256,7 @@ std::vector<ConfigKey> mapMatchKeys() {
       NAV_CONFIG_KEY(map.match.offroad_per_s),
       NAV_CONFIG_KEY(map.match.offroad_break_min_epochs),
       NAV_CONFIG_KEY(map.match.spike_sigmas),
+      NAV_CONFIG_KEY(map.match.spike_max_gap_s),
       NAV_CONFIG_KEY(map.match.ambiguous_below_confidence),
       NAV_CONFIG_KEY(map.match.ambiguous_second_ratio),
   };

@@ -73,13 +73,18 @@ void HmmStepper::accumulate(const Candidate& p, int i, Candidate& c, double tran
   c.forward = logSumExp(c.forward, p.forward + transition + c.emission);
 }
 
-double HmmStepper::routeBoundM(const Observation& a, const Observation& b, double moved_m) const {
+double HmmStepper::routeBoundM(const Observation& a, const Observation& b, double moved_m,
+                               bool odometer) const {
   const double straight =
       std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
   double bound = cfg_.route_factor * moved_m + cfg_.route_slack_m;
   if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-    bound = std::min(
-        bound, std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m));
+    const double by_time =
+        std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m);
+    // The odometer's distance bounds the route; the straight line does not: over a long gap
+    // the car may have driven round an interchange's loop far longer than twice it. Then the
+    // time at the top speed bounds it (and the plausible speed per road class weighs it).
+    bound = odometer ? std::min(bound, by_time) : std::max(bound, by_time);
   }
   return bound;
 }
@@ -155,7 +160,7 @@ Motion HmmStepper::motionBetween(const Observation& a, const Observation& b, dou
 Link HmmStepper::roadLinks(const Observation& a, const Observation& b, bool odometer,
                            const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                            const Motion& motion) {
-  const double bound = routeBoundM(a, b, motion.moved_m);
+  const double bound = routeBoundM(a, b, motion.moved_m, odometer);
   budgeted_ = cfg_.max_settled_per_s > 0.0;
   const double budget_s = std::isfinite(motion.gap_s) ? std::max(motion.gap_s, 1.0) : 1.0;
   budget_left_ = budgeted_ ? static_cast<std::size_t>(cfg_.max_settled_per_s * budget_s) : 0;

@@ -67,7 +67,8 @@ class HmmStepper {
                  const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                  const Motion& motion);
   /// How far a route between the two epochs may be searched.
-  double routeBoundM(const Observation& a, const Observation& b, double moved_m) const;
+  double routeBoundM(const Observation& a, const Observation& b, double moved_m,
+                     bool odometer) const;
   /// Links every candidate of `cur` reachable forward from `prev`; false if none is.
   bool forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                    const Motion& motion, const maps::RouteOptions& options, double extra_cost);

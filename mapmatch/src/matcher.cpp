@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "hmm.hpp"
@@ -39,10 +40,14 @@ namespace {
 /// Seconds from epoch `a` to `b` (NaN without times).
 double gapS(const Observation& a, const Observation& b) { return b.time_s - a.time_s; }
 
-/// Multipath spikes: a fix far from both neighbours while they agree with each other.
-std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_sigmas) {
+/// Multipath spikes: a fix far from both neighbours while they agree with each other. Only
+/// between neighbours at most `max_gap_s` away in time (or untimed): across longer gaps the
+/// road bends between them and the midpoint says nothing of where the car was.
+std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_sigmas,
+                             double max_gap_s) {
   std::vector<bool> spike(obs.size(), false);
   for (std::size_t t = 1; t + 1 < obs.size(); ++t) {
+    if (gapS(obs[t - 1], obs[t]) > max_gap_s || gapS(obs[t], obs[t + 1]) > max_gap_s) continue;
     const EastNorth& a = obs[t - 1].position;
     const EastNorth& p = obs[t].position;
     const EastNorth& b = obs[t + 1].position;
@@ -68,7 +73,7 @@ class OfflineDecoder {
   }
 
   MatchResult run() {
-    const std::vector<bool> spike = findSpikes(obs_, cfg_.spike_sigmas);
+    const std::vector<bool> spike = findSpikes(obs_, cfg_.spike_sigmas, cfg_.spike_max_gap_s);
     std::optional<std::size_t> prev;
     for (std::size_t t = 0; t < obs_.size(); ++t) {
       if (spike[t]) {
@@ -146,7 +151,8 @@ class OfflineDecoder {
       const MatchedEpoch& m = res_.epochs[t];
       if (m.offroad && !points.empty()) ++off;
       if (!m.matched) continue;
-      points.push_back({m.edge, m.offset_m, off >= cfg_.offroad_break_min_epochs});
+      points.push_back(
+          {m.edge, m.offset_m, off >= cfg_.offroad_break_min_epochs, kUnknown, obs_[t].time_s});
       off = 0;
     }
     const double jitter =

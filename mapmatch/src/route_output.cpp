@@ -144,7 +144,9 @@ class PieceBuilder {
     const bool too_far_for_odometer =
         std::isfinite(driven) &&
         route_.distance_m > detour_.odometer_factor * driven + detour_.odometer_slack_m;
-    return route_.distance_m > detour_.straight_factor * straight + detour_.straight_slack_m ||
+    const bool long_gap = m.time_s - ref.time_s > detour_.straight_max_gap_s;  // false if NaN
+    return (!long_gap &&
+            route_.distance_m > detour_.straight_factor * straight + detour_.straight_slack_m) ||
            too_far_for_odometer;
   }
 

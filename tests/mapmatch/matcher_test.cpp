@@ -167,6 +167,58 @@ TEST(Matcher, GivenTwelveParallelRoadsWhenTheFixesAreFarApartInTimeThenMoreOfThe
   EXPECT_EQ(sparse.epochs[1].candidates, 13u);
 }
 
+namespace {
+
+/// A hairpin: up a street 400 m north, 100 m east, and 400 m back south; nothing joins its two
+/// legs at the bottom. Returns the network and its drawing's origin.
+maps::MemoryRoadNetwork hairpin() {
+  GridDrawer g;
+  g.node(1, 0, 0);
+  g.node(2, 0, 400);
+  g.node(3, 100, 400);
+  g.node(4, 100, 0);
+  g.road(10, {1, 2});
+  g.road(11, {2, 3});
+  g.road(12, {3, 4});
+  return g.build();
+}
+
+std::vector<Observation> fixesAt(const maps::MemoryRoadNetwork& net,
+                                 std::initializer_list<std::array<double, 3>> tne) {
+  const EastNorth o = net.geometry(*test::edgeOf(net, 10, 1))[0];
+  std::vector<Observation> obs;
+  for (const auto& [t, e, n] : tne) {
+    Observation x;
+    x.time_s = t;
+    x.position = {o.east_m + e, o.north_m + n};
+    obs.push_back(x);
+  }
+  return obs;
+}
+
+}  // namespace
+
+TEST(Matcher,
+     GivenSparseFixesRoundAHairpinWhenMatchedThenTheLoopIsRoutedNotBrokenOrTakenForASpike) {
+  const maps::MemoryRoadNetwork net = hairpin();
+  // GIVEN a fix on each leg, 60 s apart: 100 m apart in a straight line, 900 m by road
+  const MatchResult legs = matchTrace(net, fixesAt(net, {{0, 1, 20}, {60, 99, 20}}));
+  // THEN one piece (the straight line does not bound a route over a long gap; the time does)
+  EXPECT_EQ(legs.breaks, 0u);
+  ASSERT_EQ(legs.pieces.size(), 1u);
+  EXPECT_EQ(legs.pieces[0].edges.size(), 3u);
+  // GIVEN one more fix at the top, 60 s from each: 200 m off its neighbours' midpoint
+  const MatchResult top =
+      matchTrace(net, fixesAt(net, {{0, 1, 200}, {60, 50, 399}, {120, 99, 200}}));
+  // THEN it is matched, not left out as a multipath spike
+  EXPECT_EQ(top.spikes, 0u);
+  EXPECT_TRUE(top.epochs[1].matched);
+  // WHEN the same three fixes come a second apart, the middle one is a spike (no car does that)
+  const MatchResult quick =
+      matchTrace(net, fixesAt(net, {{0, 1, 200}, {1, 50, 399}, {2, 99, 200}}));
+  EXPECT_EQ(quick.spikes, 1u);
+}
+
 TEST(Matcher, GivenATimeGapWhenTheCarDroveOnThenTheGapIsBridgedByRouting) {
   GridDrawer g;
   g.node(1, 0, 0);

@@ -42,7 +42,7 @@ struct MatchConfig {
   /// The scale grows with the time between the epochs beyond a second, by this much per
   /// second (the straight line, and to a lesser degree the odometer, tell less of the route
   /// the longer the gap)...
-  double beta_per_s = 0.0;
+  double beta_per_s = 0.5;
   double odometer_beta_per_s = 0.0;
   /// A route longer than the plausible speed of its end roads' classes allows over the gap
   /// (maps::plausibleSpeedMps, plus this slack) costs its excess / beta on top: sparse fixes
@@ -99,6 +99,9 @@ struct MatchConfig {
   /// A fix further than this many sigma (plus half their spacing) from the midpoint of its two
   /// neighbours is a multipath spike: left unmatched (offline matching).
   double spike_sigmas = 4.0;
+  /// ... judged only where both neighbours are at most this many seconds away (sparse fixes
+  /// on a bending road are not spikes).
+  double spike_max_gap_s = 10.0;
   /// An online match is ambiguous when its filtered posterior is below this, or when the
   /// runner-up has more than `ambiguous_second_ratio` of it.
   double ambiguous_below_confidence = 0.7;

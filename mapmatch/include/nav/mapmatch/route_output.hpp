@@ -25,6 +25,9 @@ struct RoutePoint {
   /// a route between two points much longer than what the car drove between them is a
   /// wrong decision, not a loop it drove.
   double travelled_m = kUnknown;
+  /// When the car was there (kUnknown if not known): across a long gap the straight line says
+  /// little of the route, and DetourRule::straight_max_gap_s lifts its rule.
+  double time_s = kUnknown;
 };
 
 /// Collects the online matcher's decisions (the lagged ones, then the newest at the end of a
@@ -54,6 +57,9 @@ struct DetourRule {
   /// A route longer than straight_factor x the straight line + straight_slack_m is a detour...
   double straight_factor = 3.0;
   double straight_slack_m = 60.0;
+  /// ... between points at most this far apart in time (or untimed): over a longer gap a
+  /// loop much longer than the straight line is a route the car may well have driven.
+  double straight_max_gap_s = 30.0;
   /// ... and, with an odometer, one longer than odometer_factor x the distance driven +
   /// odometer_slack_m.
   double odometer_factor = 2.0;
