@@ -3,6 +3,10 @@
 
 Usage: eval_newson_krumm.py GPS_DATA_TXT [NAVIGATOR] [BELLEVUE_OSM]
 
+Then, for sparse fixes: the 1-Hz match is taken as the reference route and `navigator eval
+--every 10,30,60,120` matches every N-th fix from every offset against it (a consistency check:
+the reference is the matcher's own, not the authors' ground truth).
+
 The GPS file is Microsoft Research's, for research use only: it is not in this repository; pass
 its path. Fixes with 0-based index 1068-2477 (file lines 1070-2479) lie inside the Bellevue OSM
 extract (tests/data/graphhopper/bellevue.osm.gz). The authors' route ids refer to their own
@@ -54,6 +58,16 @@ def main():
               f"{len(pieces)} piece(s)")
         print(f"distance to road: median {statistics.median(dist):.2f} m, "
               f"95th pct {dist[int(0.95 * (len(dist) - 1))]:.2f} m, max {dist[-1]:.2f} m")
+        nodes = list(csv.DictReader(open(route)))
+        reference = os.path.join(tmp, "reference.csv")
+        with open(reference, "w") as out:
+            out.write("from_node_id,to_node_id\n")
+            for a, b in zip(nodes, nodes[1:]):
+                if a["piece"] == b["piece"] and a["osm_node_id"] != b["osm_node_id"]:
+                    out.write(f"{a['osm_node_id']},{b['osm_node_id']}\n")
+        print("sparse fixes against the 1-Hz match:")
+        subprocess.run([nav, "eval", "--map", gpkg, "--gps", gpx, "--gt-route", reference,
+                        "--every", "10,30,60,120"], check=True)
 
 
 if __name__ == "__main__":
