@@ -170,7 +170,7 @@ TEST(Matcher, GivenTwelveParallelRoadsWhenTheFixesAreFarApartInTimeThenMoreOfThe
 namespace {
 
 /// A hairpin: up a street 400 m north, 100 m east, and 400 m back south; nothing joins its two
-/// legs at the bottom. Returns the network and its drawing's origin.
+/// legs at the bottom.
 maps::MemoryRoadNetwork hairpin() {
   GridDrawer g;
   g.node(1, 0, 0);
