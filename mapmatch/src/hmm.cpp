@@ -200,12 +200,10 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
   const Motion motion = motionBetween(a, b, moved_m, odometer, turn_rad);
   const Link road = roadLinks(a, b, odometer, prev, cur, motion);
   // The off-road state goes on beside the road links; where no road links, it carries the
-  // piece only for a car that was off the road already (else the piece breaks, as before).
+  // piece only for a car that was off the road already (else the piece breaks, as before:
+  // nothing in `cur` was linked).
   const bool was_off = !prev.empty() && prev.back().offroad && prev.back().score == 0.0;
-  if (road == Link::kNone && !was_off) {
-    for (Candidate& c : cur) c.score = c.forward = kNegInf;
-    return Link::kNone;
-  }
+  if (road == Link::kNone && !was_off) return Link::kNone;
   const bool off = offroadPass(a, b, prev, cur, motion);
   if (road != Link::kNone) return road;
   return off ? Link::kOffRoad : Link::kNone;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
 
 #include "hmm.hpp"
@@ -145,20 +144,16 @@ class OfflineDecoder {
     decide(piece_epochs_.size() - 1, best);
     // The route: shortest paths between consecutive matched epochs; a stay off the road
     // breaks it (the car left the network there and came back).
-    std::vector<RoutePoint> points;
-    std::size_t off = 0;
+    RouteDecisions route(cfg_.offroad_break_min_epochs);
     for (std::size_t t : piece_epochs_) {
       const MatchedEpoch& m = res_.epochs[t];
-      if (m.offroad && !points.empty()) ++off;
-      if (!m.matched) continue;
-      points.push_back(
-          {m.edge, m.offset_m, off >= cfg_.offroad_break_min_epochs, kUnknown, obs_[t].time_s});
-      off = 0;
+      if (m.offroad) route.offRoad();
+      if (m.matched) route.onRoad({m.edge, m.offset_m, false, kUnknown, obs_[t].time_s});
     }
     const double jitter =
         std::max(cfg_.backtrack_tolerance_m, 2.0 * cfg_.min_search_radius_m / 5.0);
     for (RoutePiece& rp :
-         routeThrough(net_, points, jitter, cfg_.route_factor * 1e4 + cfg_.route_slack_m)) {
+         routeThrough(net_, route.points(), jitter, cfg_.route_factor * 1e4 + cfg_.route_slack_m)) {
       res_.pieces.push_back(std::move(rp));
     }
     std::vector<Candidate>().swap(cand_[last]);  // the piece is done: its last epoch too

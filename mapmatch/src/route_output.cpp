@@ -10,9 +10,17 @@
 namespace nav::mapmatch {
 
 void RouteDecisions::add(const OnlineMatch& m) {
-  if (m.offroad && !points_.empty()) ++off_road_epochs_;
-  if (!m.matched) return;
-  points_.push_back({m.edge, m.offset_m, off_road_epochs_ >= min_off_road_epochs_, m.travelled_m});
+  if (m.offroad) offRoad();
+  if (m.matched) onRoad({m.edge, m.offset_m, false, m.travelled_m});
+}
+
+void RouteDecisions::offRoad() {
+  if (!points_.empty()) ++off_road_epochs_;
+}
+
+void RouteDecisions::onRoad(RoutePoint p) {
+  p.break_before = p.break_before || off_road_epochs_ >= min_off_road_epochs_;
+  points_.push_back(p);
   off_road_epochs_ = 0;
 }
 

@@ -37,11 +37,15 @@ struct RoutePoint {
 /// every road).
 class RouteDecisions {
  public:
-  explicit RouteDecisions(std::size_t min_off_road_epochs = 3)
+  explicit RouteDecisions(std::size_t min_off_road_epochs = MatchConfig{}.offroad_break_min_epochs)
       : min_off_road_epochs_(min_off_road_epochs) {}
   /// Adds a decision: a road match becomes a point; an off-road one marks a stay off the road;
   /// one with neither (no road near, none yet) adds nothing.
   void add(const OnlineMatch& m);
+  /// An off-road decision (one before the first point counts for nothing).
+  void offRoad();
+  /// A road decision: `p`, a new piece when the stay off the road before it was long enough.
+  void onRoad(RoutePoint p);
   const std::vector<RoutePoint>& points() const { return points_; }
   std::size_t size() const { return points_.size(); }
 
