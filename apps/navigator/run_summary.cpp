@@ -50,10 +50,10 @@ void printHeadingAndCompass(const RunReport& r) {
   std::printf(
       "compass readings: %zu: fused %zu, calibration only %zu, held (no turn) %zu, rejected: "
       "gate %zu, magnitude %zu, disturbance %zu; magnetization changes %zu, recalibrations %zu, "
-      "inconsistent calibrations refitted %zu\n",
+      "learning fits %zu (outliers in the last %zu), calibrations revised by them %zu\n",
       d.samples.compass, c.fused, c.calibration_only, c.held_unobservable, c.rejected_gate,
-      c.rejected_magnitude, c.rejected_disturbance, c.relearned, c.recalibrations,
-      c.consistency_failures);
+      c.rejected_magnitude, c.rejected_disturbance, c.relearned, c.recalibrations, c.learning_fits,
+      c.refit_outliers, c.revisions);
 }
 
 void printGpsAndStandstill(const RunReport& r) {
@@ -179,7 +179,9 @@ nlohmann::json engineJson(const RunReport& r) {
             {"rejected_disturbance", c.rejected_disturbance},
             {"relearned", c.relearned},
             {"recalibrations", c.recalibrations},
-            {"consistency_failures", c.consistency_failures},
+            {"learning_fits", c.learning_fits},
+            {"learning_outliers", c.refit_outliers},
+            {"revisions", c.revisions},
             {"state", fusion::compassStateName(d.compass_state)},
             {"calibrated_at_s", relTime(d.compass_calibrated_at_s, t0)}}},
           {"gps",

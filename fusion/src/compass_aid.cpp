@@ -30,33 +30,43 @@ CompassAid::CompassAid(const CompassConfig& cfg, double declination_deg)
     : cfg_(cfg),
       declination_rad_(degToRad(declination_deg)),
       calibration_(cfg.calibration),
+      learner_(cfg.learn),
       disturbance_(cfg.disturbance) {}
 
 void CompassAid::setDeclinationDeg(double d) { declination_rad_ = degToRad(d); }
 
-bool CompassAid::turnedSinceFusion(const NavFilter& filter) const {
-  // The gyro's rotation since the last fused reading, with today's bias.
-  return std::abs(filter.rotationSince(*rotation_at_fusion_)) >=
-         degToRad(cfg_.uncalibrated_min_turn_deg);
-}
-
-bool CompassAid::teachesGyro(const NavFilter& filter) const {
-  if (calibrated() || !cfg_.learning_keeps_gyro) return true;
-  // Part-way through learning, once several sectors are seen and the offsets are roughly known.
-  const double lim = cfg_.teach_gyro_offset_sd_frac * models::compassAmplitude(filter.state());
-  const NavMatrix& P = filter.covariance();
-  return calibration_.sectorsSeen() >= cfg_.teach_gyro_from_sectors &&
-         P(kMagOffX, kMagOffX) < lim * lim && P(kMagOffY, kMagOffY) < lim * lim;
-}
-
 double CompassAid::noiseSd(const NavFilter& filter) const {
-  const double sigma = cfg_.noise_frac * models::compassAmplitude(filter.state());
-  return calibrated() ? sigma : sigma * cfg_.uncalibrated_noise_factor;
+  const double amp = calibrated() || !learner_.last()
+                         ? models::compassAmplitude(filter.state())
+                         : 0.5 * (learner_.last()->x(kMagAmpX) + learner_.last()->x(kMagAmpY));
+  return cfg_.noise_frac * std::max(amp, 1e-9);
+}
+
+void CompassAid::startLearning(const NavFilter& filter, const Eigen::Vector4d& calibration,
+                               double offset_sd, double amp_sd, bool heading_prior) {
+  CompassFitPriors p;
+  const NavVector& x = filter.state();
+  const NavMatrix& P = filter.covariance();
+  p.mean(kFitBias) = x(kGyroBias);
+  p.var(kFitBias) = std::max(P(kGyroBias, kGyroBias), 1e-14);
+  p.mean.segment<4>(kFitOffX) = calibration;
+  p.var.segment<4>(kFitOffX) << offset_sd * offset_sd, offset_sd * offset_sd, amp_sd * amp_sd,
+      amp_sd * amp_sd;
+  // A state the filter does not estimate is held by a tiny variance.
+  const ActiveStates& a = filter.active();
+  p.mean(kFitScale) = a.gyro_scale ? x(kGyroScale) : 0.0;
+  p.var(kFitScale) = a.gyro_scale ? std::max(P(kGyroScale, kGyroScale), 1e-14) : 1e-14;
+  p.mean(kFitBiasRate) = a.bias_rate ? x(kGyroBiasRate) : 0.0;
+  p.var(kFitBiasRate) = a.bias_rate ? std::max(P(kGyroBiasRate, kGyroBiasRate), 1e-20) : 1e-20;
+  p.var.segment<4>(kFitStep0).setConstant(1e-12);
+  learner_.start(p, heading_prior);
+  calibration_.startLearning();
 }
 
 CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavFilter& filter) {
   // Default calibration: no body magnetization, a circle through the first reading.
   const double amp = std::max(z.norm(), 1e-9);
+  start_amplitude_ = amp;
   const double off_sd = cfg_.initial_offset_sd_frac * amp;
   const double amp_sd = cfg_.initial_amp_sd_frac * amp;
   const Eigen::Vector4d cal(0.0, 0.0, amp, amp);
@@ -65,11 +75,12 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
           .asDiagonal();
   filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, cal, Pc);
   filter.activateCompass();
-  calibration_.startLearning();
+  startLearning(filter, cal, off_sd, amp_sd, false);
   if (filter.headingKnown()) return {MeasurementStatus::kCalibrationOnly, std::nullopt};
-  // eq. 3 with the default calibration, plus declination. The heading's error is the
-  // calibration's error seen through atan2: P_theta,cal = J P_cal, so the heading stays honestly
-  // uncertain until turns make the calibration observable.
+  // eq. 3 with the default calibration, plus declination: the learning fit of this one
+  // reading. The heading's error is the calibration's error seen through atan2:
+  // P_theta,cal = J P_cal, so the heading stays honestly uncertain until turns make the
+  // calibration observable.
   const NavVector& x = filter.state();
   const double theta = models::compassMagneticHeading(x, z) + declination_rad_;
   const Eigen::Matrix<double, 1, 4> J = headingSensitivity(x, z);
@@ -83,7 +94,7 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
   v << theta, cal;
   filter.startHeading(theta, P5(0, 0));
   filter.startStates<5>({kTheta, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, v, P5);
-  (void)time_s;
+  learner_.offer(time_s, z, filter);
   return {MeasurementStatus::kInitialized, std::nullopt};
 }
 
@@ -91,8 +102,8 @@ void CompassAid::forgetCalibrationTheFilterDropped(const NavFilter& filter) {
   if (calibration_.state() == CompassCalibrationState::kUnseen || filter.compassActive()) return;
   // The filter dropped its calibration states (they were no longer numbers): start afresh.
   calibration_ = CompassCalibration(cfg_.calibration);
+  learner_.stop();
   disturbance_.reset();
-  rotation_at_fusion_.reset();
 }
 
 CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
@@ -109,20 +120,116 @@ CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, Na
   const bool magnitude_ok =
       !calibrated() || std::abs(models::compassNormalisedRadius(filter.state(), z) - 1.0) <=
                            cfg_.magnitude_gate_frac;
+  // A calibrated compass's readings are watched whatever the EKF makes of them: the watching
+  // fit is the second opinion on the EKF's decisions (compass_learner.hpp).
+  if (calibrated() && !stopped) watch(time_s, z, filter);
   if (auto s = screenDisturbance(time_s, z, filter, p, magnitude_ok)) return *s;
-  if (!calibrated() && rotation_at_fusion_ && (stopped || !turnedSinceFusion(filter))) {
+  if (!calibrated()) return learn(time_s, z, filter, external_heading, stopped);
+  if (!magnitude_ok) return reject(MeasurementStatus::kRejectedMagnitude, time_s, filter);
+  return {MeasurementStatus::kFused, p};
+}
+
+CompassAid::Step CompassAid::learn(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
+                                   bool external_heading, bool stopped) {
+  // A car that stands cannot turn: its readings repeat what the last kept one said.
+  if (stopped || !learner_.offer(time_s, z, filter)) {
     ++counters_.held_unobservable;
     return {MeasurementStatus::kHeldUnobservable, std::nullopt};
   }
-  if (!magnitude_ok) return reject(MeasurementStatus::kRejectedMagnitude, time_s, filter);
-  pending_steer_ = calibrated() || !external_heading;
-  // While it learns, the compass may steer the heading but not teach the gyro: a wrong early
-  // calibration would otherwise become a wrong bias that outlives it.
-  const StateMask gyro = StateMask::of({kGyroBias, kGyroBiasRate, kGyroScale});
-  p.movable = !pending_steer_       ? StateMask::compassCalibration()
-              : teachesGyro(filter) ? StateMask::all()
-                                    : StateMask::all().without(gyro);
-  return {MeasurementStatus::kFused, p};
+  const bool steer = !external_heading;
+  if (auto fit = learner_.fitIfDue(time_s, filter, declination_rad_, noiseSd(filter),
+                                   external_heading, cfg_.fit)) {
+    adoptFit(time_s, filter, *fit, steer);
+  }
+  if (steer) {
+    ++counters_.fused;
+    last_fused_s_ = time_s;
+    return {MeasurementStatus::kFused, std::nullopt};
+  }
+  ++counters_.calibration_only;
+  return {MeasurementStatus::kCalibrationOnly, std::nullopt};
+}
+
+void CompassAid::putFilterOnFit(NavFilter& filter, const CompassFit& fit, bool steer) {
+  const double k = cfg_.learn.fit_sd_inflation;
+  const CompassFitMatrix P = fit.covariance * (k * k);
+  if (!steer) {
+    filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x.segment<4>(kFitOffX),
+                          P.block<4, 4>(kFitOffX, kFitOffX));
+    return;
+  }
+  // The heading, the bias (and its drift) and the calibration, with the fit's covariance among
+  // them (the gyro's scale was the filter's own, considered).
+  if (filter.active().bias_rate) {
+    Eigen::Matrix<double, 7, 1> v;
+    v << fit.x.head<6>(), fit.x(kFitBiasRate);
+    Eigen::Matrix<double, 7, 7> C;
+    constexpr int at[7] = {kFitTheta, kFitBias, kFitOffX,    kFitOffY,
+                           kFitAmpX,  kFitAmpY, kFitBiasRate};
+    for (int a = 0; a < 7; ++a) {
+      for (int b = 0; b < 7; ++b) C(a, b) = P(at[a], at[b]);
+    }
+    filter.startStates<7>(
+        {kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY, kGyroBiasRate}, v, C);
+  } else {
+    filter.startStates<6>({kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY},
+                          fit.x.head<6>(), P.topLeftCorner<6, 6>());
+  }
+}
+
+void CompassAid::adoptFit(double time_s, NavFilter& filter, const CompassFit& fit, bool steer) {
+  ++counters_.learning_fits;
+  counters_.refit_outliers = fit.outliers;
+  putFilterOnFit(filter, fit, steer);
+  // Learning is complete when the fit itself says the calibration is known, over enough of
+  // the circle, with few readings it took as disturbed; the learner then watches.
+  const double amp = 0.5 * (fit.x(kFitAmpX) + fit.x(kFitAmpY));
+  const double lim = cfg_.calibration.calibrated_offset_sd_frac * amp;
+  const bool known = fit.covariance.diagonal().segment<4>(kFitOffX).maxCoeff() < lim * lim;
+  const bool clean =
+      static_cast<double>(fit.outliers) <=
+      cfg_.calibration.max_outlier_fraction * static_cast<double>(fit.used + fit.outliers);
+  if (known && clean && learner_.sectorsCovered() >= cfg_.calibration.sectors_required) {
+    calibration_.complete(time_s);
+    learner_.watch();
+  }
+}
+
+void CompassAid::watch(double time_s, const Eigen::Vector2d& z, NavFilter& filter) {
+  // Kept only: the watching fit runs when a decision asks for it (reconsider).
+  learner_.offer(time_s, z, filter);
+}
+
+bool CompassAid::reconsider(double time_s, NavFilter& filter) {
+  const auto fit = learner_.fitNow(time_s, filter, declination_rad_, noiseSd(filter), cfg_.fit);
+  if (!fit) return false;
+  ++counters_.learning_fits;
+  counters_.refit_outliers = fit->outliers;
+  // The EKF's decision stands unless the fit of every kept reading contradicts it: on the
+  // heading and the calibration beyond both their uncertainties, on the heading alone (what
+  // the compass is for), and by a likelihood ratio (the readings refuse the EKF's state).
+  constexpr int kIdx[5] = {kTheta, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY};
+  Eigen::Matrix<double, 5, 1> d;
+  Eigen::Matrix<double, 5, 5> S;
+  for (int a = 0; a < 5; ++a) {
+    d(a) = filter.state()(kIdx[a]) - fit->x(kIdx[a]);
+    for (int b = 0; b < 5; ++b) {
+      S(a, b) = fit->covariance(kIdx[a], kIdx[b]) + filter.covariance()(kIdx[a], kIdx[b]);
+    }
+  }
+  d(0) = wrapPi(d(0));
+  const double chi2 = d.dot(S.ldlt().solve(d));
+  const double heading_chi2 = d(0) * d(0) / S(0, 0);
+  const double refused = 2.0 * learner_.costOfFilterOverFit(filter, cfg_.fit);
+  if (heading_chi2 <= cfg_.learn.watch_heading_chi2 || chi2 <= cfg_.learn.watch_gate_chi2 ||
+      refused <= cfg_.learn.watch_gate_chi2) {
+    return false;
+  }
+  putFilterOnFit(filter, *fit, true);
+  disturbance_.reset();
+  ++counters_.revisions;
+  last_fused_s_ = time_s;
+  return true;
 }
 
 std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
@@ -148,10 +255,12 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
       return Step{MeasurementStatus::kRejectedDisturbance, std::nullopt};
     case CompassDisturbanceDetector::Verdict::kMagnetizationChange:
       if (!calibrated()) {
-        // While learning, a lasting shift is what learning absorbs: a new reference.
+        // While learning: the readings kept before the shift are moved by it, so that the fit
+        // sees one magnetization; this reading is the new reference.
+        learner_.addStep(disturbance_.referenceTimeS(), disturbance_.persistentShift());
         disturbance_.endDisturbance(time_s, z, filter.rotationRad());
-        ++counters_.rejected_disturbance;
-        return Step{MeasurementStatus::kRejectedDisturbance, std::nullopt};
+        ++counters_.relearned;
+        return std::nullopt;
       }
       if (calibration_.relearnTooSoon(time_s)) {
         // Shifts one after another are no magnet: the calibration itself is off. Learn it
@@ -169,93 +278,29 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
 
 MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z, const UpdateResult& r,
                                      NavFilter& filter) {
+  (void)z;
   if (r.outcome == UpdateOutcome::kRejectedGate) {
-    if (calibration_.state() == CompassCalibrationState::kLearning) {
-      // While learning, the EKF may have strayed: the batch fit judges the reading, not the
-      // gate. It is kept (its heading sector marked) as a fused one would be.
-      calibration_.noteFused(time_s, filter.state()(kTheta) - declination_rad_, z,
-                             filter.rotationMark().raw_rad, filter.rotationMark().elapsed_s);
-      completeLearningIfReady(time_s, filter);
-    }
     return reject(MeasurementStatus::kRejectedGate, time_s, filter).status;
   }
   if (!r.fused()) return MeasurementStatus::kRejectedInvalid;
   calibration_.noteAccepted();
-  rotation_at_fusion_ = filter.rotationMark();
-  calibration_.noteFused(time_s, filter.state()(kTheta) - declination_rad_, z,
-                         rotation_at_fusion_->raw_rad, rotation_at_fusion_->elapsed_s);
-  if (pending_steer_) {
-    ++counters_.fused;
-    last_fused_s_ = time_s;
-  } else {
-    ++counters_.calibration_only;
-  }
-  completeLearningIfReady(time_s, filter);
-  return pending_steer_ ? MeasurementStatus::kFused : MeasurementStatus::kCalibrationOnly;
-}
-
-void CompassAid::completeLearningIfReady(double time_s, NavFilter& filter) {
-  if (calibration_.state() != CompassCalibrationState::kLearning ||
-      calibration_.sectorsSeen() < cfg_.calibration.check_from_sectors ||
-      (last_fit_s_ && time_s - *last_fit_s_ < cfg_.fit_interval_s)) {
-    return;
-  }
-  last_fit_s_ = time_s;
-  // The kept readings are fitted as the calibration is learned (robustly: disturbed readings
-  // are dropped), and the EKF is put on the fit when it has strayed from it.
-  const double amp = models::compassAmplitude(filter.state());
-  const CompassFit fit = fitCompass(calibration_, filter, declination_rad_, cfg_.noise_frac * amp,
-                                    !pending_steer_, cfg_.fit);
-  if (!fit.ok) return;
-  if (fit.outliers > 0) {
-    counters_.refit_outliers += fit.outliers;
-    calibration_.dropKept(fit.outlier);
-  }
-  if (strayedFromFit(filter, fit)) {
-    adoptFit(filter, fit);
-    ++counters_.consistency_failures;
-  }
-  const double lim = cfg_.calibration.calibrated_offset_sd_frac * amp;
-  const bool known = fit.covariance(2, 2) < lim * lim && fit.covariance(3, 3) < lim * lim;
-  const bool clean = static_cast<double>(fit.outliers) <=
-                     cfg_.calibration.max_outlier_fraction * static_cast<double>(fit.used);
-  if (calibration_.coverageComplete() && known && clean) calibration_.complete(time_s);
-}
-
-bool CompassAid::strayedFromFit(const NavFilter& filter, const CompassFit& fit) const {
-  const std::array<NavIndex, 6> idx{kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY};
-  // A fit over enough sectors is the better estimate (the EKF's first readings were taken
-  // with a wrong calibration, and it linearised there): the EKF must lie within the fit's own
-  // uncertainty. Over fewer sectors the fit is still ill-conditioned: both uncertainties count.
-  const bool trust_fit = calibration_.sectorsSeen() >= cfg_.fit_trusted_from_sectors;
-  CompassFitVector d;
-  CompassFitMatrix S;
-  for (int a = 0; a < 6; ++a) {
-    d(a) = filter.state()(idx[a]) - fit.x(a);
-    for (int b = 0; b < 6; ++b) {
-      S(a, b) = fit.covariance(a, b) + (trust_fit ? 0.0 : filter.covariance()(idx[a], idx[b]));
-    }
-  }
-  d(0) = wrapPi(d(0));
-  const double d2 = d.dot(S.ldlt().solve(d));
-  return !(d2 <= cfg_.fit_gate_chi2);
-}
-
-void CompassAid::adoptFit(NavFilter& filter, const CompassFit& fit) {
-  const double k2 = cfg_.fit_sd_inflation * cfg_.fit_sd_inflation;
-  if (pending_steer_) {
-    filter.startStates<6>({kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x,
-                          fit.covariance * k2);
-  } else {
-    filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x.tail<4>(),
-                          fit.covariance.bottomRightCorner<4, 4>() * k2);
-  }
+  ++counters_.fused;
+  last_fused_s_ = time_s;
+  return MeasurementStatus::kFused;
 }
 
 CompassAid::Step CompassAid::reject(MeasurementStatus why, double time_s, NavFilter& filter) {
   if (why == MeasurementStatus::kRejectedGate) ++counters_.rejected_gate;
   if (why == MeasurementStatus::kRejectedMagnitude) ++counters_.rejected_magnitude;
-  if (calibration_.noteRejected(time_s)) restartCalibration(filter);
+  // Rejected for a minute: the calibration is lost, unless the watching fit of the readings
+  // knows better (then the EKF goes on from it).
+  if (calibration_.noteRejected(time_s)) {
+    if (reconsider(time_s, filter)) {
+      calibration_.noteAccepted();
+    } else {
+      restartCalibration(filter);
+    }
+  }
   return {why, std::nullopt};
 }
 
@@ -265,9 +310,12 @@ void CompassAid::restartCalibration(NavFilter& filter) {
   const double amp_sd = cfg_.initial_amp_sd_frac * amp;
   for (NavIndex i : {kMagOffX, kMagOffY}) filter.reopenState(i, off_sd * off_sd);
   for (NavIndex i : {kMagAmpX, kMagAmpY}) filter.reopenState(i, amp_sd * amp_sd);
-  calibration_.startLearning();
+  start_amplitude_ = amp;
+  // The gyro carries the heading into the new window: its heading there is the fit's prior.
+  const NavVector& x = filter.state();
+  startLearning(filter, Eigen::Vector4d(x(kMagOffX), x(kMagOffY), x(kMagAmpX), x(kMagAmpY)), off_sd,
+                amp_sd, filter.headingKnown());
   disturbance_.reset();
-  rotation_at_fusion_.reset();
   ++counters_.recalibrations;
 }
 
@@ -279,8 +327,12 @@ void CompassAid::adoptMagnetizationChange(double time_s, NavFilter& filter) {
       cfg_.relearned_offset_sd_sigmas * cfg_.noise_frac * models::compassAmplitude(filter.state());
   const Eigen::Vector2d off = Eigen::Vector2d(filter.state()(kMagOffX), filter.state()(kMagOffY)) +
                               disturbance_.persistentShift();
+  learner_.addStep(disturbance_.referenceTimeS(), disturbance_.persistentShift());
   filter.startStates<2>({kMagOffX, kMagOffY}, off, Eigen::Matrix2d::Identity() * (sd * sd));
   ++counters_.relearned;
+  // The detector sized the change from the last seconds; the watching fit weighs every kept
+  // reading with the step free, and overrules it when they disagree.
+  reconsider(time_s, filter);
 }
 
 void CompassAid::onHeadingRestart(NavFilter& filter) {
@@ -295,12 +347,19 @@ void CompassAid::restore(NavFilter& filter, const Eigen::Vector4d& cal, double o
                                  .asDiagonal();
   filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, cal, Pc);
   filter.activateCompass();
+  // A calibration from an earlier drive is watched as a learned one is: the car may have been
+  // magnetized since.
+  startLearning(filter, cal, offset_sd, amp_sd, filter.headingKnown());
   calibration_.restoreCalibrated();
+  learner_.watch();
+  start_amplitude_ = 0.5 * (cal(2) + cal(3));
 }
 
 void CompassAid::forgetTimers() {
   disturbance_.reset();
   calibration_.forgetTimers();
 }
+
+void CompassAid::onTurnUnknown(const NavFilter& filter) { learner_.onTurnUnknown(filter); }
 
 }  // namespace nav::fusion

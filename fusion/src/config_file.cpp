@@ -28,6 +28,22 @@ bool parseAxis(std::string p, int& src, double& sign) {
   return true;
 }
 
+/// A line whose key is one of EngineConfig's (or a retired or deprecated name of one).
+void applyEngineSetting(const KeyValueEntry& e, const std::string& path, EngineConfig& cfg,
+                        const std::function<void(const std::string&)>& warn) {
+  const std::string where = path + ":" + std::to_string(e.line) + ": '" + e.key + "'";
+  if (isRetiredConfigKey(e.key)) {
+    if (warn) warn(where + " is no longer used; ignored");
+    return;
+  }
+  bool deprecated = false;
+  const ConfigKey* k = findConfigKey(e.key, deprecated);
+  if (!k) throw InputError(path, e.line, "unknown setting '" + e.key + "'");
+  if (deprecated && warn) warn(where + " is deprecated; its name is now '" + k->key + "'");
+  const std::string err = setConfigValue(cfg, *k, e.value);
+  if (!err.empty()) throw InputError(path, e.line, std::string(k->key) + ": " + err);
+}
+
 /// One `key = value` line.
 void applyLine(const KeyValueEntry& e, const std::string& path, EngineConfig& cfg,
                ConfigFileSettings& s, const std::function<void(const std::string&)>& warn) {
@@ -52,15 +68,7 @@ void applyLine(const KeyValueEntry& e, const std::string& path, EngineConfig& cf
       throw InputError(path, e.line, "gyro sign must be 1 or -1, not '" + val + "'");
     }
   } else {
-    bool deprecated = false;
-    const ConfigKey* k = findConfigKey(key, deprecated);
-    if (!k) throw InputError(path, e.line, "unknown setting '" + key + "'");
-    if (deprecated && warn) {
-      warn(path + ":" + std::to_string(e.line) + ": '" + key +
-           "' is deprecated; its name is now '" + k->key + "'");
-    }
-    const std::string err = setConfigValue(cfg, *k, val);
-    if (!err.empty()) throw InputError(path, e.line, std::string(k->key) + ": " + err);
+    applyEngineSetting(e, path, cfg, warn);
   }
 }
 

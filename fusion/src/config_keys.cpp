@@ -48,11 +48,6 @@ std::vector<ConfigKey> compassKeys() {
       NAV_CONFIG_KEY(compass.initial_amp_sd_frac),
       NAV_CONFIG_KEY(compass.gate_chi2),
       NAV_CONFIG_KEY(compass.magnitude_gate_frac),
-      NAV_CONFIG_KEY(compass.uncalibrated_min_turn_deg),
-      NAV_CONFIG_KEY(compass.uncalibrated_noise_factor),
-      NAV_CONFIG_KEY(compass.learning_keeps_gyro),
-      NAV_CONFIG_KEY(compass.teach_gyro_from_sectors),
-      NAV_CONFIG_KEY(compass.teach_gyro_offset_sd_frac),
       NAV_CONFIG_KEY(compass.relearned_offset_sd_sigmas),
       NAV_CONFIG_KEY(compass.drift.offset_walk_frac_sqrt_s),
       NAV_CONFIG_KEY(compass.drift.amp_walk_frac_sqrt_s),
@@ -67,18 +62,22 @@ std::vector<ConfigKey> compassKeys() {
       NAV_CONFIG_KEY(compass.calibration.calibrated_offset_sd_frac),
       NAV_CONFIG_KEY(compass.calibration.relearn_min_interval_s),
       NAV_CONFIG_KEY(compass.calibration.recalibrate_after_s),
-      NAV_CONFIG_KEY(compass.calibration.consistency_chi2),
       NAV_CONFIG_KEY(compass.calibration.max_outlier_fraction),
-      NAV_CONFIG_KEY(compass.calibration.check_from_sectors),
       NAV_CONFIG_KEY(compass.fit.heading_step_deg),
       NAV_CONFIG_KEY(compass.fit.bias_steps),
       NAV_CONFIG_KEY(compass.fit.outlier_chi2),
       NAV_CONFIG_KEY(compass.fit.rounds),
       NAV_CONFIG_KEY(compass.fit.gauss_newton_iterations),
-      NAV_CONFIG_KEY(compass.fit_interval_s),
-      NAV_CONFIG_KEY(compass.fit_gate_chi2),
-      NAV_CONFIG_KEY(compass.fit_trusted_from_sectors),
-      NAV_CONFIG_KEY(compass.fit_sd_inflation),
+      NAV_CONFIG_KEY(compass.fit.cauchy_chi2),
+      NAV_CONFIG_KEY(compass.learn.keep_turn_deg),
+      NAV_CONFIG_KEY(compass.learn.keep_interval_s),
+      NAV_CONFIG_KEY(compass.learn.window_s),
+      NAV_CONFIG_KEY(compass.learn.fit_interval_s),
+      NAV_CONFIG_KEY(compass.learn.straight_fit_interval_s),
+      NAV_CONFIG_KEY(compass.learn.fit_sd_inflation),
+      NAV_CONFIG_KEY(compass.learn.watch_gate_chi2),
+      NAV_CONFIG_KEY(compass.learn.watch_heading_chi2),
+      NAV_CONFIG_KEY(compass.fit.block_s),
   };
 }
 
@@ -307,8 +306,28 @@ const std::vector<DeprecatedKey>& deprecatedConfigKeys() {
       {"road_straight_window_m", "map.road_heading.straight_window_m"},
       {"road_straight_max_turn_deg", "map.road_heading.straight_max_turn_deg"},
       {"map_min_speed_mps", "map.min_speed_mps"},
+      {"compass.fit_interval_s", "compass.learn.fit_interval_s"},
+      {"compass.fit_sd_inflation", "compass.learn.fit_sd_inflation"},
   };
   return keys;
+}
+
+bool isRetiredConfigKey(const std::string& key) {
+  static constexpr std::string_view kRetired[] = {
+      "compass.uncalibrated_min_turn_deg",
+      "compass.uncalibrated_noise_factor",
+      "compass.learning_keeps_gyro",
+      "compass.teach_gyro_from_sectors",
+      "compass.teach_gyro_offset_sd_frac",
+      "compass.calibration.consistency_chi2",
+      "compass.calibration.check_from_sectors",
+      "compass.fit_gate_chi2",
+      "compass.fit_trusted_from_sectors",
+  };
+  for (std::string_view r : kRetired) {
+    if (key == r) return true;
+  }
+  return false;
 }
 
 const ConfigKey* findConfigKey(const std::string& name, bool& deprecated) {

@@ -49,6 +49,7 @@ void Engine::onTimeJump(double gap_s) {
   }
   if (filter_.headingKnown()) filter_.widen(kTheta, std::pow(degToRad(heading_sd_deg), 2));
   compass_.forgetTimers();
+  compass_.onTurnUnknown(filter_);
   gps_.forgetTimers();
   standstill_.reset();
   distance_check_.reset();
@@ -194,6 +195,7 @@ bool Engine::bridgeGyroGap(double time_s) {
 }
 
 void Engine::predictTurnUnknown(double time_s, double dt) {
+  compass_.onTurnUnknown(filter_);
   if (filter_.headingKnown()) {
     filter_.widen(kTheta, std::pow(degToRad(cfg_.time.jump_turn_rate_dps) * dt, 2));
   }
@@ -267,6 +269,7 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
     const double unknown = 0.5 * std::abs(rate_rad_s) * dt_s + degToRad(1.0);
     if (filter_.headingKnown()) filter_.widen(kTheta, unknown * unknown);
     step.yaw_rate_rad_s = filter_.state()(kGyroBias);  // integrate no turn over it
+    compass_.onTurnUnknown(filter_);
   }
   predictStep(time_s, step);
   if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {

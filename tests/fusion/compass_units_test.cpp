@@ -1,4 +1,5 @@
-// The compass's helpers on their own: the calibration lifecycle and the disturbance detector.
+// The compass's helpers on their own: the learning fit, the calibration lifecycle and the
+// disturbance detector.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,6 +7,7 @@
 #include "nav/core/angles.hpp"
 #include "nav/fusion/compass_calibration.hpp"
 #include "nav/fusion/compass_disturbance.hpp"
+#include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/models/compass_model.hpp"
 
 namespace nav::fusion {
@@ -33,40 +35,83 @@ CompassDisturbanceContext contextAt(const NavVector& x) {
 
 }  // namespace
 
-TEST(CompassCalibration, GivenANewCompassWhenReadingsComeFromSevenSectorsThenCoverageIsComplete) {
-  CompassCalibration cal;
-  EXPECT_EQ(cal.state(), CompassCalibrationState::kUnseen);
-  cal.startLearning();
-  EXPECT_EQ(cal.state(), CompassCalibrationState::kLearning);
-  // Six sectors of 30 deg: not yet.
-  for (int s = 0; s < 6; ++s) {
-    cal.noteFused(s, degToRad(30.0 * s + 15.0), Eigen::Vector2d(30, 0), 0.0, s);
+TEST(CompassFit, GivenACircleOfReadingsWithBurstsWhenFittedThenCalibrationHeadingAndBiasAreFound) {
+  // GIVEN a car that turned a full circle at 10 deg/s and then drove straight, its gyro biased
+  // 0.3 deg/s, a compass with offsets (4, -6) and semi-axes 45 and 15 (the paper's body
+  // effect), noise 0.3, and one reading in ten 12 units off (a burst)
+  const double bias = degToRad(0.3), D = degToRad(-7.4);
+  const double theta_now = degToRad(100.0);
+  CompassFitProblem p;
+  p.declination_rad = D;
+  p.noise_sd = 0.3;
+  p.priors.mean.segment<4>(kFitOffX) << 0.0, 0.0, 40.0, 40.0;
+  p.priors.var.segment<4>(kFitOffX).setConstant(400.0);
+  p.priors.var(kFitBias) = std::pow(degToRad(1.0), 2);
+  p.priors.var(kFitScale) = 1e-14;
+  p.priors.var(kFitBiasRate) = 1e-20;
+  p.priors.var.segment<4>(kFitStep0).setConstant(1e-12);
+  unsigned seed = 7;
+  auto noise = [&seed]() {  // a cheap uniform noise of sd 0.3
+    seed = seed * 1103515245u + 12345u;
+    return (static_cast<double>((seed >> 8) % 10000) / 10000.0 - 0.5) * 0.3 * std::sqrt(12.0);
+  };
+  const int n = 120;  // one reading a second, the last one now
+  for (int i = 0; i < n; ++i) {
+    const double since = n - 1 - i;
+    const double turned_since = degToRad(std::max(0.0, 36.0 - i) * 10.0);
+    const double psi = theta_now - D - turned_since;
+    CompassFitSample& s = p.samples[p.count++];
+    s.time_since_s = since;
+    s.raw_since_rad = turned_since + bias * since;  // what the biased gyro integrated
+    s.z =
+        Eigen::Vector2d(45.0 * std::cos(psi) + 4.0 + noise(), 15.0 * std::sin(psi) - 6.0 + noise());
+    if (i % 10 == 5) s.z += Eigen::Vector2d(12.0, 0.0);
   }
-  EXPECT_EQ(cal.sectorsSeen(), 6);
-  EXPECT_FALSE(cal.coverageComplete());
-  // The same sector again adds nothing; a seventh does.
-  cal.noteFused(7.0, degToRad(20.0), Eigen::Vector2d(30, 0), 0.0, 7.0);
-  EXPECT_EQ(cal.sectorsSeen(), 6);
-  cal.noteFused(8.0, degToRad(200.0), Eigen::Vector2d(30, 0), 0.0, 8.0);
-  EXPECT_TRUE(cal.coverageComplete());
-  cal.complete(8.0);
-  EXPECT_TRUE(cal.calibrated());
-  EXPECT_EQ(cal.calibratedAtS(), 8.0);
+  // WHEN fitted
+  const CompassFit fit = fitCompass(p, CompassFitConfig{});
+  // THEN the calibration, the heading and the bias are found, and the bursts are its outliers
+  ASSERT_TRUE(fit.ok);
+  EXPECT_NEAR(fit.x(kMagOffX), 4.0, 0.2);
+  EXPECT_NEAR(fit.x(kMagOffY), -6.0, 0.2);
+  EXPECT_NEAR(fit.x(kMagAmpX), 45.0, 0.3);
+  EXPECT_NEAR(fit.x(kMagAmpY), 15.0, 0.3);
+  EXPECT_NEAR(radToDeg(wrapPi(fit.x(kTheta) - theta_now)), 0.0, 0.5);
+  EXPECT_NEAR(radToDeg(fit.x(kGyroBias)), 0.3, 0.01);
+  EXPECT_EQ(fit.outliers, 12u);
+  for (int i = 5; i < n; i += 10) EXPECT_TRUE(fit.outlier[i]) << i;
+  // and its heading sd covers its error, without being loose: under 0.5 deg
+  const double sd_deg = radToDeg(std::sqrt(fit.covariance(kTheta, kTheta)));
+  EXPECT_LT(sd_deg, 0.5);
+  EXPECT_LT(std::abs(radToDeg(wrapPi(fit.x(kTheta) - theta_now))), 3.0 * sd_deg);
 }
 
-TEST(CompassCalibration, GivenKeptReadingsWhenOutliersAreDroppedThenTheirEmptySectorsAreForgotten) {
-  CompassCalibration cal;
-  cal.startLearning();
-  cal.noteFused(0.0, degToRad(15.0), Eigen::Vector2d(30, 0), 0.0, 0.0);
-  cal.noteFused(1.0, degToRad(45.0), Eigen::Vector2d(0, 30), 0.0, 1.0);
-  ASSERT_EQ(cal.keptCount(), 2u);
-  std::array<bool, CompassCalibration::kSectors * CompassCalibration::kKeptPerSector> drop{};
-  for (std::size_t i = 0; i < drop.size(); ++i) {
-    drop[i] = cal.kept()[i].used && cal.kept()[i].sector == 1;
+TEST(CompassFit, GivenReadingsAtOneHeadingOnlyWhenFittedThenTheHeadingSdSaysItIsUnknown) {
+  // GIVEN a minute of driving straight: the readings say nothing of the offsets
+  CompassFitProblem p;
+  p.noise_sd = 0.3;
+  p.priors.mean.segment<4>(kFitOffX) << 0.0, 0.0, 30.0, 30.0;
+  p.priors.var.segment<4>(kFitOffX) << 225.0, 225.0, 81.0, 81.0;  // offsets +-15, axes +-9
+  p.priors.var(kFitBias) = std::pow(degToRad(1.0), 2);
+  p.priors.var(kFitScale) = 1e-14;
+  p.priors.var(kFitBiasRate) = 1e-20;
+  p.priors.var.segment<4>(kFitStep0).setConstant(1e-12);
+  const double psi = degToRad(170.0);
+  for (int i = 0; i < 60; ++i) {
+    CompassFitSample& s = p.samples[p.count++];
+    s.time_since_s = 59 - i;
+    s.z = Eigen::Vector2d(30.0 * std::cos(psi) + 4.0, 30.0 * std::sin(psi) - 6.0);
   }
-  cal.dropKept(drop);
-  EXPECT_EQ(cal.keptCount(), 1u);
-  EXPECT_EQ(cal.sectorsSeen(), 1);
+  // WHEN fitted
+  const CompassFit fit = fitCompass(p, CompassFitConfig{});
+  // THEN its heading is that of the default calibration, and its sd says so (over 15 deg,
+  // covering the 12-deg error the offsets make); the offsets stay as unknown as the prior
+  ASSERT_TRUE(fit.ok);
+  const double err_deg = radToDeg(wrapPi(fit.x(kTheta) - psi));
+  const double sd_deg = radToDeg(std::sqrt(fit.covariance(kTheta, kTheta)));
+  EXPECT_GT(std::abs(err_deg), 8.0);
+  EXPECT_GT(sd_deg, 15.0);
+  EXPECT_LT(std::abs(err_deg), 2.0 * sd_deg);
+  EXPECT_GT(std::sqrt(fit.covariance(kMagOffX, kMagOffX)), 5.0);
 }
 
 TEST(CompassCalibration, GivenEveryReadingRejectedForAMinuteWhenCalibratedThenItIsLost) {

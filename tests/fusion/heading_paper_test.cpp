@@ -23,9 +23,9 @@ void printErrors(const char* name, const ScenarioTrace& tr) {
   const auto& c = tr.counters;
   std::printf(
       "[%s] compass fused %zu, held (no turn yet) %zu, rejected: gate %zu, magnitude %zu, "
-      "disturbance %zu; magnetization changes adopted %zu; refits %zu; calibrated at %.1f s\n",
+      "disturbance %zu; magnetization changes adopted %zu; learning fits %zu; calibrated at %.1f s\n",
       name, c.fused, c.held_unobservable, c.rejected_gate, c.rejected_magnitude,
-      c.rejected_disturbance, c.relearned, c.consistency_failures,
+      c.rejected_disturbance, c.relearned, c.learning_fits,
       tr.calibrated_at_s.value_or(-1.0));
 }
 

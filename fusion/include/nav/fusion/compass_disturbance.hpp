@@ -64,6 +64,8 @@ class CompassDisturbanceDetector {
 
   /// The magnetization shift seen in the last seconds of a persistent displacement.
   const Eigen::Vector2d& persistentShift() const { return recent_mean_; }
+  /// The time of the last clean reading before the current (or last) displacement.
+  double referenceTimeS() const { return ref_.time_s; }
   bool disturbed() const { return disturbed_; }
   /// Ends a disturbance from outside: the reading fits the filter's calibrated model again
   /// (guards against a reference reading that was itself slightly disturbed).

@@ -30,6 +30,9 @@ struct DeprecatedKey {
 };
 /// Keys of earlier versions and the keys they now are.
 const std::vector<DeprecatedKey>& deprecatedConfigKeys();
+/// Keys of earlier versions whose setting is gone (the compass's learning before the batch
+/// learner): read, warned about and ignored, so that an old file still loads.
+bool isRetiredConfigKey(const std::string& key);
 
 /// The values a numeric setting may take (`positive`: above lo, not equal).
 struct ValueRange {
