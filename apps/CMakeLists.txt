@@ -39,6 +39,7 @@ add_executable(navigator
   navigator/inspect_report.cpp
   navigator/cmd_report.cpp
   navigator/cmd_batch.cpp
+  navigator/cmd_perturb.cpp
   navigator/eval_every.cpp)
 target_include_directories(navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated navigator)
 target_link_libraries(navigator PRIVATE nav_jobs nav::core nav::gps nav::maps nav::mapmatch

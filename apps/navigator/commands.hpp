@@ -19,6 +19,7 @@ int runSimulate(const Argv& args);
 int runLive(const Argv& args);
 int runReport(const Argv& args);
 int runBatch(const Argv& args);
+int runPerturb(const Argv& args);
 
 /// Installs the handler of SIGINT, SIGTERM and SIGHUP: the first one sets interrupted(), which
 /// long loops poll (they stop at the next sample, and the uncommitted outputs remove their

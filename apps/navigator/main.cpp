@@ -31,6 +31,7 @@ constexpr const char* kMainHelp =
     "  live      run the engine on live input: gpsd, an NMEA stream, sensor rows\n"
     "  report    one offline HTML page of a run: map, errors, compass, calibration, scores\n"
     "  batch     run or match every drive of a folder on N threads sharing one map\n"
+    "  perturb   apply named faults (GPS jumps, outages, stuck sensors...) to a drive log\n"
     "\n"
     "Run 'navigator COMMAND --help' for a command's options.\n"
     "Options: --help, --version\n"
@@ -47,6 +48,26 @@ void summaryToStandardErrorIfStreamed(const std::vector<std::string>& outputs) {
     ::dup2(STDERR_FILENO, STDOUT_FILENO);
     return;
   }
+}
+
+using CommandFn = int (*)(const Argv&);
+
+/// The subcommand called `name`, or null.
+CommandFn commandNamed(const std::string& name) {
+  struct Command {
+    const char* name;
+    CommandFn run;
+  };
+  static constexpr Command kCommands[] = {
+      {"inspect", runInspect}, {"run", runRun},       {"import", runImport},
+      {"match", runMatch},     {"eval", runEval},     {"simulate", runSimulate},
+      {"live", runLive},       {"report", runReport}, {"batch", runBatch},
+      {"perturb", runPerturb},
+  };
+  for (const Command& c : kCommands) {
+    if (name == c.name) return c.run;
+  }
+  return nullptr;
 }
 
 }  // namespace nav::cli
@@ -69,15 +90,7 @@ int main(int argc, char** argv) {
   const Argv rest(argv + 2, argv + argc);
   installInterruptHandler();
   try {
-    if (cmd == "inspect") return runInspect(rest);
-    if (cmd == "run") return runRun(rest);
-    if (cmd == "import") return runImport(rest);
-    if (cmd == "match") return runMatch(rest);
-    if (cmd == "eval") return runEval(rest);
-    if (cmd == "simulate") return runSimulate(rest);
-    if (cmd == "live") return runLive(rest);
-    if (cmd == "report") return runReport(rest);
-    if (cmd == "batch") return runBatch(rest);
+    if (auto* command = commandNamed(cmd)) return command(rest);
     std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
     return 2;
   } catch (const UsageError& e) {

@@ -2,6 +2,8 @@
 #include "run_job.hpp"
 
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "nav/core/output_file.hpp"
 #include "nav/gps/trace.hpp"
@@ -16,7 +18,8 @@ namespace {
 void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
                   const fusion::Engine& engine, TrackExport& exported, OutputSet& outputs) {
   if (setup.map && (opt.route_out || opt.geojson_path)) {
-    const auto pieces = mapmatch::routeThrough(*setup.map, replay.route_points.points(), 10.0, 20000.0);
+    const auto pieces =
+        mapmatch::routeThrough(*setup.map, replay.route_points.points(), 10.0, 20000.0);
     if (opt.route_out) {
       mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
                               mapmatch::routeNodes(*setup.map, pieces));
@@ -49,21 +52,60 @@ void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResu
 
 }  // namespace
 
+namespace {
+
+/// One pass of the replay into its own outputs; `hindsight_log` collects the GPS consensus's
+/// verdicts with hindsight, `hindsight` applies an earlier pass's.
+struct RunPass {
+  RunPass(const RunOptions& opt, const RunSetup& setup,
+          const std::vector<fusion::FixVerdictSpan>* hindsight)
+      : engine(opt.engine, setup.map.get()), sink(opt, outputs.add(opt.out_path).stream()) {
+    if (setup.state) engine.restoreState(*setup.state);
+    if (opt.start_lat) engine.setStart({*opt.start_lat, *opt.start_lon}, opt.start_heading_deg);
+    if (hindsight) {
+      engine.setFixHindsight(hindsight);
+    } else {
+      engine.setFixHindsightLog(&log);
+    }
+  }
+  std::vector<fusion::FixVerdictSpan> log;
+  fusion::Engine engine;
+  OutputSet outputs;  // destroyed uncommitted (error, interruption): every target untouched
+  TrackSink sink;
+  ReplayResult replay;
+};
+
+}  // namespace
+
 bool executeRun(RunOptions& opt, RunSetup& setup,
                 const std::function<void(const RunReport&)>& summarise) {
   prepareRun(opt, setup);
-  fusion::Engine engine(opt.engine, setup.map.get());
-  if (setup.state) engine.restoreState(*setup.state);
-  if (opt.start_lat) engine.setStart({*opt.start_lat, *opt.start_lon}, opt.start_heading_deg);
-
-  OutputSet outputs;  // destroyed uncommitted (error, interruption): every target untouched
-  TrackSink sink(opt, outputs.add(opt.out_path).stream());
-  const ReplayResult replay = replayDrive(opt, engine, sink);
-  if (replay.interrupted) return false;
-  writeOutputs(opt, setup, replay, engine, sink.exported(), outputs);
-  outputs.commitAll();
-  const RunReport report{
-      opt, setup, replay, sink.scorer(), sink.trackRows(), engine.diagnostics(), engine.estimate()};
+  // The forward pass decides which GPS fixes agree as it goes and revises itself as later fixes
+  // come; when it revised any (a first fix that was wrong, a jump taken for the truth), the
+  // drive is replayed with the verdicts it reached, so that every row has them from the start.
+  auto first = std::make_unique<RunPass>(opt, setup, nullptr);
+  first->replay = replayDrive(opt, first->engine, first->sink);
+  if (first->replay.interrupted) return false;
+  first->engine.finishDrive();
+  std::unique_ptr<RunPass> pass = std::move(first);
+  const std::size_t revised = pass->engine.diagnostics().gps_revised_fixes;
+  std::unique_ptr<RunPass> second;
+  if (revised > 0 && !opt.causal) {
+    second = std::make_unique<RunPass>(opt, setup, &pass->log);
+    second->replay = replayDrive(opt, second->engine, second->sink);
+    if (second->replay.interrupted) return false;
+    second->replay.revised_fixes = revised;
+    std::swap(pass, second);  // the first pass's log stays alive in `second` while it is read
+  }
+  writeOutputs(opt, setup, pass->replay, pass->engine, pass->sink.exported(), pass->outputs);
+  pass->outputs.commitAll();
+  const RunReport report{opt,
+                         setup,
+                         pass->replay,
+                         pass->sink.scorer(),
+                         pass->sink.trackRows(),
+                         pass->engine.diagnostics(),
+                         pass->engine.estimate()};
   if (summarise) summarise(report);
   return true;
 }

@@ -78,6 +78,9 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"state", "FILE", "warm start: read calibration and last position, update it at the end"},
       {"smooth", "",
        "replay: add a backward (Rauch-Tung-Striebel) pass; --out gets the smoothed track"},
+      {"causal", "",
+       "no look-ahead: the track a live engine gives (no replay with the GPS fixes' revised "
+       "verdicts, no rows dead-reckoned back from the first position)"},
       {"score-after", "S", "heading error counts from S seconds (default 120)"},
       {"min-speed-mps", "V", "heading error counts only where the speed is at least V (default 0)"},
       {"consistency-after", "S",
@@ -144,6 +147,7 @@ void readScoring(const Args& args, RunOptions& o) {
   if (auto s = args.number("min-speed-mps")) o.min_speed_mps = *s;
   if (auto s = args.number("consistency-after")) o.consistency_after_s = *s;
   o.smooth = args.has("smooth");
+  o.causal = args.has("causal");
   o.json = args.has("json");
   o.quiet = args.has("quiet");
 }

@@ -42,7 +42,10 @@ struct RunOptions {
   double min_speed_mps = 0.0;
   double consistency_after_s = 30.0;
   bool smooth = false;  ///< backward pass: the smoothed track
-  bool json = false;    ///< the summary as JSON
+  /// No look-ahead: the track as a live engine gives it (no replay with the GPS consensus's
+  /// hindsight, no rows dead-reckoned back from the first position).
+  bool causal = false;
+  bool json = false;  ///< the summary as JSON
   bool quiet = false;
   fusion::EngineConfig engine;
 };

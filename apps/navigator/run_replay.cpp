@@ -69,6 +69,14 @@ class Replay {
   TrackCsvWriter::Status takeStatus() const;
   void noteRoute();
   void flushSmoothed();
+  /// A finished row: to the sink (or the smoother's buffer), after the rows that waited for the
+  /// first position.
+  void emit(const ReplayRow& out);
+  void deliver(const ReplayRow& out);
+  /// The rows before the first position, given the position the dead-reckoned path puts them
+  /// at back from `first` (the first row with one): what the car drove before its first
+  /// trusted fix, when the fixes before were refused.
+  void backfill(const ReplayRow& first);
 
   const RunOptions& opt_;
   fusion::Engine& engine_;
@@ -83,7 +91,12 @@ class Replay {
   mutable bool withheld_since_row_ = false;  ///< a fix withheld (--gps-outage) since the last row
   bool no_distance_ = false;                 ///< nor speed_mps nor odometer_m
   fusion::SpeedFromFixes gps_speed_;
+  bool awaiting_position_ = false;  ///< the log has fixes and none has given a position yet
+  std::vector<ReplayRow> before_position_;
 };
+
+/// At most this many rows wait for the first position (then they go as they are).
+constexpr std::size_t kMaxRowsBeforePosition = 1u << 18;
 
 ReplayResult Replay::run() {
   DriveLogReader reader(LineInput(opt_.drive_read_path, opt_.drive_path));
@@ -95,6 +108,7 @@ ReplayResult Replay::run() {
   no_gyro_ = !reader.hasColumn(DriveColumn::kYawRate);
   no_distance_ =
       !reader.hasColumn(DriveColumn::kSpeed) && !reader.hasColumn(DriveColumn::kOdometer);
+  awaiting_position_ = reader.hasColumn(DriveColumn::kGpsLat) && !opt_.gps_off && !opt_.causal;
   Progress progress("navigator run", opt_.quiet);
   DriveLogRow row;
   while (reader.next(row)) {
@@ -122,6 +136,8 @@ ReplayResult Replay::run() {
   // newest (filtered) match.
   const mapmatch::OnlineMatch& m = engine_.lastMatch();
   result_.route_points.add(m);
+  for (const ReplayRow& r : before_position_) deliver(r);  // a position never came
+  before_position_.clear();
   if (opt_.smooth) flushSmoothed();
   return result_;
 }
@@ -138,11 +154,51 @@ void Replay::pushRow(const DriveLogRow& row) {
   if (auto c = compassFromRow(row)) engine_.pushCompass(fusion::onCarAxes(*c, opt_.compass_axes));
   pushGpsOf(row);
   noteRoute();
-  ReplayRow out = rowOut(row, gyro.has_value() || bridged);
+  emit(rowOut(row, gyro.has_value() || bridged));
+}
+
+void Replay::emit(const ReplayRow& out) {
+  if (awaiting_position_) {
+    if (!std::isfinite(out.estimate.lat_deg) && before_position_.size() < kMaxRowsBeforePosition) {
+      before_position_.push_back(out);
+      return;
+    }
+    awaiting_position_ = false;
+    if (std::isfinite(out.estimate.lat_deg)) backfill(out);
+    for (const ReplayRow& r : before_position_) deliver(r);
+    before_position_.clear();
+  }
+  deliver(out);
+}
+
+void Replay::deliver(const ReplayRow& out) {
   if (opt_.smooth) {
     buffered_.push_back(out);
   } else {
     sink_.add(out);
+  }
+}
+
+void Replay::backfill(const ReplayRow& first) {
+  if (!engine_.frame()) return;
+  const LocalFrame& frame = *engine_.frame();
+  const EastNorth at = frame.forward({first.estimate.lat_deg, first.estimate.lon_deg});
+  for (ReplayRow& r : before_position_) {
+    // Only rows whose heading was known: before it the path has no direction.
+    if (!std::isfinite(r.estimate.heading_deg)) continue;
+    const double de = first.dead_reckoned.east_m - r.dead_reckoned.east_m;
+    const double dn = first.dead_reckoned.north_m - r.dead_reckoned.north_m;
+    const LatLon p = frame.reverse({at.east_m - de, at.north_m - dn});
+    r.estimate.lat_deg = p.lat_deg;
+    r.estimate.lon_deg = p.lon_deg;
+    // The first position's uncertainty and the path's: the heading's sd (and a percent for the
+    // distance sensor's scale) over the distance back.
+    const double back_m = std::hypot(de, dn);
+    r.estimate.pos_sd_m =
+        first.estimate.pos_sd_m + back_m * (degToRad(r.estimate.heading_sd_deg) + 0.01);
+    r.estimate.source = PositionSource::kDeadReckoning;
+    r.frame_origin = frame.origin();
+    ++result_.backfilled_rows;
   }
 }
 
@@ -171,12 +227,7 @@ void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
   pushGpsOf(row);
   engine_.afterSamplesWithoutGyro(row.time_s());
   noteRoute();
-  ReplayRow out = rowOut(row, row.has(DriveColumn::kGpsLat));  // one TRACK row per fix
-  if (opt_.smooth) {
-    buffered_.push_back(out);
-  } else {
-    sink_.add(out);
-  }
+  emit(rowOut(row, row.has(DriveColumn::kGpsLat)));  // one TRACK row per fix
 }
 
 TrackCsvWriter::Status Replay::takeStatus() const {
@@ -191,6 +242,7 @@ ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
   r.time_s = row.time_s();
   r.gyro = gyro;
   r.step = smoother_.steps();
+  r.dead_reckoned = engine_.deadReckoned();
   if (engine_.frame()) r.frame_origin = engine_.frame()->origin();
   if (row.has(DriveColumn::kTrueHeading)) r.true_heading_deg = row.value(DriveColumn::kTrueHeading);
   if (row.has(DriveColumn::kTrueLat)) {

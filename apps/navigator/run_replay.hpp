@@ -30,6 +30,7 @@ struct ReplayRow {
   LatLon true_position{kNaN, kNaN};
   double speed_mps = kNaN;        ///< the speed sensor's reading in this row
   TrackCsvWriter::Status status;  ///< TRACK.csv's status columns (for written rows)
+  EastNorth dead_reckoned;        ///< the engine's dead-reckoned path then (Engine::deadReckoned)
 };
 
 /// Where the rows go: the track file, the scores and the exports.
@@ -56,6 +57,11 @@ struct ReplayResult {
   mapmatch::RouteDecisions route_points;  ///< the matcher's decisions, for route output
   bool interrupted = false;
   std::size_t smoothed_steps = 0;  ///< steps the backward pass smoothed (0 without --smooth)
+  /// GPS fixes whose verdict the forward pass revised with hindsight (then this is the replay
+  /// that applied the revised verdicts from the start); 0: one pass.
+  std::size_t revised_fixes = 0;
+  std::size_t backfilled_rows =
+      0;  ///< rows before the first position given one (dead reckoned back)
 };
 
 /// Replays the drive log of `opt` through `engine` into `sink`.

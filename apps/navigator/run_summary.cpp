@@ -64,6 +64,12 @@ void printGpsAndStandstill(const RunReport& r) {
       "held off), %zu resets; course fused %zu, rejected %zu\n",
       g.fused, r.replay.gps_withheld, g.rejected_outlier, g.rejected_jump, g.resets, g.course_fused,
       g.course_rejected);
+  std::printf(
+      "gps consensus: %zu fixes refused as a jump, %zu position restarts, %zu verdicts revised "
+      "with hindsight%s; %zu rows before the first position dead-reckoned back\n",
+      g.refused_inconsistent, g.repositioned, r.replay.revised_fixes,
+      r.replay.revised_fixes > 0 ? " (the drive replayed with them)" : "",
+      r.replay.backfilled_rows);
   const fusion::StandstillCounters& s = d.standstill;
   std::printf(
       "standstill: %zu still windows (zero-rate fused %zu, rejected %zu), %zu windows at speed 0 "
@@ -190,6 +196,10 @@ nlohmann::json engineJson(const RunReport& r) {
             {"rejected_outlier", g.rejected_outlier},
             {"resets", g.resets},
             {"rejected_jump", g.rejected_jump},
+            {"refused_inconsistent", g.refused_inconsistent},
+            {"repositioned", g.repositioned},
+            {"revised_with_hindsight", r.replay.revised_fixes},
+            {"backfilled_rows", r.replay.backfilled_rows},
             {"course_fused", g.course_fused},
             {"course_rejected", g.course_rejected},
             {"speed_fused", g.speed_fused}}},

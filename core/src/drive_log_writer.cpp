@@ -37,12 +37,13 @@ void appendNumber(std::string& out, double v, int digits) {
 }  // namespace
 
 DriveLogWriter::DriveLogWriter(std::ostream& out, std::vector<DriveColumn> columns,
-                               Precision precision)
+                               Precision precision, const std::vector<std::string>& comments)
     : out_(out), columns_(std::move(columns)), precision_(precision) {
   if (columns_.empty() || columns_.front() != DriveColumn::kTime) {
     throw std::invalid_argument("DriveLogWriter: the first column must be time_s");
   }
   out_ << "# drive-log v1\n";
+  for (const std::string& c : comments) out_ << "# " << c << '\n';
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (i > 0) out_ << ',';
     out_ << driveLogColumnName(columns_[i]);

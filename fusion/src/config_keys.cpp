@@ -109,6 +109,14 @@ std::vector<ConfigKey> gpsKeys() {
       NAV_CONFIG_KEY(gps.jump.min_step_m),
       NAV_CONFIG_KEY(gps.jump.max_gap_s),
       NAV_CONFIG_KEY(gps.jump.max_hold_s),
+      NAV_CONFIG_KEY(gps.consensus.enabled),
+      NAV_CONFIG_KEY(gps.consensus.window_s),
+      NAV_CONFIG_KEY(gps.consensus.step_quantile_factor),
+      NAV_CONFIG_KEY(gps.consensus.step_chi2),
+      NAV_CONFIG_KEY(gps.consensus.min_changes),
+      NAV_CONFIG_KEY(gps.consensus.split_fraction),
+      NAV_CONFIG_KEY(gps.consensus.switch_margin_s),
+      NAV_CONFIG_KEY(gps.consensus.persist_factor),
   };
 }
 

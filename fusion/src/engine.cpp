@@ -51,6 +51,7 @@ void Engine::onTimeJump(double gap_s) {
   compass_.forgetTimers();
   compass_.onTurnUnknown(filter_);
   gps_.forgetTimers();
+  gps_.forgetConsensus();
   standstill_.reset();
   distance_check_.reset();
   alignment_.reset();
@@ -100,6 +101,7 @@ void Engine::maybeRecentre() {
   const double de = -x(kEast), dn = -x(kNorth);
   filter_.shiftPosition(de, dn);
   history_.shift(de, dn);
+  dr_ += Eigen::Vector2d(de, dn);
   frame_.emplace(here);
   updateGrid(true);
   alignment_.reset();
@@ -290,6 +292,12 @@ void Engine::afterMotion(double time_s, const MotionStep& step) {
   const double true_distance = step.distance_m * filter_.state()(kOdoScale);
   last_step_distance_m_ = true_distance;
   distance_m_ += std::abs(true_distance);
+  if (filter_.headingKnown()) {
+    // The dead-reckoned path: the filter's heading, never a fix's position.
+    const double theta = filter_.state()(kTheta);
+    dr_ += true_distance * grid_.scale * Eigen::Vector2d(std::sin(theta), std::cos(theta));
+    dr_travelled_m_ += std::abs(true_distance);
+  }
   if (heading_source_ != HeadingSource::kExternal) {
     if (alignment_.expired(time_s)) alignment_.reset();
     alignment_.addMotion(time_s, turn, true_distance);

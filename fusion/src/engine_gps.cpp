@@ -32,21 +32,40 @@ void Engine::pushGps(const GpsFix& f) {
   const EastNorth at_fix = frame_->forward({f.lat_deg, f.lon_deg});
   const EastNorth fix{at_fix.east_m + moved_since.x(), at_fix.north_m + moved_since.y()};
   const double t = last_gyro_time_s_.value_or(f.time_s);
-  GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, fix_sigma, filter_);
-  MeasurementStatus st = step.status;
-  if (step.proposal) {
-    const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);
-    st = gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
-  }
+  const MeasurementStatus st = fusePosition(f, fix, fix_sigma);
   sample_status_.gps = st;
   updateGrid(false);
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
     if (map_aid_) map_aid_->noteGps(f.time_s);
   }
-  sign_check_.addFix(t, fix, sigma, std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
-  if (heading_source_ != HeadingSource::kExternal) alignFromGps(t, fix, sigma);
+  // A fix the consensus refused is off by a jump: its position teaches nothing, its course and
+  // speed (the receiver's Doppler) still may.
+  if (st != MeasurementStatus::kRejectedInconsistent) {
+    sign_check_.addFix(t, fix, sigma, std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
+    if (heading_source_ != HeadingSource::kExternal) alignFromGps(t, fix, sigma);
+  }
   fuseGpsMotionAndCourse(f, turned_since, st == MeasurementStatus::kRejectedGate);
+}
+
+MeasurementStatus Engine::fusePosition(const GpsFix& f, const EastNorth& fix,
+                                       const gps::FixSigma& sigma) {
+  // The consensus of the fixes against the dead-reckoned path: only with a gyro (without one
+  // the path is the fixes' own course) and once the heading is known (the path has a
+  // direction), whether the position is known or not (a first fix may be the wrong one).
+  FixConsensus::Verdict v;
+  if (counters_.gyro > 0 && filter_.headingKnown()) {
+    v = gps_.judge(f.time_s, fix, deadReckoned(), sigma);
+    if (!v.trusted) return gps_.refuse();
+  }
+  GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, sigma, filter_);
+  if (v.chain_changed && step.proposal) {
+    // The fixes the position rests on were refused with hindsight: it starts again here.
+    return gps_.restartPosition(fix, filter_);
+  }
+  if (!step.proposal) return step.status;
+  const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);
+  return gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
 }
 
 void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,

@@ -84,6 +84,7 @@ Diagnostics Engine::diagnostics() const {
   d.compass_state = compass_.calibration().state();
   d.compass_calibrated_at_s = compass_.calibration().calibratedAtS();
   d.gps = gps_.counters();
+  d.gps_revised_fixes = gps_.consensus().revisedFixes();
   d.standstill = standstill_.counters();
   d.heading_started_at_s = heading_started_s_;
   d.heading_origin = heading_origin_;

@@ -78,6 +78,37 @@ MeasurementStatus GpsAid::recordPosition(double time_s, const EastNorth& fix,
   return MeasurementStatus::kInitialized;
 }
 
+FixConsensus::Verdict GpsAid::judge(double time_s, const EastNorth& fix,
+                                    const EastNorth& dead_reckoned, const gps::FixSigma& sigma) {
+  if (hindsight_) {
+    // A replay: the verdicts an earlier pass gave with hindsight. Fixes come in time order.
+    FixConsensus::Verdict v;
+    const std::vector<FixVerdictSpan>& h = *hindsight_;
+    if (hindsight_at_ > 0 && hindsight_at_ <= h.size() && time_s < h[hindsight_at_ - 1].first_s) {
+      hindsight_at_ = 0;  // the clock went back
+    }
+    while (hindsight_at_ < h.size() && h[hindsight_at_].last_s < time_s) ++hindsight_at_;
+    if (hindsight_at_ < h.size() && h[hindsight_at_].first_s <= time_s) {
+      v.trusted = h[hindsight_at_].trusted;
+    }
+    return v;
+  }
+  const bool reported = sigma.source == gps::SigmaSource::kReceiverAccuracy;
+  const double white_sd =
+      (reported ? cfg_.error.white_frac : cfg_.error.dop_white_frac) * sigma.sigma_m;
+  const Eigen::Vector2d offset(fix.east_m - dead_reckoned.east_m,
+                               fix.north_m - dead_reckoned.north_m);
+  return consensus_.add(time_s, offset, white_sd, cfg_.quality.min_sigma_m);
+}
+
+MeasurementStatus GpsAid::restartPosition(const EastNorth& fix, NavFilter& filter) {
+  ++counters_.repositioned;
+  consecutive_rejections_ = 0;
+  last_fused_s_.reset();
+  filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
+  return MeasurementStatus::kInitialized;
+}
+
 double GpsAid::courseSdRad(double speed_mps) const {
   return std::max(degToRad(cfg_.course.min_sd_deg),
                   std::atan2(cfg_.quality.speed_sigma_mps, speed_mps));

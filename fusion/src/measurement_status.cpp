@@ -22,6 +22,7 @@ const char* compassStatusName(MeasurementStatus s) {
     case MeasurementStatus::kRejectedInvalid:
       return "invalid";
     case MeasurementStatus::kNotInitialized:
+    case MeasurementStatus::kRejectedInconsistent:
       break;
   }
   return "ignored";
@@ -37,6 +38,8 @@ const char* gpsStatusName(MeasurementStatus s) {
     case MeasurementStatus::kRejectedMagnitude:
     case MeasurementStatus::kRejectedDisturbance:
       return "rejected";
+    case MeasurementStatus::kRejectedInconsistent:
+      return "inconsistent";
     case MeasurementStatus::kRejectedInvalid:
       return "invalid";
     case MeasurementStatus::kCalibrationOnly:

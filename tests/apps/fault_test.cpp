@@ -91,7 +91,10 @@ TEST_F(Faults, GivenAFiveHundredMetreGpsJumpForTenSecondsWhenReplayedThenItIsRej
   const FaultRun f = withFault(Fault::kGpsJump, 600.0, 610.0, "500-m GPS jump for 10 s");
   EXPECT_LE(f.position_max_m, 15.0);
   EXPECT_EQ(numberAt(f.json, "/gps/resets"), 0.0);
-  EXPECT_GE(numberAt(f.json, "/gps/rejected_jump"), 1.0);
+  // Refused by the consensus of the fixes (a step from the dead-reckoned path and back), or,
+  // past it, held off by the filter's own jump rule: 10 s of fixes at 1 Hz.
+  EXPECT_GE(numberAt(f.json, "/gps/refused_inconsistent") + numberAt(f.json, "/gps/rejected_jump"),
+            9.0);
 }
 
 TEST_F(Faults, GivenAnOdometerJumpOfTwoAndAHalfKilometresWhenReplayedThenTheStepIsRefused) {

@@ -120,7 +120,7 @@ TEST_F(Live, GivenAStreamThatStaysOpenWhenSigintComesThenExit0AndEveryRowIsKept)
 
 TEST_F(Live, GivenTheRav4SensorsAsAStreamWhenLiveRunsThenItsTrackIsRunsTrack) {
   const std::string drive = dataPath("rav4_i280.csv");
-  ASSERT_EQ(runCommand(nav_ + " run --drive " + drive + " --declination-deg 12.81 --out " +
+  ASSERT_EQ(runCommand(nav_ + " run --causal --drive " + drive + " --declination-deg 12.81 --out " +
                        dir_.file("run.csv"))
                 .exit_code,
             0);

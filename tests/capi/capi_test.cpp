@@ -66,8 +66,8 @@ TEST_F(CApi, GivenTheRav4LogWhenReplayedByTheCProgramThenItsTrackIsNavigatorRuns
   // cannot; the log's compass speaks before its first fix)
   const std::string drive = dataPath("rav4_i280.csv");
   const std::string cfg = dir_.write("rav4.conf", "declination_deg = 12.81\n");
-  ASSERT_EQ(runCommand(navigator() + " run --drive " + drive + " --config " + cfg + " --out " +
-                       dir_.file("run.csv"))
+  ASSERT_EQ(runCommand(navigator() + " run --causal --drive " + drive + " --config " + cfg +
+                       " --out " + dir_.file("run.csv"))
                 .exit_code,
             0);
   const CommandResult c = runCommand(std::string(NAV_CAPI_REPLAY_EXE) + " " + drive + " " +
@@ -111,8 +111,8 @@ TEST_F(CApi, GivenTheMonacoSampleAndMapWhenReplayedByTheCProgramThenTrackAndMatc
   const std::string map = dir_.file("monaco.gpkg"), drive = dir_.file("monaco.csv");
   ASSERT_TRUE(monacoMapAndSample(map, drive));
   const std::string cfg = dir_.write("m.conf", "declination_deg = 1.5\n");
-  ASSERT_EQ(runCommand(navigator() + " run --drive " + drive + " --map " + map + " --config " +
-                       cfg + " --out " + dir_.file("run.csv"))
+  ASSERT_EQ(runCommand(navigator() + " run --causal --drive " + drive + " --map " + map +
+                       " --config " + cfg + " --out " + dir_.file("run.csv"))
                 .exit_code,
             0);
   ASSERT_EQ(runCommand(std::string(NAV_CAPI_REPLAY_EXE) + " " + drive + " " + dir_.file("c.csv") +

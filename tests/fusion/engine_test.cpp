@@ -132,10 +132,11 @@ TEST(Engine, GivenMultipathJumpsWhenGpsIsFusedThenJumpsAreRejectedAndTrackStaysT
   const auto r = run(sc);
   const GpsCounters pc = r->engine.diagnostics().gps;
   std::printf(
-      "[simulated] %zu multipath jumps written, %zu rejected, %zu resets; position p95 "
-      "%.1f m\n",
-      r->outliers_written, pc.rejected_outlier, pc.resets, r->p95_error_m);
-  EXPECT_GE(pc.rejected_outlier, r->outliers_written * 9 / 10);
+      "[simulated] %zu multipath jumps written, %zu rejected by the gate, %zu by the consensus, "
+      "%zu resets; position p95 %.1f m\n",
+      r->outliers_written, pc.rejected_outlier, pc.refused_inconsistent, pc.resets, r->p95_error_m);
+  // A single wild fix is a one-fix level of its own: the consensus refuses it, or the gate.
+  EXPECT_GE(pc.rejected_outlier + pc.refused_inconsistent, r->outliers_written * 9 / 10);
   EXPECT_EQ(pc.resets, 0u);
   EXPECT_LT(r->p95_error_m, 6.0);
 }

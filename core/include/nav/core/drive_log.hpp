@@ -123,9 +123,11 @@ class DriveLogWriter {
     kExact,    ///< the shortest text that reads back to exactly the value
     kCompact,  ///< latitudes and longitudes to 1 mm, time to 1 ms, readings to 7 digits
   };
-  /// `columns` must start with DriveColumn::kTime.
+  /// `columns` must start with DriveColumn::kTime. `comments` (without their `#`) follow the
+  /// version line.
   DriveLogWriter(std::ostream& out, std::vector<DriveColumn> columns,
-                 Precision precision = Precision::kExact);
+                 Precision precision = Precision::kExact,
+                 const std::vector<std::string>& comments = {});
   /// Writes the present cells of `row` among this writer's columns; absent ones stay empty.
   void write(const DriveLogRow& row);
 

@@ -57,6 +57,8 @@ struct Diagnostics {
   CompassCalibrationState compass_state = CompassCalibrationState::kUnseen;
   std::optional<double> compass_calibrated_at_s;
   GpsCounters gps;
+  /// Fixes whose consensus verdict was revised after they were given one (fix_consensus.hpp).
+  std::size_t gps_revised_fixes = 0;
   StandstillCounters standstill;
   std::optional<double> heading_started_at_s;
   HeadingOrigin heading_origin = HeadingOrigin::kNone;

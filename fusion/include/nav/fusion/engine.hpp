@@ -32,6 +32,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "nav/core/local_frame.hpp"
 #include "nav/core/samples.hpp"
@@ -113,6 +114,18 @@ class Engine {
   std::size_t matcherEpochs() const { return map_aid_ ? map_aid_->counters().epochs : 0; }
   /// Observes every filter step (null: none). Must outlive the engine or be reset.
   void setRecorder(StepRecorder* r) { recorder_ = r; }
+  /// Where the GPS consensus keeps its verdicts with hindsight (fix_consensus.hpp), for a replay
+  /// that applies them from the start; null: nowhere. finishDrive() flushes the last ones.
+  void setFixHindsightLog(std::vector<FixVerdictSpan>* log) { gps_.setHindsightLog(log); }
+  /// Applies verdicts with hindsight (an earlier pass's log) instead of the consensus's; they
+  /// must outlive the engine.
+  void setFixHindsight(const std::vector<FixVerdictSpan>* spans) { gps_.setHindsight(spans); }
+  /// The drive ended: the consensus's last verdicts to the hindsight log.
+  void finishDrive() { gps_.finishConsensus(); }
+  /// The position dead-reckoned from the gyro (or the GPS course) and the distance sensor
+  /// along the filter's heading, never corrected by a fix (any origin; shifted with the
+  /// frame), and the distance driven: what the GPS consensus compares the fixes with.
+  EastNorth deadReckoned() const { return {dr_.x(), dr_.y()}; }
 
  private:
   bool stale(double time_s, double max_age_s);
@@ -149,6 +162,9 @@ class Engine {
   void startFromAlignment(const AlignmentSolution& sol);
   void fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad, bool position_rejected);
   void noteHeadingStart(double time_s, HeadingOrigin origin);
+  /// The position of a fix at `fix` (local frame), its consensus judged: fused, refused, or the
+  /// start of the position again.
+  MeasurementStatus fusePosition(const GpsFix& f, const EastNorth& fix, const gps::FixSigma& sigma);
 
   EngineConfig cfg_;
   NavFilter filter_;
@@ -186,6 +202,8 @@ class Engine {
   HeadingOrigin heading_origin_ = HeadingOrigin::kNone;
   std::optional<double> heading_started_s_;
   std::size_t heading_restarts_from_motion_ = 0;
+  Eigen::Vector2d dr_ = Eigen::Vector2d::Zero();  ///< the dead-reckoned path (deadReckoned())
+  double dr_travelled_m_ = 0.0;
 };
 
 }  // namespace nav::fusion

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/fusion/fix_consensus.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 #include "nav/gps/fix_quality.hpp"
@@ -56,6 +57,7 @@ struct GpsConfig {
   GpsCourseConfig course;
   GpsSpeedConfig speed;
   GpsJumpConfig jump;
+  FixConsensusConfig consensus;  ///< which fixes agree with the dead reckoning and each other
 };
 
 struct GpsCounters {
@@ -69,6 +71,8 @@ struct GpsCounters {
   std::size_t heading_resets = 0;  ///< heading (re)started from the course
   std::size_t speed_fused = 0;
   std::size_t speed_rejected = 0;
+  std::size_t refused_inconsistent = 0;  ///< refused by the consensus of the fixes (a jump)
+  std::size_t repositioned = 0;  ///< the position started again: the fixes before were wrong
 };
 
 /// Who steers the heading: nothing yet, the compass alone, or another reference.
@@ -76,7 +80,7 @@ enum class HeadingSource : std::uint8_t { kNone, kCompass, kExternal };
 
 class GpsAid {
  public:
-  explicit GpsAid(const GpsConfig& cfg) : cfg_(cfg) {}
+  explicit GpsAid(const GpsConfig& cfg) : cfg_(cfg), consensus_(cfg.consensus) {}
 
   struct PositionStep {
     MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
@@ -107,6 +111,28 @@ class GpsAid {
                                           const NavFilter& filter) const;
   void recordSpeed(const UpdateResult& r);
 
+  /// The consensus's verdict on a fix at `fix` (local frame) whose dead-reckoned position is
+  /// `dead_reckoned` (the path integrated along the filter's heading, never corrected). With
+  /// hindsight verdicts set (setHindsight), theirs instead.
+  FixConsensus::Verdict judge(double time_s, const EastNorth& fix, const EastNorth& dead_reckoned,
+                              const gps::FixSigma& sigma);
+  /// A refused fix: counted.
+  MeasurementStatus refuse() {
+    ++counters_.refused_inconsistent;
+    return MeasurementStatus::kRejectedInconsistent;
+  }
+  /// The position starts again at this fix (the ones it was built on were wrong).
+  MeasurementStatus restartPosition(const EastNorth& fix, NavFilter& filter);
+  /// The dead-reckoned path lost its thread (a time jump, the heading started again).
+  void forgetConsensus() { consensus_.reset(); }
+  /// Verdicts a replay applies instead of the consensus's (the hindsight of an earlier pass),
+  /// sorted by time; null: the consensus decides. Must outlive the aid.
+  void setHindsight(const std::vector<FixVerdictSpan>* spans) { hindsight_ = spans; }
+  /// Where the consensus keeps its verdicts with hindsight (null: nowhere).
+  void setHindsightLog(std::vector<FixVerdictSpan>* log) { consensus_.setHindsightLog(log); }
+  void finishConsensus() { consensus_.finish(); }
+  const FixConsensus& consensus() const { return consensus_; }
+
   /// The clock jumped: the fix spacing starts afresh.
   void forgetTimers() { last_fix_s_.reset(); }
   const GpsCounters& counters() const { return counters_; }
@@ -132,6 +158,9 @@ class GpsAid {
   double pending_course_rad_ = 0.0;  ///< the course of the last proposal (for a restart)
   double pending_course_sd_rad_ = 0.0;
   bool have_bias_level_ = false;
+  FixConsensus consensus_;
+  const std::vector<FixVerdictSpan>* hindsight_ = nullptr;
+  std::size_t hindsight_at_ = 0;  ///< the span the last lookup found (fixes come in time order)
 };
 
 }  // namespace nav::fusion

@@ -23,7 +23,7 @@
 namespace nav::fusion {
 
 struct MapAidConfig {
-  double epoch_interval_s = 1.0;       ///< one matcher epoch per this much time
+  double epoch_interval_s = 1.0;  ///< one matcher epoch per this much time
   /// The route output's fixed-lag decision trails this many epochs: long enough for roads
   /// that part at a shallow angle (a motorway and its exit ramp) to separate.
   std::size_t lag_epochs = 10;

@@ -11,15 +11,16 @@
 namespace nav::fusion {
 
 enum class MeasurementStatus : std::uint8_t {
-  kFused,                ///< used to correct the state
-  kCalibrationOnly,      ///< compass: used for calibration states only (heading from elsewhere)
-  kInitialized,          ///< started (or restarted) a state from this measurement
-  kRejectedGate,         ///< innovation outside the chi-square gate
-  kRejectedMagnitude,    ///< compass field magnitude off the estimated ellipse
-  kRejectedDisturbance,  ///< compass inside a detected magnetic disturbance
-  kHeldUnobservable,     ///< compass before calibration, the car has not turned since the last
-  kRejectedInvalid,      ///< NaN, out of range, or not applicable (too slow for a course)
-  kNotInitialized,       ///< the state it measures is not started yet: ignored
+  kFused,                 ///< used to correct the state
+  kCalibrationOnly,       ///< compass: used for calibration states only (heading from elsewhere)
+  kInitialized,           ///< started (or restarted) a state from this measurement
+  kRejectedGate,          ///< innovation outside the chi-square gate
+  kRejectedMagnitude,     ///< compass field magnitude off the estimated ellipse
+  kRejectedDisturbance,   ///< compass inside a detected magnetic disturbance
+  kHeldUnobservable,      ///< compass before calibration, the car has not turned since the last
+  kRejectedInvalid,       ///< NaN, out of range, or not applicable (too slow for a course)
+  kNotInitialized,        ///< the state it measures is not started yet: ignored
+  kRejectedInconsistent,  ///< GPS: refused by the consensus of the fixes (fix_consensus.hpp)
 };
 
 /// TRACK.csv's word for a compass reading's fate: `fused`, `calibration` (calibration states
@@ -27,7 +28,8 @@ enum class MeasurementStatus : std::uint8_t {
 /// `held` (unobservable), `invalid`, `ignored` (its state not started).
 const char* compassStatusName(MeasurementStatus s);
 /// TRACK.csv's word for a GPS fix's fate: `fused`, `started` (the position started from it),
-/// `rejected` (innovation gate), `invalid`, `ignored`.
+/// `rejected` (innovation gate), `inconsistent` (refused by the consensus of the fixes: a jump),
+/// `invalid`, `ignored`.
 const char* gpsStatusName(MeasurementStatus s);
 
 /// A measurement an aid proposes; the engine applies it through NavFilter::apply.
