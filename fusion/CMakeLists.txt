@@ -16,6 +16,7 @@ add_library(nav_fusion
   src/compass_fit.cpp
   src/compass_learner.cpp
   src/fix_consensus.cpp
+  src/gps_motion_check.cpp
   src/compass_aid.cpp
   src/gps_aid.cpp
   src/heading_alignment.cpp

@@ -137,6 +137,18 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
     std::fprintf(stderr, "map: %zu matcher epochs, %zu route points\n", engine_->matcherEpochs(),
                  route_points_.size());
   }
+  const fusion::GpsCounters& g = engine_->diagnostics().gps;
+  const std::size_t speeds = g.speed_contradicted + gps_speed_.contradicted();
+  if (speeds + g.course_contradicted > 0) {
+    std::fprintf(stderr,
+                 "gps speed and course: %zu speeds and %zu courses contradicted by the fixes' "
+                 "own motion (not used)\n",
+                 speeds, g.course_contradicted);
+  }
+  if (g.refused_inconsistent + g.repositioned > 0) {
+    std::fprintf(stderr, "gps consensus: %zu fixes refused as a jump, %zu position restarts\n",
+                 g.refused_inconsistent, g.repositioned);
+  }
 }
 
 void LiveSession::declinationAt(const LatLon& p) {

@@ -64,6 +64,12 @@ void printGpsAndStandstill(const RunReport& r) {
       "held off), %zu resets; course fused %zu, rejected %zu\n",
       g.fused, r.replay.gps_withheld, g.rejected_outlier, g.rejected_jump, g.resets, g.course_fused,
       g.course_rejected);
+  if (g.speed_contradicted + g.course_contradicted > 0) {
+    std::printf(
+        "gps speed and course: %zu speeds and %zu courses contradicted by the fixes' own motion "
+        "(not used)\n",
+        g.speed_contradicted, g.course_contradicted);
+  }
   std::printf(
       "gps consensus: %zu fixes refused as a jump, %zu position restarts, %zu verdicts revised "
       "with hindsight%s; %zu rows before the first position dead-reckoned back\n",
@@ -197,6 +203,8 @@ nlohmann::json engineJson(const RunReport& r) {
             {"resets", g.resets},
             {"rejected_jump", g.rejected_jump},
             {"refused_inconsistent", g.refused_inconsistent},
+            {"speed_contradicted", g.speed_contradicted},
+            {"course_contradicted", g.course_contradicted},
             {"repositioned", g.repositioned},
             {"revised_with_hindsight", r.replay.revised_fixes},
             {"backfilled_rows", r.replay.backfilled_rows},

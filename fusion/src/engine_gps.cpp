@@ -6,14 +6,16 @@
 
 namespace nav::fusion {
 
-void Engine::pushGps(const GpsFix& f) {
-  if (checkGpsFix(f) != SampleCheck::kOk) {
+void Engine::pushGps(const GpsFix& raw) {
+  if (checkGpsFix(raw) != SampleCheck::kOk) {
     ++counters_.gps_invalid;
     sample_status_.gps = MeasurementStatus::kRejectedInvalid;
     return;
   }
-  if (stale(f.time_s, cfg_.gps.max_age_s)) return;
+  if (stale(raw.time_s, cfg_.gps.max_age_s)) return;
   ++counters_.gps;
+  // A speed or course its own fixes' motion contradicts is not used (a GPX made into NMEA).
+  const GpsFix f = gps_.screenMotion(raw, gps::fixSigma(raw, cfg_.gps.quality));
   // Before the position's verdict: a stuck distance sensor makes the fixes look wrong.
   distance_check_.addGpsSpeed(f.time_s, f.speed_mps);
   ensureFrame({f.lat_deg, f.lon_deg});

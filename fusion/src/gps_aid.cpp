@@ -101,6 +101,23 @@ FixConsensus::Verdict GpsAid::judge(double time_s, const EastNorth& fix,
   return consensus_.add(time_s, offset, white_sd, cfg_.quality.min_sigma_m);
 }
 
+GpsFix GpsAid::screenMotion(const GpsFix& f, const gps::FixSigma& sigma) {
+  const bool reported = sigma.source == gps::SigmaSource::kReceiverAccuracy;
+  const double white_sd =
+      (reported ? cfg_.error.white_frac : cfg_.error.dop_white_frac) * sigma.sigma_m;
+  const GpsMotionCheck::Verdict v = motion_check_.check(f, white_sd);
+  GpsFix out = f;
+  if (v.speed_contradicted) {
+    ++counters_.speed_contradicted;
+    out.speed_mps = kNaN;
+  }
+  if (v.course_contradicted) {
+    ++counters_.course_contradicted;
+    out.course_deg = kNaN;
+  }
+  return out;
+}
+
 MeasurementStatus GpsAid::restartPosition(const EastNorth& fix, NavFilter& filter) {
   ++counters_.repositioned;
   consecutive_rejections_ = 0;

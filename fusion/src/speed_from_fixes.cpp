@@ -4,13 +4,18 @@
 
 #include "nav/core/local_frame.hpp"
 #include "nav/core/plausibility.hpp"
+#include "nav/gps/fix_quality.hpp"
 
 namespace nav::fusion {
 
 std::optional<double> SpeedFromFixes::at(const GpsFix& f) {
   if (checkGpsFix(f) != SampleCheck::kOk) return std::nullopt;
+  const GpsMotionCheck::Verdict motion = check_.check(f, gps::horizontalSigmaM(f, {}));
   std::optional<double> v;
-  if (std::isfinite(f.speed_mps) && f.speed_mps >= 0.0) {
+  if (motion.speed_contradicted) {
+    ++contradicted_;
+    v = motion.motion_speed_mps;
+  } else if (std::isfinite(f.speed_mps) && f.speed_mps >= 0.0) {
     v = f.speed_mps;
   } else if (last_) {
     const double dt = f.time_s - last_->time_s;

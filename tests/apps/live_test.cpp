@@ -93,6 +93,63 @@ TEST_F(Live,
   EXPECT_GE(numberAt(e.json, "/route_accuracy"), 0.99) << e.json.dump(1);
 }
 
+/// The NMEA of `text` with every RMC's and VTG's speed and course 0.00, as gpsbabel writes
+/// NMEA from a GPX that has no speeds (the usual way to replay a GPX through gpsfake).
+std::string zeroSpeedAndCourse(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() < 7 || line[0] != '$') continue;
+    std::vector<std::string> f;
+    std::stringstream cells(line.substr(1, line.find('*') - 1));
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    const std::string type = f[0].substr(2);
+    if (type == "RMC" && f.size() > 8) f[7] = f[8] = "0.00";
+    if (type == "VTG" && f.size() > 7) f[1] = f[5] = f[7] = "0.00";
+    std::string body;
+    for (std::size_t i = 0; i < f.size(); ++i) body += (i ? "," : "") + f[i];
+    out += sentence(body);
+  }
+  return out;
+}
+
+TEST_F(Live, GivenGpsfakeReplayingNmeaWithZeroSpeedsWhenLiveReadsGpsdThenTheCarStillMoves) {
+  // GIVEN the real drive's NMEA with 0.00 knots and 0.00 deg in every RMC and VTG while its
+  // fixes move at up to 30 m/s, behind 600 epochs without a fix, replayed by gpsfake
+  std::string padded;
+  for (int i = 0; i < 600; ++i) {
+    const int t = 86400 - 600 + i;
+    char body[64];
+    std::snprintf(body, sizeof(body), "GNGGA,%02d%02d%02d.00,,,,,0,00,99.9,,M,,M,,", t / 3600,
+                  t % 3600 / 60, t % 60);
+    padded += sentence(body);
+  }
+  const std::string log = dir_.write("zero.nmea", padded + zeroSpeedAndCourse(readFile(kNmea)));
+  const std::string port = std::to_string(29900 + ::getpid() % 90);
+  // WHEN live reads gpsd with the map
+  const CommandResult r =
+      runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
+                 dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" + port +
+                 " --map " + map_ + " --out " + dir_.file("track.csv") + " --route-out " +
+                 dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  ASSERT_EQ(r.exit_code, 0) << r.output << readFile(dir_.file("gpsfake.log"));
+  // THEN the zeros are refused (counted, reported), the fixes' motion moves the car, the
+  // matcher runs at nearly every fix and the route is `match`'s (before: 0 epochs, 0 points)
+  EXPECT_NE(r.output.find("speeds and"), std::string::npos) << r.output;
+  const double epochs = test::capturedNumber(r.output, "map: ([0-9]+) matcher epochs");
+  EXPECT_GE(epochs, 1400.0) << r.output;
+  ASSERT_EQ(runCommand(nav_ + " match --map " + map_ + " --gps " + kNmea + " --route-out " +
+                       dir_.file("match_route.csv"))
+                .exit_code,
+            0);
+  const std::string pairs =
+      dir_.write("match_pairs.csv", routeAsPairs(dir_.file("match_route.csv")));
+  const JsonResult e = runJson(nav_ + " eval --json --map " + map_ + " --route " +
+                               dir_.file("live_route.csv") + " --gt-route " + pairs);
+  EXPECT_GE(numberAt(e.json, "/route_accuracy"), 0.98) << e.json.dump(1);
+}
+
 TEST_F(Live, GivenNmeaOnStandardInputWhenLiveRunsThenOneRowPerEpochAndNmeaOutReadsBack) {
   const CommandResult r =
       runCommand("(" + nav_ + " live --nmea - --map " + map_ + " --out " + dir_.file("t.csv") +

@@ -55,7 +55,7 @@ class Engine {
   void pushCompass(const CompassSample& s);
   void pushSpeed(const SpeedSample& s);
   void pushOdometer(const OdometerSample& s);
-  void pushGps(const GpsFix& f);
+  void pushGps(const GpsFix& raw);
   /// The gyro is silent at `time_s` while other sensors speak (a drive-log row without a yaw
   /// rate). Once no gyro sample has come for 1.5 of its usual intervals, the engine bridges the
   /// gap: it moves its clock to `time_s` with the turn unknown (no turn integrated, the heading

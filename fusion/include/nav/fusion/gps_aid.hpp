@@ -13,6 +13,7 @@
 
 #include "nav/core/local_frame.hpp"
 #include "nav/fusion/fix_consensus.hpp"
+#include "nav/fusion/gps_motion_check.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 #include "nav/gps/fix_quality.hpp"
@@ -72,6 +73,8 @@ struct GpsCounters {
   std::size_t speed_fused = 0;
   std::size_t speed_rejected = 0;
   std::size_t refused_inconsistent = 0;  ///< refused by the consensus of the fixes (a jump)
+  std::size_t speed_contradicted = 0;    ///< receiver speeds its fixes' motion contradicted
+  std::size_t course_contradicted = 0;   ///< receiver courses its fixes' motion contradicted
   std::size_t repositioned = 0;  ///< the position started again: the fixes before were wrong
 };
 
@@ -116,6 +119,9 @@ class GpsAid {
   /// hindsight verdicts set (setHindsight), theirs instead.
   FixConsensus::Verdict judge(double time_s, const EastNorth& fix, const EastNorth& dead_reckoned,
                               const gps::FixSigma& sigma);
+  /// `f` with its speed and course removed where its fixes' motion contradicts them (counted):
+  /// what the rest of the engine is given.
+  GpsFix screenMotion(const GpsFix& f, const gps::FixSigma& sigma);
   /// A refused fix: counted.
   MeasurementStatus refuse() {
     ++counters_.refused_inconsistent;
@@ -134,7 +140,10 @@ class GpsAid {
   const FixConsensus& consensus() const { return consensus_; }
 
   /// The clock jumped: the fix spacing starts afresh.
-  void forgetTimers() { last_fix_s_.reset(); }
+  void forgetTimers() {
+    last_fix_s_.reset();
+    motion_check_.reset();
+  }
   const GpsCounters& counters() const { return counters_; }
   const GpsConfig& config() const { return cfg_; }
   /// The white noise variance the last fix was given, m^2.
@@ -159,6 +168,7 @@ class GpsAid {
   double pending_course_sd_rad_ = 0.0;
   bool have_bias_level_ = false;
   FixConsensus consensus_;
+  GpsMotionCheck motion_check_;
   const std::vector<FixVerdictSpan>* hindsight_ = nullptr;
   std::size_t hindsight_at_ = 0;  ///< the span the last lookup found (fixes come in time order)
 };
