@@ -16,8 +16,12 @@ void Engine::pushGps(const GpsFix& raw) {
   ++counters_.gps;
   // A speed or course its own fixes' motion contradicts is not used (a GPX made into NMEA).
   const GpsFix f = gps_.screenMotion(raw, gps::fixSigma(raw, cfg_.gps.quality));
-  // Before the position's verdict: a stuck distance sensor makes the fixes look wrong.
+  // Before the position's verdict: a stuck distance sensor makes the fixes look wrong. Found
+  // stuck now, the dead reckoning since it stuck was wrong, not the fixes: the position starts
+  // again at the next trusted fix (the receiver's error state would otherwise keep the gap).
+  const std::size_t stuck_before = distance_check_.episodes();
   distance_check_.addGpsSpeed(f.time_s, f.speed_mps);
+  if (distance_check_.episodes() > stuck_before) restart_position_ = true;
   ensureFrame({f.lat_deg, f.lon_deg});
   const gps::FixSigma fix_sigma = gps::fixSigma(f, cfg_.gps.quality);
   const double sigma = fix_sigma.sigma_m;
@@ -41,11 +45,13 @@ void Engine::pushGps(const GpsFix& raw) {
     source_ = PositionSource::kGps;
     if (map_aid_) map_aid_->noteGps(f.time_s);
   }
-  // A fix the consensus refused is off by a jump: its position teaches nothing, its course and
-  // speed (the receiver's Doppler) still may.
-  if (st != MeasurementStatus::kRejectedInconsistent) {
-    sign_check_.addFix(t, fix, sigma, std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
-    if (heading_source_ != HeadingSource::kExternal) alignFromGps(t, fix, sigma);
+  // The sign check questions the dead reckoning itself, which the consensus trusts: it sees
+  // every fix. A fix the consensus refused is off by a jump: its position does not start a
+  // heading; its course and speed (the receiver's Doppler) still may be used.
+  sign_check_.addFix(t, fix, sigma, std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
+  if (st != MeasurementStatus::kRejectedInconsistent &&
+      heading_source_ != HeadingSource::kExternal) {
+    alignFromGps(t, fix, sigma);
   }
   fuseGpsMotionAndCourse(f, turned_since, st == MeasurementStatus::kRejectedGate);
 }
@@ -61,8 +67,10 @@ MeasurementStatus Engine::fusePosition(const GpsFix& f, const EastNorth& fix,
     if (!v.trusted) return gps_.refuse();
   }
   GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, sigma, filter_);
-  if (v.chain_changed && step.proposal) {
-    // The fixes the position rests on were refused with hindsight: it starts again here.
+  if ((v.chain_changed || restart_position_) && step.proposal) {
+    // The fixes the position rests on were refused with hindsight, or the dead reckoning was
+    // wrong: it starts again here.
+    restart_position_ = false;
     return gps_.restartPosition(fix, filter_);
   }
   if (!step.proposal) return step.status;

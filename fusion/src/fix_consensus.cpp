@@ -32,6 +32,41 @@ Eigen::Vector2d medianOf(const std::array<Eigen::Vector2d, 5>& v, int n) {
 
 Eigen::Vector2d FixConsensus::Segment::tailLevel() const { return medianOf(tail, tail_n); }
 Eigen::Vector2d FixConsensus::Segment::headLevel() const { return medianOf(head, head_n); }
+Eigen::Vector2d FixConsensus::Segment::tailAt(double time_s) const {
+  if (tail_n < 3) return tailLevel();
+  // Theil-Sen per axis: the median of the slopes between pairs, the median intercept.
+  std::array<double, 10> sx{}, sy{};
+  int pairs = 0;
+  double first = tail_t[0], last = tail_t[0];
+  for (int i = 0; i < tail_n; ++i) {
+    first = std::min(first, tail_t[static_cast<std::size_t>(i)]);
+    last = std::max(last, tail_t[static_cast<std::size_t>(i)]);
+    for (int j = 0; j < tail_n; ++j) {
+      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+      const double dt = tail_t[b] - tail_t[a];
+      if (dt <= 0.0 || pairs == 10) continue;
+      sx[static_cast<std::size_t>(pairs)] = (tail[b].x() - tail[a].x()) / dt;
+      sy[static_cast<std::size_t>(pairs++)] = (tail[b].y() - tail[a].y()) / dt;
+    }
+  }
+  if (pairs < 3) return tailLevel();
+  auto median = [](std::array<double, 10> v, int n) {
+    std::sort(v.begin(), v.begin() + n);
+    return n % 2 == 1 ? v[static_cast<std::size_t>(n / 2)]
+                      : 0.5 * (v[static_cast<std::size_t>(n / 2 - 1)] +
+                               v[static_cast<std::size_t>(n / 2)]);
+  };
+  const Eigen::Vector2d slope(median(sx, pairs), median(sy, pairs));
+  std::array<double, 10> ix{}, iy{};
+  for (int k = 0; k < tail_n; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    ix[u] = tail[u].x() - slope.x() * tail_t[u];
+    iy[u] = tail[u].y() - slope.y() * tail_t[u];
+  }
+  const double ahead = std::min(time_s, last + (last - first));  // not beyond its own span
+  return Eigen::Vector2d(median(ix, tail_n), median(iy, tail_n)) + slope * ahead;
+}
+
 Eigen::Vector2d FixConsensus::Segment::lastOffset() const {
   return tail[static_cast<std::size_t>((tail_at + kLevelFixes - 1) % kLevelFixes)];
 }
@@ -150,7 +185,7 @@ FixConsensus::Segment& FixConsensus::startSegment(double time_s, const Eigen::Ve
   if (segment_count_ > 0) {
     const Segment& prev = segments_[segment_count_ - 1];
     s.from_level = prev.level;
-    s.from_tail = prev.tailLevel();
+    s.from_tail = prev.tailAt(time_s);
   } else {
     s.from_tail = offset;  // the first segment of the window is level zero
   }
@@ -197,8 +232,8 @@ FixConsensus::Verdict FixConsensus::add(double time_s, const Eigen::Vector2d& of
   // A change from the segment's recent level beyond half a step starts a new segment: one fix
   // is too noisy to tell a step, its first five are not (its level is settled from them).
   const bool step =
-      segment_count_ == 0 ||
-      (offset_m - segments_[segment_count_ - 1].tailLevel()).norm() > cfg_.split_fraction * step_m;
+      segment_count_ == 0 || (offset_m - segments_[segment_count_ - 1].tailAt(time_s)).norm() >
+                                 cfg_.split_fraction * step_m;
   added.step = step;
   Segment& s = step ? startSegment(time_s, offset_m) : segments_[segment_count_ - 1];
   s.last_s = time_s;
@@ -207,6 +242,7 @@ FixConsensus::Verdict FixConsensus::add(double time_s, const Eigen::Vector2d& of
     settleLevel(s, step_m);
   }
   s.tail[static_cast<std::size_t>(s.tail_at)] = offset_m;
+  s.tail_t[static_cast<std::size_t>(s.tail_at)] = time_s;
   s.tail_at = (s.tail_at + 1) % kLevelFixes;
   s.tail_n = std::min(s.tail_n + 1, kLevelFixes);
   ++s.fixes;

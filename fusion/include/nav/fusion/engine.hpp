@@ -204,6 +204,7 @@ class Engine {
   std::size_t heading_restarts_from_motion_ = 0;
   Eigen::Vector2d dr_ = Eigen::Vector2d::Zero();  ///< the dead-reckoned path (deadReckoned())
   double dr_travelled_m_ = 0.0;
+  bool restart_position_ = false;  ///< the next trusted fix starts the position again
 };
 
 }  // namespace nav::fusion

@@ -112,6 +112,7 @@ class FixConsensus {
     std::array<Eigen::Vector2d, kLevelFixes> head{};  ///< its first offsets
     int head_n = 0;
     std::array<Eigen::Vector2d, kLevelFixes> tail{};  ///< its last offsets, a small ring
+    std::array<double, kLevelFixes> tail_t{};         ///< and their times
     int tail_n = 0, tail_at = 0;
     std::size_t fixes = 0;
     /// The sum of the steps up to it; the level it stepped from, to refine its own step as its
@@ -121,6 +122,10 @@ class FixConsensus {
     bool trusted = true;     ///< the verdict given last
     bool excursion = false;  ///< seen with the best level before and after it
     Eigen::Vector2d tailLevel() const;
+    /// Its recent level carried to `time_s` along its recent trend (a robust line through its
+    /// last offsets, not beyond their own span): a dead reckoning whose speed is off (a stuck
+    /// sensor before it is found out) makes the offsets drift, not step.
+    Eigen::Vector2d tailAt(double time_s) const;
     Eigen::Vector2d headLevel() const;
     Eigen::Vector2d lastOffset() const;
   };
