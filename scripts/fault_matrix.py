@@ -8,8 +8,10 @@ Usage: fault_matrix.py [--navigator BIN] [--json OUT.json] [--only DRIVE] [--kee
 Prints one row per cell: position RMS against the raw fixes' RMS (both against the truth), the
 outage's drift, heading RMS and max, the share of rows within 1/2/3 reported sd (heading and
 position), and the seconds the position took to come back within 2 m (or half) of the clean
-run's error after a transient fault. The Kubicka trace has no position truth: its clean fixes
-are the reference of its fault cells, and its hand-corrected route scores the matching.
+run's error after a transient fault. An outage's rows are left out of the RMS compared with the
+raw fixes' (there are none then; its drift is the figure). The Kubicka trace has no position
+truth: its errors are the distance across the hand-corrected true route (the error along the
+road is not seen), for the engine's rows and the raw fixes alike, and the route is scored too.
 
 Faults are drawn reproducibly (--seed 1). Figures are from the engine as it is built; the
 bars the test asserts (tests/apps/fault_matrix_test.cpp) are issue 23's.
@@ -110,36 +112,80 @@ def gpx_to_log(gpx, out):
     return rows
 
 
+class RouteLine:
+    """The true route as a polyline of its nodes (from the map), for distances across it."""
+
+    def __init__(self, gpkg, gt_csv):
+        import sqlite3
+        db = sqlite3.connect("file:%s?mode=ro" % gpkg, uri=True)
+        nodes = dict((r[0], (r[1], r[2])) for r in db.execute("SELECT node_id, lat, lon FROM nodes"))
+        seq = [(int(r["from_node_id"]), int(r["to_node_id"])) for r in read_rows(gt_csv)]
+        pts = [nodes[seq[0][0]]] + [nodes[b] for _, b in seq]
+        self.lat0, self.lon0 = pts[0]
+        self.xy = [self._xy(lat, lon) for lat, lon in pts]
+
+    def _xy(self, lat, lon):
+        k = 111320.0
+        return ((lon - self.lon0) * k * math.cos(math.radians(self.lat0)), (lat - self.lat0) * k)
+
+    def distance(self, lat, lon):
+        px, py = self._xy(lat, lon)
+        best = float("inf")
+        for (ax, ay), (bx, by) in zip(self.xy, self.xy[1:]):
+            dx, dy = bx - ax, by - ay
+            L = dx * dx + dy * dy
+            u = 0.0 if L == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / L))
+            best = min(best, math.hypot(px - ax - u * dx, py - ay - u * dy))
+        return best
+
+
 def metres(a_lat, a_lon, b_lat, b_lon):
     k = 111320.0
     return math.hypot((a_lat - b_lat) * k, (a_lon - b_lon) * k * math.cos(math.radians(b_lat)))
 
 
-def raw_rms(rows, ref):
-    """RMS of the log's fixes against the reference (lat, lon) at their times."""
+def rms(values):
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else float("nan")
+
+
+def raw_rms(rows, ref, line=None):
+    """RMS of the log's fixes against the reference (lat, lon) at their times (across the
+    true route when there is one)."""
     times = [t for t, _, _ in ref]
     e2 = []
     for r in rows:
         if not r.get("gps_lat_deg"):
+            continue
+        if line:
+            e2.append(line.distance(float(r["gps_lat_deg"]), float(r["gps_lon_deg"])))
             continue
         t = float(r["time_s"])
         k = min(bisect.bisect_left(times, t), len(times) - 1)
         if abs(times[k] - t) > 0.5:
             continue
         e2.append(metres(float(r["gps_lat_deg"]), float(r["gps_lon_deg"]), ref[k][1], ref[k][2]))
-    return math.sqrt(sum(e * e for e in e2) / len(e2)) if e2 else float("nan")
+    return rms(e2)
 
 
-def errors_over_time(track, ref):
-    """Position error of the track row in force at each reference instant: {time: metres}."""
+def errors_over_time(track, ref, line=None):
+    """Position error of the track row in force at each reference instant (across the true
+    route when there is one): {time: metres}."""
     rows = read_rows(track)
     ts = [float(r["time_s"]) for r in rows]
     out = {}
     for t, lat, lon in ref:
         k = bisect.bisect_right(ts, t) - 1
         if k >= 0 and rows[k]["lat_deg"]:
-            out[t] = metres(float(rows[k]["lat_deg"]), float(rows[k]["lon_deg"]), lat, lon)
+            la, lo = float(rows[k]["lat_deg"]), float(rows[k]["lon_deg"])
+            out[t] = line.distance(la, lo) if line else metres(la, lo, lat, lon)
     return out
+
+
+def outage_of(fault):
+    if fault and fault.startswith("outage:"):
+        a, b = fault.split(":")[1:3]
+        return float(a), float(b)
+    return None
 
 
 def recovery_s(fault, clean_err, fault_err, t0):
@@ -183,8 +229,7 @@ def score(nav, drive, cfg, log, ref_rows, track, fault, work):
         if e["position_consistency"]["count"] else None,
         "outage_drift": e["outages"][0]["drift_fraction"] if e["outages"] else None,
     }
-    if cfg.get("ref"):
-        cell["raw_gps_rms_m"] = raw_rms(read_rows(log), cfg["ref"])
+    cell["raw_gps_rms_m"] = raw_rms(read_rows(log), cfg["ref"], cfg.get("line"))
     return cell
 
 
@@ -204,6 +249,7 @@ def run_drive(nav, drive, cfg, work, seed):
         run([nav, "import", "--quiet", "--osm", os.path.join(DATA, "kubicka",
                                                               "derived_00000000.osm.pbf"),
              "--out", cfg["map"]])
+        cfg["line"] = RouteLine(cfg["map"], os.path.join(DATA, "kubicka", "gt_route_nodes.csv"))
     else:
         truth_log = os.path.join(DATA, cfg["log"])
         source = truth_log
@@ -238,7 +284,13 @@ def run_drive(nav, drive, cfg, work, seed):
                                  "--gt-route", os.path.join(DATA, "kubicka",
                                                             "gt_route_nodes.csv")]))
             cell["route_accuracy"] = ev["route_accuracy"]
-        err = errors_over_time(track, cfg["ref"])
+        err = errors_over_time(track, cfg["ref"], cfg.get("line"))
+        out = outage_of(fault)
+        kept = [e for t, e in err.items() if not out or not (out[0] <= t - t0 < out[1])]
+        # The RMS the raw fixes' is compared with: across the route on Kubicka, outside an
+        # outage elsewhere.
+        cell["position_rms_compared_m"] = rms(kept) if (cfg.get("line") or out) else \
+            cell["position_rms_m"]
         if fault is None:
             clean_err = err
         elif clean_err:
@@ -264,7 +316,7 @@ def print_table(cells):
         pw = c["position_within"]
         hw = c["heading_within"]
         pos = "-" if c["position_rms_m"] is None else "%.2f / %s" % (
-            c["position_rms_m"], fmt(c.get("raw_gps_rms_m")))
+            c["position_rms_compared_m"], fmt(c.get("raw_gps_rms_m")))
         if "route_accuracy" in c:
             pos += " (route %.4f)" % c["route_accuracy"]
         print("| %s | %s | %s | %s | %s / %s | %s | %s | %s |" % (
@@ -293,8 +345,14 @@ def main():
         cells += run_drive(a.navigator, drive, dict(cfg), os.path.join(work, drive), a.seed)
     print_table(cells)
     if a.json:
+        def finite(v):  # JSON has no inf or NaN: null ("never" recovered, not measured)
+            if isinstance(v, float) and not math.isfinite(v):
+                return None
+            if isinstance(v, list):
+                return [finite(x) for x in v]
+            return v
         with open(a.json, "w") as f:
-            json.dump(cells, f, indent=1, default=lambda x: None)
+            json.dump([{k: finite(v) for k, v in c.items()} for c in cells], f, indent=1)
     if not a.keep:
         subprocess.run(["rm", "-rf", work])
 

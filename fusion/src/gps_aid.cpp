@@ -80,25 +80,26 @@ MeasurementStatus GpsAid::recordPosition(double time_s, const EastNorth& fix,
 
 FixConsensus::Verdict GpsAid::judge(double time_s, const EastNorth& fix,
                                     const EastNorth& dead_reckoned, const gps::FixSigma& sigma) {
-  if (hindsight_) {
-    // A replay: the verdicts an earlier pass gave with hindsight. Fixes come in time order.
-    FixConsensus::Verdict v;
-    const std::vector<FixVerdictSpan>& h = *hindsight_;
-    if (hindsight_at_ > 0 && hindsight_at_ <= h.size() && time_s < h[hindsight_at_ - 1].first_s) {
-      hindsight_at_ = 0;  // the clock went back
-    }
-    while (hindsight_at_ < h.size() && h[hindsight_at_].last_s < time_s) ++hindsight_at_;
-    if (hindsight_at_ < h.size() && h[hindsight_at_].first_s <= time_s) {
-      v.trusted = h[hindsight_at_].trusted;
-    }
-    return v;
-  }
   const bool reported = sigma.source == gps::SigmaSource::kReceiverAccuracy;
   const double white_sd =
       (reported ? cfg_.error.white_frac : cfg_.error.dop_white_frac) * sigma.sigma_m;
   const Eigen::Vector2d offset(fix.east_m - dead_reckoned.east_m,
                                fix.north_m - dead_reckoned.north_m);
-  return consensus_.add(time_s, offset, white_sd, cfg_.quality.min_sigma_m);
+  // The consensus sees every fix (its statistics, the wander, come from them) ...
+  FixConsensus::Verdict v = consensus_.add(time_s, offset, white_sd, cfg_.quality.min_sigma_m);
+  if (!hindsight_) return v;
+  // ... but a replay applies the verdicts an earlier pass gave with hindsight (fixes in time
+  // order; none found: trusted).
+  v = FixConsensus::Verdict{};
+  const std::vector<FixVerdictSpan>& h = *hindsight_;
+  if (hindsight_at_ > 0 && hindsight_at_ <= h.size() && time_s < h[hindsight_at_ - 1].first_s) {
+    hindsight_at_ = 0;  // the clock went back
+  }
+  while (hindsight_at_ < h.size() && h[hindsight_at_].last_s < time_s) ++hindsight_at_;
+  if (hindsight_at_ < h.size() && h[hindsight_at_].first_s <= time_s) {
+    v.trusted = h[hindsight_at_].trusted;
+  }
+  return v;
 }
 
 GpsFix GpsAid::screenMotion(const GpsFix& f, const gps::FixSigma& sigma) {
