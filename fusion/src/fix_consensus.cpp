@@ -198,24 +198,27 @@ void FixConsensus::settleLevel(Segment& s, double step_m) {
     s.level.setZero();  // the first segment of the window is level zero
     return;
   }
-  // The level it stepped from plus the step its first fixes measure; a step smaller than a
-  // step's size is the receiver's wander, not a jump: the segment is at a level already seen
-  // (the nearest within a step; the one it came from first), so that wander never adds up
-  // and a return lands on the level left.
-  const Eigen::Vector2d raw = s.from_level + (s.headLevel() - s.from_tail);
-  s.level = raw;
-  if ((raw - s.from_level).norm() <= step_m) {
-    s.level = s.from_level;
-    return;
-  }
-  double nearest = step_m;
+  // First the direct evidence: a segment of five fixes or more that its first fixes continue
+  // (within the half step that would not have split them from it) gives its level; the
+  // dead-reckoned path drifts little over a jump's length, so a return lands on the level the
+  // receiver left however its error wandered while away. Then the step from the segment
+  // before: within a step, the receiver's wander (its level); beyond, a level of its own.
+  const Eigen::Vector2d head = s.headLevel();
+  double nearest = cfg_.split_fraction * step_m;
+  bool continued = false;
   for (std::size_t j = 0; j + 1 < segment_count_; ++j) {
-    const double d = (segments_[j].level - raw).norm();
+    const Segment& g = segments_[j];
+    if (g.fixes < static_cast<std::size_t>(kLevelFixes)) continue;
+    const double d = (head - g.tailLevel()).norm();
     if (d <= nearest) {
       nearest = d;
-      s.level = segments_[j].level;
+      s.level = g.level;
+      continued = true;
     }
   }
+  if (continued) return;
+  const Eigen::Vector2d raw = s.from_level + (head - s.from_tail);
+  s.level = (raw - s.from_level).norm() <= step_m ? s.from_level : raw;
 }
 
 FixConsensus::Verdict FixConsensus::add(double time_s, const Eigen::Vector2d& offset_m,

@@ -8,14 +8,17 @@
 /// segments at the steps: a change from the segment's recent level (the median of its last five
 /// offsets) beyond twice the 99th percentile of the changes between consecutive fixes within
 /// segments (receivers' errors are heavy-tailed: a city's fixes change by 30 m between fixes
-/// one time in a hundred), and never within what the smallest sigma allows. Each segment's
-/// level is the sum of the steps since the first segment of the window, so the slow wander
-/// inside segments never adds up: a jump and its return bring the level back where it was,
-/// however far the error wandered in between. Segments whose levels lie within a step of each
-/// other are one level; the level that covers the most time in the last window_s is the
-/// receiver being right. A level the receiver came back from (an excursion) is refused; one it
-/// went to and stayed at, or came from, only when it lies twice as far (a city receiver's
-/// solution changes by 60 m now and then and stays: not proof the fixes before were wrong).
+/// one time in a hundred), and never within what the smallest sigma allows. A segment whose
+/// first fixes continue an earlier segment of five fixes or more (within half a step of where
+/// it ended: the dead-reckoned path drifts little over a jump's length) is at that segment's
+/// level, so a jump's return lands on the level the receiver left however its error wandered
+/// while away; otherwise a step within a step's size is the receiver's wander (the level of the
+/// segment before), and a larger one a new level, the one before plus the step. Segments whose
+/// levels lie within a step of each other are one level; the level that covers the most time in the
+/// last window_s is the receiver being right. A level the receiver came back from (an excursion) is
+/// refused; one it went to and stayed at, or came from, only when it lies twice as far (a city
+/// receiver's solution changes by 60 m now and then and stays: not proof the fixes before were
+/// wrong).
 ///
 /// Nothing is decided once for all: a level refused while it was younger than the one before
 /// it is trusted once it outlasts it (a first fix 30 m off for 15 s is refused after 15 s of
