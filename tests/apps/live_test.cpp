@@ -50,6 +50,18 @@ class Live : public ::testing::Test {
                   .exit_code,
               0);
   }
+  /// The share of live_route.csv's length that `navigator match` of `nmea` also drives.
+  double routeShareOfMatch(const std::string& nmea) {
+    EXPECT_EQ(runCommand(nav_ + " match --map " + map_ + " --gps " + nmea + " --route-out " +
+                         dir_.file("match_route.csv"))
+                  .exit_code,
+              0);
+    const std::string pairs =
+        dir_.write("match_pairs.csv", routeAsPairs(dir_.file("match_route.csv")));
+    const JsonResult e = runJson(nav_ + " eval --json --map " + map_ + " --route " +
+                                 dir_.file("live_route.csv") + " --gt-route " + pairs);
+    return numberAt(e.json, "/route_accuracy");
+  }
   TempDir dir_;
   std::string nav_ = navigator();
   std::string map_;
@@ -82,15 +94,7 @@ TEST_F(Live,
   EXPECT_NE(r.output.find("latency from the GPS read to the row's flush: median"),
             std::string::npos);
   // AND the route shares >= 99 % of its length with `navigator match` on the same NMEA file
-  ASSERT_EQ(runCommand(nav_ + " match --map " + map_ + " --gps " + kNmea + " --route-out " +
-                       dir_.file("match_route.csv"))
-                .exit_code,
-            0);
-  const std::string pairs =
-      dir_.write("match_pairs.csv", routeAsPairs(dir_.file("match_route.csv")));
-  const JsonResult e = runJson(nav_ + " eval --json --map " + map_ + " --route " +
-                               dir_.file("live_route.csv") + " --gt-route " + pairs);
-  EXPECT_GE(numberAt(e.json, "/route_accuracy"), 0.99) << e.json.dump(1);
+  EXPECT_GE(routeShareOfMatch(kNmea), 0.99);
 }
 
 /// The NMEA of `text` with every RMC's and VTG's speed and course 0.00, as gpsbabel writes
@@ -139,15 +143,7 @@ TEST_F(Live, GivenGpsfakeReplayingNmeaWithZeroSpeedsWhenLiveReadsGpsdThenTheCarS
   EXPECT_NE(r.output.find("speeds and"), std::string::npos) << r.output;
   const double epochs = test::capturedNumber(r.output, "map: ([0-9]+) matcher epochs");
   EXPECT_GE(epochs, 1400.0) << r.output;
-  ASSERT_EQ(runCommand(nav_ + " match --map " + map_ + " --gps " + kNmea + " --route-out " +
-                       dir_.file("match_route.csv"))
-                .exit_code,
-            0);
-  const std::string pairs =
-      dir_.write("match_pairs.csv", routeAsPairs(dir_.file("match_route.csv")));
-  const JsonResult e = runJson(nav_ + " eval --json --map " + map_ + " --route " +
-                               dir_.file("live_route.csv") + " --gt-route " + pairs);
-  EXPECT_GE(numberAt(e.json, "/route_accuracy"), 0.98) << e.json.dump(1);
+  EXPECT_GE(routeShareOfMatch(kNmea), 0.98);
 }
 
 TEST_F(Live, GivenNmeaOnStandardInputWhenLiveRunsThenOneRowPerEpochAndNmeaOutReadsBack) {

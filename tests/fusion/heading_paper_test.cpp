@@ -23,10 +23,10 @@ void printErrors(const char* name, const ScenarioTrace& tr) {
   const auto& c = tr.counters;
   std::printf(
       "[%s] compass fused %zu, held (no turn yet) %zu, rejected: gate %zu, magnitude %zu, "
-      "disturbance %zu; magnetization changes adopted %zu; learning fits %zu; calibrated at %.1f s\n",
+      "disturbance %zu; magnetization changes adopted %zu; learning fits %zu; calibrated at %.1f "
+      "s\n",
       name, c.fused, c.held_unobservable, c.rejected_gate, c.rejected_magnitude,
-      c.rejected_disturbance, c.relearned, c.learning_fits,
-      tr.calibrated_at_s.value_or(-1.0));
+      c.rejected_disturbance, c.relearned, c.learning_fits, tr.calibrated_at_s.value_or(-1.0));
 }
 
 /// The drive of Fig. 7: bias 0.3 deg/s + 0.1 deg/s sine, body magnetization (4, -6) uT changed
