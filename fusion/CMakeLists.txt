@@ -38,6 +38,7 @@ add_library(nav_fusion
   src/config_keys.cpp
   src/config_file.cpp
   src/speed_from_fixes.cpp
+  src/drive_session.cpp
   src/measurement_status.cpp)
 add_library(nav::fusion ALIAS nav_fusion)
 target_include_directories(nav_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -113,11 +113,18 @@ class LiveLoop {
       if (interrupted()) return true;
       pollOnce();
     }
-    for (const GpsFix& f : held_) session_.onFix(f, std::chrono::steady_clock::now());
+    for (const GpsFix& f : held_) session_.onFix(f, readAt(std::chrono::steady_clock::now()));
     return false;
   }
 
  private:
+  /// When a fix was read, for its latency: none for a file read as fast as it can be.
+  std::optional<std::chrono::steady_clock::time_point> readAt(
+      std::chrono::steady_clock::time_point t) const {
+    if (gps_ && gps_->realTime()) return t;
+    return std::nullopt;
+  }
+
   void pollOnce() {
     pollfd fds[2];
     nfds_t n = 0;
@@ -140,9 +147,9 @@ class LiveLoop {
       held_.insert(held_.end(), fixes_.begin(), fixes_.end());
       return;
     }
-    for (const GpsFix& f : held_) session_.onFix(f, read_at);
+    for (const GpsFix& f : held_) session_.onFix(f, readAt(read_at));
     held_.clear();
-    for (const GpsFix& f : fixes_) session_.onFix(f, read_at);
+    for (const GpsFix& f : fixes_) session_.onFix(f, readAt(read_at));
   }
 
   void takeSensorRows() {

@@ -54,14 +54,11 @@ sim::SimulatedDriveConfig sensorConfig(const Args& args, const std::string& name
 
 /// The Earth's field at the map's centre on --date (default today), for the compass.
 Declination fieldAt(const maps::RoadNetwork& net, const Args& args) {
-  double year = decimalYearToday();
-  if (auto d = args.value("date")) {
-    auto y = decimalYearFromIsoDate(*d);
-    if (!y) throw UsageError("option --date: '" + *d + "' is not YYYY-MM-DD");
-    year = *y;
-  }
+  const auto date = args.value("date");
+  const auto year = decimalYearOfDrive(date);
+  if (!year) throw UsageError("option --date: '" + *date + "' is not YYYY-MM-DD");
   const LatLon centre = net.frame().origin();
-  return worldMagneticDeclination(centre.lat_deg, centre.lon_deg, year);
+  return worldMagneticDeclination(centre.lat_deg, centre.lon_deg, *year);
 }
 
 /// GT.csv: the driven route as consecutive node pairs.

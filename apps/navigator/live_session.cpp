@@ -13,7 +13,6 @@
 #include "nav/core/plausibility.hpp"
 #include "nav/gps/nmea_writer.hpp"
 #include "nav/maps/geopackage.hpp"
-#include "track_status.hpp"
 
 namespace nav::cli {
 namespace {
@@ -40,78 +39,55 @@ void LiveOutput::flush() {
   if (!stream()) throw InputError(path_, 0, "write error (disk full, or the reader went away)");
 }
 
+namespace {
+
+fusion::DriveSessionSettings liveSessionSettings(const LiveOptions& opt) {
+  fusion::DriveSessionSettings s;
+  s.compass_axes = opt.compass_axes;
+  s.declination_deg = opt.declination_deg;
+  const auto year = decimalYearOfDrive(opt.date);
+  if (!year) throw UsageError("option --date: '" + *opt.date + "' is not YYYY-MM-DD");
+  s.decimal_year = *year;
+  s.keep_route = opt.route_out && opt.map_path;
+  return s;
+}
+
+}  // namespace
+
 LiveSession::LiveSession(const LiveOptions& opt)
     : opt_(opt), out_(opt.out_path), track_(out_.stream()) {
   if (opt.map_path) map_.emplace(maps::readGeoPackage(*opt.map_path));
-  fusion::EngineConfig cfg = opt.engine;
-  if (opt.declination_deg) cfg.declination_deg = *opt.declination_deg;
-  year_ = decimalYearToday();
-  if (opt.date) {
-    auto y = decimalYearFromIsoDate(*opt.date);
-    if (!y) throw UsageError("option --date: '" + *opt.date + "' is not YYYY-MM-DD");
-    year_ = *y;
-  }
-  engine_.emplace(cfg, map_ ? &*map_ : nullptr);
-  route_points_ = mapmatch::RouteDecisions(cfg.map.match.offroad_break_min_epochs);
-  declination_known_ = opt.declination_deg.has_value();
-  if (opt.start) {
-    declinationAt(*opt.start);
-    engine_->setStart(*opt.start, opt.start_heading_deg);
-  }
+  session_.emplace(opt.engine, map_ ? &*map_ : nullptr, liveSessionSettings(opt));
+  if (opt.start) session_->setStart(*opt.start, opt.start_heading_deg);
   if (opt.nmea_out) nmea_out_.emplace(*opt.nmea_out);
   out_.flush();  // the header, at once
 }
 
-void LiveSession::onFix(const GpsFix& f, std::chrono::steady_clock::time_point read_at) {
+void LiveSession::onFix(const GpsFix& f,
+                        std::optional<std::chrono::steady_clock::time_point> read_at) {
   ++fixes_;
-  if (!declination_known_ && checkGpsFix(f) == SampleCheck::kOk)
-    declinationAt({f.lat_deg, f.lon_deg});
-  if (gyro_input_) {
-    engine_->bridgeGyroGap(f.time_s);
-    engine_->pushGps(f);
-    noteRoute();
-    return;
-  }
-  if (!engine_->predictWithoutGyro(f.time_s)) return;
-  if (!sensors_distance_) {
-    if (auto v = gps_speed_.at(f)) engine_->pushSpeed({f.time_s, *v, false});
-  }
-  engine_->pushGps(f);
-  engine_->afterSamplesWithoutGyro(f.time_s);
-  noteRoute();
+  fusion::DriveInstant in;
+  in.time_s = f.time_s;
+  in.fix = f;
+  if (!session_->push(in)) return;
   writeRow(f.time_s);
-  latency_ms_.push_back(
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_at)
-          .count());
+  if (read_at) {
+    latency_ms_.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - *read_at)
+            .count());
+  }
 }
 
 void LiveSession::onSensorRow(const DriveLogRow& row) {
-  const double t = row.time_s();
-  const auto gyro = gyroFromRow(row);
-  if (gyro) {
-    engine_->pushGyro(*gyro);
-  } else {
-    engine_->bridgeGyroGap(t);
-  }
-  if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
-  if (row.has(DriveColumn::kSpeed) || row.has(DriveColumn::kOdometer)) sensors_distance_ = true;
-  if (auto o = odometerFromRow(row, reverse_)) engine_->pushOdometer(*o);
-  if (auto s = speedFromRow(row, reverse_)) engine_->pushSpeed(*s);
-  if (auto c = compassFromRow(row))
-    engine_->pushCompass(opt_.compass_axes ? fusion::onCarAxes(*c, *opt_.compass_axes) : *c);
-  if (auto f = gpsFromRow(row)) onFix(*f, std::chrono::steady_clock::now());
-  noteRoute();
-  if (gyro) writeRow(t);
+  if (auto f = gpsFromRow(row)) ++fixes_;
+  if (session_->pushRow(row)) writeRow(row.time_s());
 }
 
 void LiveSession::finish(const GpsSource* gps, bool interrupted_by_signal, bool quiet) {
   out_.flush();
   if (opt_.route_out && map_) {
-    const mapmatch::OnlineMatch& m = engine_->lastMatch();
-    route_points_.add(m);
     OutputFile route(*opt_.route_out);
-    const auto pieces = mapmatch::routeThrough(*map_, route_points_.points(), 10.0, 20000.0);
-    mapmatch::writeRouteCsv(route.stream(), mapmatch::routeNodes(*map_, pieces));
+    mapmatch::writeRouteCsv(route.stream(), mapmatch::routeNodes(*map_, session_->route(*map_)));
     route.commit();
   }
   if (!quiet) printSummary(gps, interrupted_by_signal);
@@ -125,7 +101,7 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
   if (gps) {
     const GpsSourceCounts& c = gps->counts();
     std::fprintf(stderr, " (%zu lines read, %zu reports without a fix, %zu lines skipped)", c.lines,
-                 c.no_fix, c.skipped);
+                 c.no_fix, c.skipped + c.overlong);
   }
   std::fprintf(stderr, "\n");
   if (!latency_ms_.empty()) {
@@ -134,11 +110,11 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
                  median, p99);
   }
   if (map_) {
-    std::fprintf(stderr, "map: %zu matcher epochs, %zu route points\n", engine_->matcherEpochs(),
-                 route_points_.size());
+    std::fprintf(stderr, "map: %zu matcher epochs, %zu route points\n",
+                 session_->engine().matcherEpochs(), session_->routeDecisions().size());
   }
-  const fusion::GpsCounters& g = engine_->diagnostics().gps;
-  const std::size_t speeds = g.speed_contradicted + gps_speed_.contradicted();
+  const fusion::GpsCounters& g = session_->engine().diagnostics().gps;
+  const std::size_t speeds = g.speed_contradicted + session_->speedFromFixes().contradicted();
   if (speeds + g.course_contradicted > 0) {
     std::fprintf(stderr,
                  "gps speed and course: %zu speeds and %zu courses contradicted by the fixes' "
@@ -151,22 +127,10 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
   }
 }
 
-void LiveSession::declinationAt(const LatLon& p) {
-  declination_known_ = true;
-  engine_->setDeclinationDeg(worldMagneticDeclination(p.lat_deg, p.lon_deg, year_).declination_deg);
-}
-
-void LiveSession::noteRoute() {
-  if (!opt_.route_out || engine_->matcherEpochs() == last_epoch_) return;
-  last_epoch_ = engine_->matcherEpochs();
-  const mapmatch::OnlineMatch& m = engine_->laggedMatch();
-  route_points_.add(m);
-}
-
 void LiveSession::writeRow(double time_s) {
-  Estimate e = engine_->estimate();
+  Estimate e = session_->engine().estimate();
   e.time_s = time_s;
-  track_.write(e, takeTrackStatus(*engine_, false));
+  track_.write(e, session_->takeRowStatus());
   ++rows_;
   out_.flush();
   if (nmea_out_) {

@@ -12,9 +12,7 @@
 #include "nav/core/local_frame.hpp"
 #include "nav/core/track_writer.hpp"
 #include "nav/fusion/config_file.hpp"
-#include "nav/fusion/engine.hpp"
-#include "nav/fusion/speed_from_fixes.hpp"
-#include "nav/mapmatch/route_output.hpp"
+#include "nav/fusion/drive_session.hpp"
 #include "nav/maps/memory_road_network.hpp"
 
 namespace nav::cli {
@@ -53,33 +51,28 @@ class LiveSession {
   explicit LiveSession(const LiveOptions& opt);
 
   /// The sensors' stream has a gyro: rows are per gyro sample and fixes bridge gaps.
-  void setGyroInput(bool gyro) { gyro_input_ = gyro; }
-  /// A fix, read from its source at `read_at` (the latency is measured from there).
-  void onFix(const GpsFix& f, std::chrono::steady_clock::time_point read_at);
+  void setGyroInput(bool gyro) { session_->setInputs({gyro, std::nullopt}); }
+  /// A fix, read from its source at `read_at` (the latency is measured from there; none for a
+  /// source read as fast as it can be, a file).
+  void onFix(const GpsFix& f, std::optional<std::chrono::steady_clock::time_point> read_at);
   /// A row of the sensors' stream, as `navigator run` pushes a drive-log row.
   void onSensorRow(const DriveLogRow& row);
   /// The route, then (unless quiet) the summary on standard error.
   void finish(const GpsSource* gps, bool interrupted_by_signal, bool quiet);
 
  private:
-  void declinationAt(const LatLon& p);
-  void noteRoute();
   void writeRow(double time_s);
   void printSummary(const GpsSource* gps, bool interrupted_by_signal) const;
 
   const LiveOptions& opt_;
   std::optional<maps::MemoryRoadNetwork> map_;
-  std::optional<fusion::Engine> engine_;
+  std::optional<fusion::DriveSession> session_;
   LiveOutput out_;
   TrackCsvWriter track_;
   std::optional<LiveOutput> nmea_out_;
   std::string nmea_text_;
-  fusion::SpeedFromFixes gps_speed_;
-  mapmatch::RouteDecisions route_points_;
   std::vector<double> latency_ms_;
-  std::size_t last_epoch_ = 0, rows_ = 0, fixes_ = 0;
-  double year_ = 0.0;
-  bool declination_known_ = false, gyro_input_ = false, sensors_distance_ = false, reverse_ = false;
+  std::size_t rows_ = 0, fixes_ = 0;
 };
 
 }  // namespace nav::cli

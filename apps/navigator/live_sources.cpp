@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <netdb.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,7 +21,12 @@
 namespace nav::cli {
 namespace {
 
-void setNonBlocking(int fd) { ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK); }
+/// Sets O_NONBLOCK; returns the descriptor's flags before.
+int setNonBlocking(int fd) {
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags | O_NONBLOCK);
+  return flags;
+}
 
 constexpr std::size_t kMaxLine = LineInput::kMaxLineBytes;
 
@@ -32,6 +38,7 @@ class GpsdSource final : public GpsSource {
   bool readFixes(std::vector<GpsFix>& fixes) override {
     lines_.clear();
     const bool more = buffer_.read(fd_, lines_);
+    counts_.overlong = buffer_.overlong();
     for (const std::string& l : lines_) {
       ++counts_.lines;
       GpsFix f;
@@ -58,14 +65,25 @@ class GpsdSource final : public GpsSource {
 
 class NmeaSource final : public GpsSource {
  public:
-  NmeaSource(int fd, std::string path) : fd_(fd), path_(std::move(path)), stream_(kHeldEpochs) {}
+  NmeaSource(int fd, std::string path, int flags_before, bool regular_file)
+      : fd_(fd),
+        path_(std::move(path)),
+        flags_before_(flags_before),
+        regular_file_(regular_file),
+        stream_(kHeldEpochs) {}
   ~NmeaSource() override {
-    if (fd_ != STDIN_FILENO) ::close(fd_);
+    if (fd_ != STDIN_FILENO) {
+      ::close(fd_);
+    } else if (flags_before_ >= 0) {
+      ::fcntl(fd_, F_SETFL, flags_before_);  // the next reader of the pipe reads as before
+    }
   }
+  bool realTime() const override { return !regular_file_; }
   int fd() const override { return fd_; }
   bool readFixes(std::vector<GpsFix>& fixes) override {
     lines_.clear();
     const bool more = buffer_.read(fd_, lines_);
+    counts_.overlong = buffer_.overlong();
     for (const std::string& l : lines_) {
       ++counts_.lines;
       stream_.push(l);
@@ -95,6 +113,8 @@ class NmeaSource final : public GpsSource {
   }
   int fd_;
   std::string path_;
+  int flags_before_;
+  bool regular_file_;
   LineBuffer buffer_;
   std::vector<std::string> lines_;
   gps::NmeaStream stream_;
@@ -105,10 +125,12 @@ class NmeaSource final : public GpsSource {
 
 bool LineBuffer::read(int fd, std::vector<std::string>& lines) {
   char buf[8192];
-  while (true) {
+  // At most this much per call: a flood cannot grow memory or hold off a signal; poll() says
+  // the rest is there.
+  for (std::size_t taken = 0; taken < kMaxBytesPerRead; taken += sizeof(buf)) {
     const ssize_t n = ::read(fd, buf, sizeof(buf));
     if (n == 0) {
-      if (!pending_.empty()) lines.push_back(std::move(pending_));
+      if (!pending_.empty() && !discarding_) lines.push_back(std::move(pending_));
       pending_.clear();
       return false;
     }
@@ -120,14 +142,22 @@ bool LineBuffer::read(int fd, std::vector<std::string>& lines) {
     std::size_t start = 0;
     for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
       if (buf[i] != '\n') continue;
-      pending_.append(buf + start, i - start);
-      lines.push_back(std::move(pending_));
+      if (!discarding_) {
+        pending_.append(buf + start, i - start);
+        lines.push_back(std::move(pending_));
+      }
       pending_.clear();
+      discarding_ = false;
       start = i + 1;
     }
-    pending_.append(buf + start, static_cast<std::size_t>(n) - start);
-    if (pending_.size() > kMaxLine) pending_.clear();  // not a line of any protocol here
+    if (!discarding_) pending_.append(buf + start, static_cast<std::size_t>(n) - start);
+    if (pending_.size() > kMaxLine) {  // not a line of any protocol here: skipped to its end
+      pending_.clear();
+      discarding_ = true;
+      ++overlong_;
+    }
   }
+  return true;
 }
 
 namespace {
@@ -237,8 +267,14 @@ std::unique_ptr<GpsSource> openNmeaStream(const std::string& path) {
   const int fd =
       isStdStream(path) ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  setNonBlocking(fd);
-  return std::make_unique<NmeaSource>(fd, path);
+  struct stat st {};
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    if (fd != STDIN_FILENO) ::close(fd);
+    throw InputError(path, 0, "is a folder, not an NMEA stream");
+  }
+  const int flags = setNonBlocking(fd);
+  return std::make_unique<NmeaSource>(fd, path, flags, regular);
 }
 
 // ---- the sensors' thread ----

@@ -22,19 +22,28 @@ namespace nav::cli {
 /// Lines from a non-blocking file descriptor, split as they arrive.
 class LineBuffer {
  public:
-  /// Reads what is available; appends complete lines to `lines`. False at the end of the input.
+  /// At most this many bytes are read per call.
+  static constexpr std::size_t kMaxBytesPerRead = 64 * 1024;
+  /// Reads what is available (at most kMaxBytesPerRead); appends complete lines to `lines`.
+  /// A line longer than LineInput::kMaxLineBytes is skipped to its end and counted. False at
+  /// the end of the input.
   bool read(int fd, std::vector<std::string>& lines);
+  /// Lines skipped as too long.
+  std::size_t overlong() const { return overlong_; }
 
  private:
   std::string pending_;
+  bool discarding_ = false;
+  std::size_t overlong_ = 0;
 };
 
 /// What a GPS source counted, for the summary.
 struct GpsSourceCounts {
-  std::size_t lines = 0;    ///< lines read
-  std::size_t fixes = 0;    ///< fixes handed on
-  std::size_t no_fix = 0;   ///< reports without a 2D/3D fix
-  std::size_t skipped = 0;  ///< lines not understood (JSON of no interest, broken lines)
+  std::size_t lines = 0;     ///< lines read
+  std::size_t fixes = 0;     ///< fixes handed on
+  std::size_t no_fix = 0;    ///< reports without a 2D/3D fix
+  std::size_t skipped = 0;   ///< lines not understood (JSON of no interest, broken lines)
+  std::size_t overlong = 0;  ///< lines over the length limit, skipped unread
 };
 
 class GpsSource {
@@ -48,6 +57,9 @@ class GpsSource {
   virtual void idle(std::vector<GpsFix>& fixes) { (void)fixes; }
   virtual const GpsSourceCounts& counts() const = 0;
   virtual std::string describe() const = 0;
+  /// Whether the samples come as they happen (a receiver, gpsd), not from a file read as fast
+  /// as it can be: only then is a latency worth measuring.
+  virtual bool realTime() const { return true; }
 };
 
 /// Connects to gpsd at "HOST:PORT" (PORT defaults to 2947) and asks for JSON reports; a refused

@@ -15,11 +15,11 @@ namespace nav::cli {
 namespace {
 
 /// Every output but the track, staged in `outputs` (committed with the track, or not at all).
-void writeOutputs(const RunOptions& opt, const RunSetup& setup, const ReplayResult& replay,
-                  const fusion::Engine& engine, TrackExport& exported, OutputSet& outputs) {
+void writeOutputs(const RunOptions& opt, const RunSetup& setup, const fusion::DriveSession& session,
+                  TrackExport& exported, OutputSet& outputs) {
+  const fusion::Engine& engine = session.engine();
   if (setup.map && (opt.route_out || opt.geojson_path)) {
-    const auto pieces =
-        mapmatch::routeThrough(*setup.map, replay.route_points.points(), 10.0, 20000.0);
+    const auto pieces = session.route(*setup.map);
     if (opt.route_out) {
       mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
                               mapmatch::routeNodes(*setup.map, pieces));
@@ -59,9 +59,11 @@ namespace {
 struct RunPass {
   RunPass(const RunOptions& opt, const RunSetup& setup,
           const std::vector<fusion::FixVerdictSpan>* hindsight)
-      : engine(opt.engine, setup.map.get()), sink(opt, outputs.add(opt.out_path).stream()) {
-    if (setup.state) engine.restoreState(*setup.state);
-    if (opt.start_lat) engine.setStart({*opt.start_lat, *opt.start_lon}, opt.start_heading_deg);
+      : session(opt.engine, setup.map.get(), driveSessionSettings(opt)),
+        engine(session.engine()),
+        sink(opt, outputs.add(opt.out_path).stream()) {
+    if (setup.state) session.restoreState(*setup.state);
+    if (opt.start_lat) session.setStart({*opt.start_lat, *opt.start_lon}, opt.start_heading_deg);
     if (hindsight) {
       engine.setFixHindsight(hindsight);
     } else {
@@ -69,7 +71,8 @@ struct RunPass {
     }
   }
   std::vector<fusion::FixVerdictSpan> log;
-  fusion::Engine engine;
+  fusion::DriveSession session;
+  fusion::Engine& engine;
   OutputSet outputs;  // destroyed uncommitted (error, interruption): every target untouched
   TrackSink sink;
   ReplayResult replay;
@@ -84,7 +87,7 @@ bool executeRun(RunOptions& opt, RunSetup& setup,
   // come; when it revised any (a first fix that was wrong, a jump taken for the truth), the
   // drive is replayed with the verdicts it reached, so that every row has them from the start.
   auto first = std::make_unique<RunPass>(opt, setup, nullptr);
-  first->replay = replayDrive(opt, first->engine, first->sink);
+  first->replay = replayDrive(opt, first->session, first->sink);
   if (first->replay.interrupted) return false;
   first->engine.finishDrive();
   std::unique_ptr<RunPass> pass = std::move(first);
@@ -92,12 +95,12 @@ bool executeRun(RunOptions& opt, RunSetup& setup,
   std::unique_ptr<RunPass> second;
   if (revised > 0 && !opt.causal) {
     second = std::make_unique<RunPass>(opt, setup, &pass->log);
-    second->replay = replayDrive(opt, second->engine, second->sink);
+    second->replay = replayDrive(opt, second->session, second->sink);
     if (second->replay.interrupted) return false;
     second->replay.revised_fixes = revised;
     std::swap(pass, second);  // the first pass's log stays alive in `second` while it is read
   }
-  writeOutputs(opt, setup, pass->replay, pass->engine, pass->sink.exported(), pass->outputs);
+  writeOutputs(opt, setup, pass->session, pass->sink.exported(), pass->outputs);
   pass->outputs.commitAll();
   const RunReport report{opt,
                          setup,

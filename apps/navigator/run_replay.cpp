@@ -10,10 +10,8 @@
 #include "nav/core/drive_log_samples.hpp"
 #include "nav/core/plausibility.hpp"
 #include "nav/fusion/rts_smoother.hpp"
-#include "nav/fusion/speed_from_fixes.hpp"
 #include "progress.hpp"
 #include "run_summary.hpp"
-#include "track_status.hpp"
 
 namespace nav::cli {
 namespace {
@@ -50,24 +48,22 @@ Estimate smoothedEstimate(const Estimate& forward, const fusion::SmoothedState& 
 
 class Replay {
  public:
-  Replay(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink)
-      : opt_(opt), engine_(engine), sink_(sink), smoother_(opt.engine.process()) {
+  Replay(const RunOptions& opt, fusion::DriveSession& session, TrackSink& sink)
+      : opt_(opt),
+        session_(session),
+        engine_(session.engine()),
+        sink_(sink),
+        smoother_(opt.engine.process()) {
     if (opt.smooth) engine_.setRecorder(&smoother_);
-    result_.route_points = mapmatch::RouteDecisions(opt.engine.map.match.offroad_break_min_epochs);
   }
   ~Replay() { engine_.setRecorder(nullptr); }
   ReplayResult run();
 
  private:
+  /// The row through the session (which knows how to step with and without a gyro); the
+  /// fix kept for the exports.
   void pushRow(const DriveLogRow& row);
-  /// A log without yaw_rate_dps: every row is a step with the turn unknown, one TRACK row per
-  /// GPS fix; without speed and odometer columns the fixes' speed moves the car.
-  void pushRowWithoutGyro(const DriveLogRow& row);
-  void pushGpsOf(const DriveLogRow& row);
   ReplayRow rowOut(const DriveLogRow& row, bool gyro) const;
-  /// The status columns of a TRACK row: what came since the last one.
-  TrackCsvWriter::Status takeStatus() const;
-  void noteRoute();
   void flushSmoothed();
   /// A finished row: to the sink (or the smoother's buffer), after the rows that waited for the
   /// first position.
@@ -79,19 +75,14 @@ class Replay {
   void backfill(const ReplayRow& first);
 
   const RunOptions& opt_;
+  fusion::DriveSession& session_;
   fusion::Engine& engine_;
   TrackSink& sink_;
   fusion::RtsSmoother smoother_;
   SignWarnings warnings_;
   ReplayResult result_;
   std::vector<ReplayRow> buffered_;  ///< --smooth: the rows, until the backward pass
-  std::size_t last_epoch_ = 0;
-  bool reverse_ = false;
-  bool no_gyro_ = false;                     ///< the log has no yaw_rate_dps column
-  mutable bool withheld_since_row_ = false;  ///< a fix withheld (--gps-outage) since the last row
-  bool no_distance_ = false;                 ///< nor speed_mps nor odometer_m
-  fusion::SpeedFromFixes gps_speed_;
-  bool awaiting_position_ = false;  ///< the log has fixes and none has given a position yet
+  bool awaiting_position_ = false;   ///< the log has fixes and none has given a position yet
   std::vector<ReplayRow> before_position_;
 };
 
@@ -105,9 +96,11 @@ ReplayResult Replay::run() {
     for (const auto& c : reader.unknownColumns()) std::cerr << ' ' << c;
     std::cerr << '\n';
   }
-  no_gyro_ = !reader.hasColumn(DriveColumn::kYawRate);
-  no_distance_ =
-      !reader.hasColumn(DriveColumn::kSpeed) && !reader.hasColumn(DriveColumn::kOdometer);
+  // A log without yaw_rate_dps: every row a step with the turn unknown, a TRACK row per fix;
+  // without speed and odometer columns the fixes' speed moves the car.
+  session_.setInputs(
+      {reader.hasColumn(DriveColumn::kYawRate),
+       reader.hasColumn(DriveColumn::kSpeed) || reader.hasColumn(DriveColumn::kOdometer)});
   awaiting_position_ = reader.hasColumn(DriveColumn::kGpsLat) && !opt_.gps_off && !opt_.causal;
   Progress progress("navigator run", opt_.quiet);
   DriveLogRow row;
@@ -122,20 +115,13 @@ ReplayResult Replay::run() {
       progress.update(static_cast<double>(reader.bytesRead()) /
                       static_cast<double>(std::max<std::uint64_t>(reader.fileSize(), 1)));
     }
-    if (no_gyro_) {
-      pushRowWithoutGyro(row);
-    } else {
-      pushRow(row);
-    }
+    pushRow(row);
     if ((result_.rows & 0x3F) == 0) warnings_.check(engine_.diagnostics(), opt_);
   }
   progress.done();
   warnings_.check(engine_.diagnostics(), opt_);
   warnings_.finish(engine_.diagnostics());
-  // The fixed-lag decisions trail by the matcher's lag: the drive's last metres come from the
-  // newest (filtered) match.
-  const mapmatch::OnlineMatch& m = engine_.lastMatch();
-  result_.route_points.add(m);
+  result_.gps_withheld = session_.counts().fixes_withheld;
   for (const ReplayRow& r : before_position_) deliver(r);  // a position never came
   before_position_.clear();
   if (opt_.smooth) flushSmoothed();
@@ -143,18 +129,12 @@ ReplayResult Replay::run() {
 }
 
 void Replay::pushRow(const DriveLogRow& row) {
-  // Predict to this instant with the gyro, then apply this instant's measurements.
-  const auto gyro = gyroFromRow(row);
-  // Without the gyro the other sensors bridge the gap: the row still gets an estimate.
-  const bool bridged = !gyro && engine_.bridgeGyroGap(row.time_s());
-  if (gyro) engine_.pushGyro(*gyro);
-  if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
-  if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
-  if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
-  if (auto c = compassFromRow(row)) engine_.pushCompass(fusion::onCarAxes(*c, opt_.compass_axes));
-  pushGpsOf(row);
-  noteRoute();
-  emit(rowOut(row, gyro.has_value() || bridged));
+  const bool track_row = session_.pushRow(row);
+  if (auto f = gpsFromRow(row);
+      f && !gpsWithheld(opt_, f->time_s) && checkGpsFix(*f) == SampleCheck::kOk) {
+    sink_.exported().addFix(f->time_s, {f->lat_deg, f->lon_deg});
+  }
+  emit(rowOut(row, track_row));
 }
 
 void Replay::emit(const ReplayRow& out) {
@@ -202,40 +182,6 @@ void Replay::backfill(const ReplayRow& first) {
   }
 }
 
-void Replay::pushGpsOf(const DriveLogRow& row) {
-  auto f = gpsFromRow(row);
-  if (!f) return;
-  if (gpsWithheld(opt_, row.time_s())) {
-    ++result_.gps_withheld;
-    withheld_since_row_ = true;
-    return;
-  }
-  if (no_distance_) {
-    if (auto v = gps_speed_.at(*f)) engine_.pushSpeed({f->time_s, *v, false});
-  }
-  engine_.pushGps(*f);
-  if (checkGpsFix(*f) == SampleCheck::kOk)
-    sink_.exported().addFix(f->time_s, {f->lat_deg, f->lon_deg});
-}
-
-void Replay::pushRowWithoutGyro(const DriveLogRow& row) {
-  if (!engine_.predictWithoutGyro(row.time_s())) return;
-  if (row.has(DriveColumn::kReverse)) reverse_ = row.value(DriveColumn::kReverse) != 0.0;
-  if (auto o = odometerFromRow(row, reverse_)) engine_.pushOdometer(*o);
-  if (auto s = speedFromRow(row, reverse_)) engine_.pushSpeed(*s);
-  if (auto c = compassFromRow(row)) engine_.pushCompass(fusion::onCarAxes(*c, opt_.compass_axes));
-  pushGpsOf(row);
-  engine_.afterSamplesWithoutGyro(row.time_s());
-  noteRoute();
-  emit(rowOut(row, row.has(DriveColumn::kGpsLat)));  // one TRACK row per fix
-}
-
-TrackCsvWriter::Status Replay::takeStatus() const {
-  const TrackCsvWriter::Status out = takeTrackStatus(engine_, withheld_since_row_);
-  withheld_since_row_ = false;
-  return out;
-}
-
 ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
   ReplayRow r;
   r.estimate = engine_.estimate();
@@ -249,16 +195,8 @@ ReplayRow Replay::rowOut(const DriveLogRow& row, bool gyro) const {
     r.true_position = {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)};
   }
   if (row.has(DriveColumn::kSpeed)) r.speed_mps = row.value(DriveColumn::kSpeed);
-  if (gyro) r.status = takeStatus();
+  if (gyro) r.status = session_.takeRowStatus();
   return r;
-}
-
-void Replay::noteRoute() {
-  if (!opt_.map_path || (!opt_.route_out && !opt_.geojson_path)) return;
-  if (engine_.matcherEpochs() == last_epoch_) return;
-  last_epoch_ = engine_.matcherEpochs();
-  const mapmatch::OnlineMatch& m = engine_.laggedMatch();
-  result_.route_points.add(m);
 }
 
 void Replay::flushSmoothed() {
@@ -312,8 +250,18 @@ void TrackSink::add(const ReplayRow& r) {
   }
 }
 
-ReplayResult replayDrive(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink) {
-  Replay replay(opt, engine, sink);
+fusion::DriveSessionSettings driveSessionSettings(const RunOptions& o) {
+  fusion::DriveSessionSettings s;
+  s.compass_axes = o.compass_axes;
+  s.declination_deg = o.engine.declination_deg;  // prepareRun's, from where the drive starts
+  s.keep_route = o.map_path && (o.route_out || o.geojson_path);
+  s.gps_off = o.gps_off;
+  s.gps_outages = o.gps_outages;
+  return s;
+}
+
+ReplayResult replayDrive(const RunOptions& opt, fusion::DriveSession& session, TrackSink& sink) {
+  Replay replay(opt, session, sink);
   return replay.run();
 }
 

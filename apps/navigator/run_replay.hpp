@@ -9,6 +9,7 @@
 #include "nav/core/samples.hpp"
 #include "nav/core/track_score.hpp"
 #include "nav/core/track_writer.hpp"
+#include "nav/fusion/drive_session.hpp"
 #include "nav/fusion/engine.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "run_options.hpp"
@@ -54,7 +55,6 @@ struct ReplayResult {
   std::size_t rows = 0;
   std::size_t gps_withheld = 0;
   double first_s = 0.0, last_s = 0.0;
-  mapmatch::RouteDecisions route_points;  ///< the matcher's decisions, for route output
   bool interrupted = false;
   std::size_t smoothed_steps = 0;  ///< steps the backward pass smoothed (0 without --smooth)
   /// GPS fixes whose verdict the forward pass revised with hindsight (then this is the replay
@@ -64,7 +64,10 @@ struct ReplayResult {
       0;  ///< rows before the first position given one (dead reckoned back)
 };
 
-/// Replays the drive log of `opt` through `engine` into `sink`.
-ReplayResult replayDrive(const RunOptions& opt, fusion::Engine& engine, TrackSink& sink);
+/// The drive session's settings of a run (after prepareRun: the declination is known).
+fusion::DriveSessionSettings driveSessionSettings(const RunOptions& o);
+
+/// Replays the drive log of `opt` through `session` into `sink`.
+ReplayResult replayDrive(const RunOptions& opt, fusion::DriveSession& session, TrackSink& sink);
 
 }  // namespace nav::cli

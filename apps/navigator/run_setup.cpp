@@ -80,13 +80,9 @@ void findDeclination(const RunOptions& opt, RunSetup& s) {
                  "(give --declination-deg)\n";
     return;
   }
-  double year = decimalYearToday();
-  if (opt.date) {
-    auto y = decimalYearFromIsoDate(*opt.date);
-    if (!y) throw UsageError("option --date: '" + *opt.date + "' is not YYYY-MM-DD");
-    year = *y;
-  }
-  const Declination d = worldMagneticDeclination(s.where->lat_deg, s.where->lon_deg, year);
+  const auto year = decimalYearOfDrive(opt.date);
+  if (!year) throw UsageError("option --date: '" + *opt.date + "' is not YYYY-MM-DD");
+  const Declination d = worldMagneticDeclination(s.where->lat_deg, s.where->lon_deg, *year);
   s.declination_deg = d.declination_deg;
   char buf[160];
   std::snprintf(buf, sizeof(buf), "%s at %.5f,%.5f, %s%s", d.model.c_str(), s.where->lat_deg,

@@ -13,6 +13,7 @@
 #include "nav/core/magnetic_declination.hpp"
 #include "nav/core/plausibility.hpp"
 #include "nav/fusion/config_file.hpp"
+#include "nav/fusion/drive_session.hpp"
 #include "nav/fusion/engine.hpp"
 #include "nav/fusion/engine_state.hpp"
 #include "nav/maps/geopackage.hpp"
@@ -23,19 +24,13 @@
 #define NAV_VERSION_TEXT "0.0.0"
 #endif
 
-/// The engine behind a handle: the map it matches to, the settings of its config file, and the
-/// declination rule of nav_engine_create().
+/// The engine behind a handle: the map it matches to, and the drive session that drives the
+/// engine (as `navigator run` and `live` do), made with the settings of the config file.
 struct nav_engine {
   std::optional<nav::maps::MemoryRoadNetwork> map;
-  nav::fusion::EngineConfig config;
-  nav::fusion::ConfigFileSettings settings;
-  std::optional<nav::fusion::Engine> engine;
-  bool declination_set = false;  ///< by the config or nav_set_declination()
-  double decimal_year = 0.0;     ///< for the World Magnetic Model at the first fix
+  std::optional<nav::fusion::DriveSession> session;
   std::string error;
 };
-
-namespace {}  // namespace
 
 namespace nav::capi {
 thread_local std::string t_create_error;
@@ -44,13 +39,15 @@ thread_local std::string t_create_error;
 namespace {
 using nav::capi::t_create_error;
 
-/// Runs `f` on a valid handle; turns every exception into a status and the handle's error text.
+/// Runs `f` on a valid handle; turns every exception into a status and the handle's error text
+/// (cleared by a call that succeeds).
 template <class F>
 int guarded(const nav_engine* h, F&& f) {
   if (!h) return NAV_EINVAL;
   auto* m = const_cast<nav_engine*>(h);
   try {
     f(*m);
+    m->error.clear();
     return NAV_OK;
   } catch (const nav::InputError& e) {
     m->error = e.what();
@@ -67,50 +64,62 @@ int guarded(const nav_engine* h, F&& f) {
   }
 }
 
-/// The drive's date as a decimal year: the config's `date`, else today.
-double driveYear(const nav_engine& h, const std::string& config_path) {
-  if (!h.settings.date) return nav::decimalYearToday();
-  const auto y = nav::decimalYearFromIsoDate(*h.settings.date);
-  if (!y)
-    throw nav::InputError(config_path, 0, "date: '" + *h.settings.date + "' is not YYYY-MM-DD");
-  return *y;
+/// A sample's argument out of its range: NAV_EINVAL, and the handle's error names it.
+int invalid(const nav_engine* h, const std::string& why) {
+  if (!h) return NAV_EINVAL;
+  const_cast<nav_engine*>(h)->error = why;
+  return NAV_EINVAL;
 }
 
-/// Where the car is first known (a start, a state file, else the first valid fix): the
-/// declination of the World Magnetic Model there, unless the config or the user set one.
-void declinationAt(nav_engine& h, double lat_deg, double lon_deg) {
-  if (h.declination_set) return;
-  h.declination_set = true;
-  h.engine->setDeclinationDeg(
-      nav::worldMagneticDeclination(lat_deg, lon_deg, h.decimal_year).declination_deg);
+/// The session's settings from the config file: compass axes, declination, the drive's date.
+nav::fusion::DriveSessionSettings sessionSettings(const nav::fusion::ConfigFileSettings& cfg,
+                                                  const std::string& config_path) {
+  nav::fusion::DriveSessionSettings s;
+  s.compass_axes = cfg.compass_axes;
+  s.declination_deg = cfg.declination_deg;
+  const auto year = nav::decimalYearOfDrive(cfg.date);
+  if (!year) throw nav::InputError(config_path, 0, "date: '" + *cfg.date + "' is not YYYY-MM-DD");
+  s.decimal_year = *year;
+  return s;
 }
-
-void declinationAtFirstFix(nav_engine& h, const nav::GpsFix& f) {
-  if (!h.declination_set && nav::checkGpsFix(f) == nav::SampleCheck::kOk) {
-    declinationAt(h, f.lat_deg, f.lon_deg);
-  }
-}
-
-/// Samples the gyro did not accompany: the engine bridges a gyro gap at their time, as
-/// `navigator run` does for a drive-log row without a yaw rate.
-void bridge(nav_engine& h, double t) { h.engine->bridgeGyroGap(t); }
 
 nav_engine* create(const char* map_path, const char* config_path) {
   auto h = std::make_unique<nav_engine>();
+  nav::fusion::EngineConfig config;
+  nav::fusion::ConfigFileSettings settings;
   if (config_path) {
-    nav::fusion::readConfigFile(config_path, h->config, h->settings, [](const std::string&) {});
-  }
-  h->decimal_year = driveYear(*h, config_path ? config_path : "");
-  if (h->settings.declination_deg) {
-    h->config.declination_deg = *h->settings.declination_deg;
-    h->declination_set = true;
-  } else {
-    // Fail here, not at the first fix, when the models cannot be read.
-    (void)nav::worldMagneticDeclination(0.0, 0.0, h->decimal_year);
+    nav::fusion::readConfigFile(config_path, config, settings, [](const std::string&) {});
   }
   if (map_path) h->map.emplace(nav::maps::readGeoPackage(map_path));
-  h->engine.emplace(h->config, h->map ? &*h->map : nullptr);
+  h->session.emplace(config, h->map ? &*h->map : nullptr,
+                     sessionSettings(settings, config_path ? config_path : ""));
   return h.release();
+}
+
+/// A C fix as the engine's. Zero where zero cannot be a value (an HDOP, an accuracy: a fix
+/// initialised with `= {0}`) reads as not given.
+nav::GpsFix fromC(const nav_gps_fix& c) {
+  nav::GpsFix f;
+  f.time_s = c.time_s;
+  f.lat_deg = c.lat_deg;
+  f.lon_deg = c.lon_deg;
+  f.acc_m = c.acc_m == 0.0 ? nav::kNaN : c.acc_m;
+  f.speed_mps = c.speed_mps;
+  f.course_deg = c.course_deg;
+  f.hdop = c.hdop == 0.0 ? nav::kNaN : c.hdop;
+  f.alt_m = c.alt_m;
+  return f;
+}
+
+/// One instant of one sample through the session.
+template <class Set>
+int pushInstant(nav_engine* h, double time_s, Set&& set) {
+  return guarded(h, [&](nav_engine& m) {
+    nav::fusion::DriveInstant in;
+    in.time_s = time_s;
+    set(in);
+    m.session->push(in);
+  });
 }
 
 }  // namespace
@@ -144,54 +153,44 @@ nav_engine* nav_engine_create(const char* map_gpkg_or_null, const char* config_o
 void nav_engine_destroy(nav_engine* h) { delete h; }
 
 int nav_push_gyro(nav_engine* h, double time_s, double yaw_rate_dps) {
-  return guarded(h, [&](nav_engine& m) { m.engine->pushGyro({time_s, yaw_rate_dps}); });
+  return pushInstant(h, time_s, [&](nav::fusion::DriveInstant& in) {
+    in.gyro = nav::GyroSample{time_s, yaw_rate_dps};
+  });
 }
 
 int nav_push_compass(nav_engine* h, double time_s, double mag_x, double mag_y) {
-  return guarded(h, [&](nav_engine& m) {
-    bridge(m, time_s);
-    const nav::CompassSample c{time_s, mag_x, mag_y};
-    m.engine->pushCompass(
-        m.settings.compass_axes ? nav::fusion::onCarAxes(c, *m.settings.compass_axes) : c);
+  return pushInstant(h, time_s, [&](nav::fusion::DriveInstant& in) {
+    in.compass = nav::CompassSample{time_s, mag_x, mag_y};
   });
 }
 
 int nav_push_speed(nav_engine* h, double time_s, double speed_mps, int reverse) {
-  return guarded(h, [&](nav_engine& m) {
-    bridge(m, time_s);
-    m.engine->pushSpeed({time_s, speed_mps, reverse != 0});
+  return pushInstant(h, time_s, [&](nav::fusion::DriveInstant& in) {
+    in.speed = nav::SpeedSample{time_s, speed_mps, reverse != 0};
+    in.reverse = reverse != 0;
   });
 }
 
 int nav_push_odometer(nav_engine* h, double time_s, double odometer_m, int reverse) {
-  return guarded(h, [&](nav_engine& m) {
-    bridge(m, time_s);
-    m.engine->pushOdometer({time_s, odometer_m, reverse != 0});
+  return pushInstant(h, time_s, [&](nav::fusion::DriveInstant& in) {
+    in.odometer = nav::OdometerSample{time_s, odometer_m, reverse != 0};
+    in.reverse = reverse != 0;
   });
 }
 
 int nav_push_gps(nav_engine* h, const nav_gps_fix* fix) {
-  if (!fix) return NAV_EINVAL;
-  return guarded(h, [&](nav_engine& m) {
-    nav::GpsFix f;
-    f.time_s = fix->time_s;
-    f.lat_deg = fix->lat_deg;
-    f.lon_deg = fix->lon_deg;
-    f.acc_m = fix->acc_m;
-    f.speed_mps = fix->speed_mps;
-    f.course_deg = fix->course_deg;
-    f.hdop = fix->hdop;
-    f.alt_m = fix->alt_m;
-    bridge(m, f.time_s);
-    declinationAtFirstFix(m, f);
-    m.engine->pushGps(f);
-  });
+  if (!fix) return invalid(h, "nav_push_gps: fix is NULL");
+  const nav::GpsFix f = fromC(*fix);
+  if (const char* why = nav::gpsFixProblem(f)) {
+    return invalid(h, std::string("nav_push_gps: ") + why + " (fix not used)");
+  }
+  return pushInstant(h, f.time_s, [&](nav::fusion::DriveInstant& in) { in.fix = f; });
 }
 
 int nav_get_estimate(const nav_engine* h, nav_estimate* out) {
   if (!out) return NAV_EINVAL;
   return guarded(h, [&](nav_engine& m) {
-    const nav::Estimate e = m.engine->estimate();
+    const nav::Estimate e = m.session->engine().estimate();
     *out = nav_estimate{
         e.time_s,        e.lat_deg,    e.lon_deg,   e.heading_deg, e.heading_sd_deg,
         e.pos_sd_m,      e.speed_mps,  e.way_id,    e.match_conf,  static_cast<int>(e.source),
@@ -206,10 +205,9 @@ int nav_set_start(nav_engine* h, double lat_deg, double lon_deg, double heading_
     return NAV_EINVAL;
   }
   return guarded(h, [&](nav_engine& m) {
-    declinationAt(m, lat_deg, lon_deg);
-    m.engine->setStart({lat_deg, lon_deg}, std::isfinite(heading_deg)
-                                               ? std::optional<double>(heading_deg)
-                                               : std::nullopt);
+    m.session->setStart({lat_deg, lon_deg}, std::isfinite(heading_deg)
+                                                ? std::optional<double>(heading_deg)
+                                                : std::nullopt);
   });
 }
 
@@ -218,16 +216,14 @@ int nav_set_declination(nav_engine* h, double declination_deg) {
     if (h) h->error = "nav_set_declination: not a declination in degrees";
     return NAV_EINVAL;
   }
-  return guarded(h, [&](nav_engine& m) {
-    m.declination_set = true;
-    m.engine->setDeclinationDeg(declination_deg);
-  });
+  return guarded(h, [&](nav_engine& m) { m.session->setDeclinationDeg(declination_deg); });
 }
 
 int nav_save_state(const nav_engine* h, const char* path) {
   if (!path) return NAV_EINVAL;
-  return guarded(
-      h, [&](nav_engine& m) { nav::fusion::writeEngineState(path, m.engine->saveState()); });
+  return guarded(h, [&](nav_engine& m) {
+    nav::fusion::writeEngineState(path, m.session->engine().saveState());
+  });
 }
 
 int nav_restore_state(nav_engine* h, const char* path) {
@@ -236,8 +232,7 @@ int nav_restore_state(nav_engine* h, const char* path) {
     std::string why;
     const auto state = nav::fusion::readEngineState(path, why);
     if (!state) throw nav::InputError(path, 0, why);
-    if (state->has_position) declinationAt(m, state->lat_deg, state->lon_deg);
-    m.engine->restoreState(*state);
+    m.session->restoreState(*state);
   });
 }
 

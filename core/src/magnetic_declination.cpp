@@ -102,4 +102,8 @@ double decimalYearToday() {
                      static_cast<unsigned>(ymd.day()));
 }
 
+std::optional<double> decimalYearOfDrive(const std::optional<std::string>& iso_date) {
+  return iso_date ? decimalYearFromIsoDate(*iso_date) : std::optional<double>(decimalYearToday());
+}
+
 }  // namespace nav

@@ -35,5 +35,8 @@ Declination worldMagneticDeclination(double lat_deg, double lon_deg, double deci
 std::optional<double> decimalYearFromIsoDate(std::string_view date);
 /// Today's date (UTC) as a decimal year.
 double decimalYearToday();
+/// A drive's date as a decimal year: `iso_date` ("YYYY-MM-DD"), today when none is given;
+/// nullopt when it is given and not a valid date (the caller names the option or key).
+std::optional<double> decimalYearOfDrive(const std::optional<std::string>& iso_date);
 
 }  // namespace nav

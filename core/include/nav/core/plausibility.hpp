@@ -20,8 +20,18 @@ SampleCheck checkGyro(const GyroSample& s, const PlausibilityLimits& lim = {});
 /// A compass reading of exactly (0, 0) is a dead sensor.
 SampleCheck checkCompass(const CompassSample& s);
 SampleCheck checkSpeed(const SpeedSample& s, const PlausibilityLimits& lim = {});
-/// Latitude outside [-90, 90], longitude outside [-180, 180], the 0,0 fix, a non-positive
-/// HDOP or accuracy, a negative speed, or a non-finite value are implausible.
+/// A fix's accuracy (1 sigma) above this says nothing of where it is (and squares to
+/// infinity at absurd values): implausible.
+inline constexpr double kMaxGpsAccuracyM = 10000.0;
+/// An HDOP above this likewise (NMEA's field ends at 99.99).
+inline constexpr double kMaxHdop = 100.0;
+
+/// Latitude outside [-90, 90], longitude outside [-180, 180], the 0,0 fix, an HDOP or accuracy
+/// not in (0, kMaxHdop] or (0, kMaxGpsAccuracyM], a negative or infinite speed, or a non-finite
+/// time or position are implausible.
 SampleCheck checkGpsFix(const GpsFix& fix);
+/// Why checkGpsFix() refuses `fix`, naming the field ("acc_m 1e+200 is not in (0, 10000] m");
+/// nullptr when it is plausible. The text lives until the next call in this thread.
+const char* gpsFixProblem(const GpsFix& fix);
 
 }  // namespace nav
