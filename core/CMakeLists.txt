@@ -16,7 +16,8 @@ add_library(nav_core
   src/line_input.cpp
   src/track_reader.cpp
   src/key_value_file.cpp
-  src/spooled_input.cpp)
+  src/spooled_input.cpp
+  src/stop_request.cpp)
 add_library(nav::core ALIAS nav_core)
 target_include_directories(nav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(ZLIB REQUIRED)

@@ -73,7 +73,7 @@ set_target_properties(capi_replay_drive PROPERTIES C_STANDARD 99 C_STANDARD_REQU
                                                    C_EXTENSIONS OFF)
 target_compile_options(capi_replay_drive PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(capi_replay_drive PRIVATE navigator::navigator m)
-nav_add_test(test_capi SOURCES capi/capi_test.cpp LIBS navigator::navigator)
+nav_add_test(test_capi SOURCES capi/capi_test.cpp capi/parity_test.cpp LIBS navigator::navigator)
 add_dependencies(test_capi navigator capi_replay_drive)
 # Python loading an AddressSanitizer-built libnavigator.so needs the runtime preloaded (and the
 # interpreter's own allocations kept out of the leak check).

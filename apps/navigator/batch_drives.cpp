@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "nav/core/input_error.hpp"
 #include "nav/core/line_input.hpp"
@@ -39,9 +41,20 @@ std::optional<BatchDrive> asDrive(const fs::path& path) {
 
 std::vector<BatchDrive> fromFolder(const fs::path& dir) {
   std::vector<BatchDrive> drives;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    if (auto d = asDrive(e.path())) drives.push_back(*d);
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) throw InputError(dir.string(), 0, "cannot read the folder: " + ec.message());
+  for (; it != end; it.increment(ec)) {
+    if (ec) throw InputError(dir.string(), 0, "cannot read the folder: " + ec.message());
+    std::error_code type_ec;
+    const bool regular = it->is_regular_file(type_ec);
+    if (type_ec) {  // a symlink loop, an entry that went away: skipped, said
+      std::cerr << "navigator batch: warning: " << it->path().string() << ": " << type_ec.message()
+                << ": skipped\n";
+      continue;
+    }
+    if (!regular) continue;
+    if (auto d = asDrive(it->path())) drives.push_back(*d);
   }
   std::sort(drives.begin(), drives.end(),
             [](const BatchDrive& a, const BatchDrive& b) { return a.path < b.path; });
@@ -95,25 +108,35 @@ std::string figure(const nlohmann::json& j, const char* pointer) {
 
 std::optional<BatchDrive> asBatchDrive(const std::string& path) { return asDrive(path); }
 
+std::string safeFolderName(const std::string& stem) {
+  std::string out;
+  for (const char c : stem) {
+    const auto u = static_cast<unsigned char>(c);
+    out += (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) ? '_' : c;
+  }
+  // No ".", "..", hidden or empty name: each stays a folder inside OUTDIR.
+  if (out.empty() || out[0] == '.') out = "_" + out;
+  return out;
+}
+
 const char* driveKindName(DriveKind k) { return k == DriveKind::kDriveLog ? "drive_log" : "trace"; }
 
 std::vector<BatchDrive> listDrives(const std::string& drives_path) {
   std::error_code ec;
   if (!fs::exists(drives_path, ec)) throw InputError(drives_path, 0, "no such folder or list");
   std::vector<BatchDrive> drives =
-      fs::is_directory(drives_path) ? fromFolder(drives_path) : fromList(drives_path);
+      fs::is_directory(drives_path, ec) ? fromFolder(drives_path) : fromList(drives_path);
   if (drives.empty()) {
     throw InputError(drives_path, 0,
                      "no drive log (.csv, .csv.gz) or GPS trace (.gpx, .nmea) to run");
   }
-  std::map<std::string, std::string> by_stem;
-  for (const BatchDrive& d : drives) {
-    const auto [it, fresh] = by_stem.emplace(d.stem, d.path);
-    if (!fresh) {
-      throw InputError(drives_path, 0,
-                       "'" + it->second + "' and '" + d.path + "' would both write to '" + d.stem +
-                           "/': rename one");
-    }
+  // Each drive's folder: a safe name, a suffix where two would meet.
+  std::set<std::string> taken;
+  for (BatchDrive& d : drives) {
+    const std::string base = safeFolderName(d.stem);
+    std::string name = base;
+    for (int k = 2; !taken.insert(name).second; ++k) name = base + "-" + std::to_string(k);
+    d.stem = name;
   }
   return drives;
 }

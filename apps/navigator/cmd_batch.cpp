@@ -92,6 +92,22 @@ std::vector<DriveResult> runAll(const BatchOptions& b, const std::vector<BatchDr
   return results;
 }
 
+/// No output of the batch (any drive's, the summary) is an input (a drive, the map, the config,
+/// the list): refused before any drive runs.
+void refuseOutputsOverInputs(const BatchOptions& b, const std::vector<BatchDrive>& drives) {
+  std::vector<std::string> inputs{b.map_path, b.drives_path}, outputs;
+  if (b.config_path) inputs.push_back(*b.config_path);
+  for (const BatchDrive& d : drives) {
+    inputs.push_back(d.path);
+    for (const char* f : {"track.csv", "route.csv", "points.csv", "summary.json"}) {
+      outputs.push_back(b.out_dir + "/" + d.stem + "/" + f);
+    }
+  }
+  outputs.push_back(b.out_dir + "/summary.json");
+  outputs.push_back(b.out_dir + "/summary.csv");
+  refuseOutputOverInput(inputs, outputs);
+}
+
 }  // namespace
 
 int runBatch(const Argv& argv) {
@@ -115,6 +131,7 @@ int runBatch(const Argv& argv) {
     readConfigFile(*opt.config_path, check);
   }
   const std::vector<BatchDrive> drives = listDrives(opt.drives_path);
+  refuseOutputsOverInputs(opt, drives);
   const auto t0 = std::chrono::steady_clock::now();
   const auto map =
       std::make_shared<const maps::MemoryRoadNetwork>(maps::readGeoPackage(opt.map_path));

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "live_session.hpp"
 #include "live_sources.hpp"
 #include "nav/core/input_error.hpp"
+#include "nav/core/output_file.hpp"
 #include "nav/fusion/config_file.hpp"
 
 namespace nav::cli {
@@ -99,9 +101,14 @@ LiveOptions readOptions(const Args& args) {
 /// Polls the sources until both have ended or a signal came.
 class LiveLoop {
  public:
-  LiveLoop(LiveSession& session, GpsSource* gps, SensorThread* sensors, double idle_ms)
+  /// `reconnect`, when set, is asked for a new source when the GPS source ends (gpsd went
+  /// away); it throws InputError when it gives up.
+  LiveLoop(LiveSession& session, std::unique_ptr<GpsSource>& gps, SensorThread* sensors,
+           double idle_ms, std::function<std::unique_ptr<GpsSource>()> reconnect)
       : session_(session),
-        gps_(gps),
+        gps_owner_(gps),
+        gps_(gps.get()),
+        reconnect_(std::move(reconnect)),
         sensors_(sensors),
         idle_ms_(idle_ms),
         gps_open_(gps != nullptr),
@@ -139,7 +146,7 @@ class LiveLoop {
       if (gps_open_) gps_->idle(fixes_);
     } else {
       nfds_t i = 0;
-      if (gps_open_ && (fds[i++].revents & kReadable)) gps_open_ = gps_->readFixes(fixes_);
+      if (gps_open_ && (fds[i++].revents & kReadable)) readGps();
       if (sensors_open_ && (fds[i].revents & kReadable)) takeSensorRows();
     }
     // Until the sensors' header says whether there is a gyro, fixes wait (a few at most).
@@ -152,6 +159,11 @@ class LiveLoop {
     for (const GpsFix& f : fixes_) session_.onFix(f, readAt(read_at));
   }
 
+  void readGps() {
+    gps_open_ = gps_->readFixes(fixes_);
+    if (!gps_open_ && reconnect_) reconnectGps();
+  }
+
   void takeSensorRows() {
     rows_.clear();
     sensors_open_ = sensors_->take(rows_);
@@ -162,8 +174,28 @@ class LiveLoop {
     for (const DriveLogRow& r : rows_) session_.onSensorRow(r);
   }
 
+  /// The source ended: a new connection (as at start), or the reason it could not be had.
+  void reconnectGps() {
+    std::fprintf(stderr, "navigator live: %s closed: connecting again\n", gps_->describe().c_str());
+    try {
+      gps_owner_ = reconnect_();
+      gps_ = gps_owner_.get();
+      gps_open_ = true;
+    } catch (const InputError& e) {
+      lost_ = e.what();
+    }
+  }
+
+ public:
+  /// Why the GPS source was lost for good (empty: it was not).
+  const std::string& lost() const { return lost_; }
+
+ private:
   LiveSession& session_;
+  std::unique_ptr<GpsSource>& gps_owner_;
   GpsSource* gps_;
+  std::function<std::unique_ptr<GpsSource>()> reconnect_;
+  std::string lost_;
   SensorThread* sensors_;
   double idle_ms_;
   bool gps_open_, sensors_open_, gyro_known_ = false;
@@ -195,17 +227,32 @@ int runLive(const Argv& argv) {
     return 0;
   }
   const LiveOptions opt = readOptions(args);
-  if (!isStdStream(opt.out_path) && opt.nmea_out && *opt.nmea_out == opt.out_path) {
-    throw UsageError("--out and --nmea-out name the same file");
+  // No output over an input or another output (the same check as run's and match's): live
+  // truncates its outputs as it starts.
+  std::vector<std::string> inputs, outputs{opt.out_path};
+  for (const auto* i : {&opt.sensors, &opt.nmea, &opt.map_path, &opt.config_path}) {
+    if (*i && !isStdStream(**i)) inputs.push_back(**i);
   }
+  for (const auto* o : {&opt.route_out, &opt.nmea_out}) {
+    if (*o) outputs.push_back(**o);
+  }
+  refuseOutputOverInput(inputs, outputs);
   std::unique_ptr<GpsSource> gps;
   if (opt.gpsd) gps = connectGpsd(*opt.gpsd, opt.gpsd_wait_s);
   if (opt.nmea) gps = openNmeaStream(*opt.nmea);
   std::unique_ptr<SensorThread> sensors;
   if (opt.sensors) sensors = std::make_unique<SensorThread>(*opt.sensors);
   LiveSession session(opt);
-  const bool by_signal = LiveLoop(session, gps.get(), sensors.get(), opt.idle_ms).run();
+  std::function<std::unique_ptr<GpsSource>()> reconnect;
+  if (opt.gpsd) reconnect = [&] { return connectGpsd(*opt.gpsd, opt.gpsd_wait_s); };
+  LiveLoop loop(session, gps, sensors.get(), opt.idle_ms, reconnect);
+  const bool by_signal = loop.run();
   session.finish(gps.get(), by_signal, opt.quiet);
+  if (!loop.lost().empty()) {
+    // The rows and the route are kept; a supervisor sees the source was lost.
+    std::cerr << "navigator live: the GPS source is gone: " << loop.lost() << '\n';
+    return 1;
+  }
   return 0;
 }
 

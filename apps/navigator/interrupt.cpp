@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "nav/core/output_file.hpp"
+#include "nav/core/stop_request.hpp"
 
 namespace nav::cli {
 namespace {
@@ -14,7 +15,10 @@ std::atomic<int> g_signal{0};
 
 extern "C" void onSignal(int signo) {
   int none = 0;
-  if (g_signal.compare_exchange_strong(none, signo)) return;  // first: stop at the next sample
+  if (g_signal.compare_exchange_strong(none, signo)) {  // first: stop at the next sample
+    nav::requestStop();                                 // and any long query of a library
+    return;
+  }
   // Second: the user insists. Only async-signal-safe calls from here.
   nav::removeTemporaryFiles();
   ::_exit(128 + signo);

@@ -66,6 +66,7 @@ LiveSession::LiveSession(const LiveOptions& opt)
 void LiveSession::onFix(const GpsFix& f,
                         std::optional<std::chrono::steady_clock::time_point> read_at) {
   ++fixes_;
+  if (!timeAccepted(f.time_s)) return;
   fusion::DriveInstant in;
   in.time_s = f.time_s;
   in.fix = f;
@@ -76,6 +77,41 @@ void LiveSession::onFix(const GpsFix& f,
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - *read_at)
             .count());
   }
+}
+
+bool LiveSession::timeAccepted(double t) {
+  // After 2100 (a TPV of 9999-12-31, milliseconds read as seconds): no clock of this drive.
+  constexpr double kLatestTimeS = 4102444800.0;
+  // This many fixes in a row behind the last row, each after the one before: the receiver's
+  // clock was set back (a new clock), not a few stale fixes.
+  constexpr std::size_t kFixesForNewClock = 10;
+  const bool implausible = !(t <= kLatestTimeS);
+  // Behind by more than the engine takes out of order (a fix read after a gyro row of its time).
+  const bool behind = rows_ > 0 && t < last_row_time_s_ - opt_.engine.time.max_disorder_s;
+  if (!implausible && !behind) {
+    behind_run_ = 0;
+    return true;
+  }
+  if (behind && !implausible) {
+    behind_run_ = (behind_run_ > 0 && t > behind_last_s_) ? behind_run_ + 1 : 1;
+    behind_last_s_ = t;
+    if (behind_run_ >= kFixesForNewClock) {
+      std::fprintf(stderr,
+                   "navigator live: warning: the GPS clock went back %.1f s and stayed: taken as "
+                   "a new clock (a time jump)\n",
+                   last_row_time_s_ - t);
+      behind_run_ = 0;
+      last_row_time_s_ = t;
+      return true;
+    }
+  }
+  if (time_refused_++ == 0) {
+    std::fprintf(stderr,
+                 "navigator live: warning: a fix at time %.3f %s: skipped (and those like it; "
+                 "counted in the summary)\n",
+                 t, implausible ? "is after 2100" : "is before the last row's");
+  }
+  return false;
 }
 
 void LiveSession::onSensorRow(const DriveLogRow& row) {
@@ -104,6 +140,11 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
                  c.no_fix, c.skipped + c.overlong);
   }
   std::fprintf(stderr, "\n");
+  if (time_refused_ > 0) {
+    std::fprintf(stderr,
+                 "fixes skipped for their time (before the last row's, or after 2100): %zu\n",
+                 time_refused_);
+  }
   if (!latency_ms_.empty()) {
     std::fprintf(stderr,
                  "latency from the GPS read to the row's flush: median %.3f ms, p99 %.3f ms\n",
@@ -128,6 +169,7 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
 }
 
 void LiveSession::writeRow(double time_s) {
+  last_row_time_s_ = time_s;
   Estimate e = session_->engine().estimate();
   e.time_s = time_s;
   track_.write(e, session_->takeRowStatus());

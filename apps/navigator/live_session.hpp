@@ -62,6 +62,9 @@ class LiveSession {
 
  private:
   void writeRow(double time_s);
+  /// A fix's time may make a row: not after 2100, not behind the last row (unless the clock was
+  /// set back and stays there). Warns once, counts the others.
+  bool timeAccepted(double time_s);
   void printSummary(const GpsSource* gps, bool interrupted_by_signal) const;
 
   const LiveOptions& opt_;
@@ -73,6 +76,9 @@ class LiveSession {
   std::string nmea_text_;
   std::vector<double> latency_ms_;
   std::size_t rows_ = 0, fixes_ = 0;
+  double last_row_time_s_ = 0.0;
+  std::size_t time_refused_ = 0, behind_run_ = 0;
+  double behind_last_s_ = 0.0;
 };
 
 }  // namespace nav::cli

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const nav::InputError& e) {
     std::cerr << "navigator: " << e.what() << '\n';
-    return 2;
+    return interrupted() ? interruptedExitStatus() : 2;  // a read or query a signal stopped
   } catch (const std::exception& e) {
     std::cerr << "navigator: " << e.what() << '\n';
     return 1;

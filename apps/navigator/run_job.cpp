@@ -14,21 +14,27 @@
 namespace nav::cli {
 namespace {
 
+/// ROUTE.csv and the route's lines for the exports.
+void writeRoute(const RunOptions& opt, const maps::MemoryRoadNetwork& map,
+                const fusion::DriveSession& session, TrackExport& exported, OutputSet& outputs) {
+  const auto pieces = session.route(map);
+  if (opt.route_out) {
+    mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
+                            mapmatch::routeNodes(map, pieces));
+  }
+  for (const auto& line : mapmatch::routeGeometry(map, pieces)) {
+    auto& ll = exported.route().emplace_back();
+    ll.reserve(line.size());
+    for (const EastNorth& p : line) ll.push_back(map.frame().reverse(p));
+  }
+}
+
 /// Every output but the track, staged in `outputs` (committed with the track, or not at all).
 void writeOutputs(const RunOptions& opt, const RunSetup& setup, const fusion::DriveSession& session,
                   TrackExport& exported, OutputSet& outputs) {
   const fusion::Engine& engine = session.engine();
   if (setup.map && (opt.route_out || opt.geojson_path)) {
-    const auto pieces = session.route(*setup.map);
-    if (opt.route_out) {
-      mapmatch::writeRouteCsv(outputs.add(*opt.route_out).stream(),
-                              mapmatch::routeNodes(*setup.map, pieces));
-    }
-    for (const auto& line : mapmatch::routeGeometry(*setup.map, pieces)) {
-      auto& ll = exported.route().emplace_back();
-      ll.reserve(line.size());
-      for (const EastNorth& p : line) ll.push_back(setup.map->frame().reverse(p));
-    }
+    writeRoute(opt, *setup.map, session, exported, outputs);
   }
   // The drive's day, for the export's times when the log's clock is not UTC.
   const double day_s = opt.date ? gps::parseIsoTime(*opt.date + "T00:00:00Z") : 0.0;
@@ -44,7 +50,7 @@ void writeOutputs(const RunOptions& opt, const RunSetup& setup, const fusion::Dr
     }
   }
   if (opt.gpx_path) writeGpx(outputs.add(*opt.gpx_path).stream(), exported, day_utc_s);
-  if (opt.state_path) {
+  if (opt.state_path && setup.state_writable) {
     fusion::writeEngineState(outputs.add(*opt.state_path, FileAccess::kPrivate).stream(),
                              engine.saveState());
   }

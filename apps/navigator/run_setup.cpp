@@ -98,7 +98,11 @@ void prepareRun(RunOptions& opt, RunSetup& s) {
   if (opt.state_path) {
     std::string why;
     s.state = fusion::readEngineState(*opt.state_path, why);
-    if (!s.state) std::cerr << "navigator run: warning: " << why << "; cold start\n";
+    s.state_writable = fusion::mayReplaceStateFile(*opt.state_path);
+    if (!s.state) {
+      std::cerr << "navigator run: warning: " << why << "; cold start"
+                << (s.state_writable ? "" : " (the file is kept: no state is saved to it)") << '\n';
+    }
   }
   if (opt.map_path && !s.map) {
     s.map = loadMapFor(

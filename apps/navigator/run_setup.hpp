@@ -16,7 +16,8 @@ struct RunSetup {
   /// The road map (read-only; shared by the drives of a batch), null without --map.
   std::shared_ptr<const maps::MemoryRoadNetwork> map;
   std::optional<fusion::EngineState> state;  ///< the state file's, when it could be read
-  std::optional<LatLon> where;               ///< where the drive starts, when known
+  bool state_writable = true;   ///< false: --state names a file that is not a state file (kept)
+  std::optional<LatLon> where;  ///< where the drive starts, when known
   double declination_deg = 0.0;
   std::string declination_note;  ///< where the declination came from
 };

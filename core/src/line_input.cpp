@@ -65,6 +65,11 @@ bool LineInput::getline(std::string& line) {
       return !line.empty();
     }
     const std::size_t n = std::strlen(buffer_);
+    // gzgets stops at a newline, a full buffer or the end: a string shorter than that ends
+    // at a NUL byte it read (which would not advance the line, /dev/zero spinning for ever).
+    if ((n == 0 || (n < sizeof(buffer_) - 1 && buffer_[n - 1] != '\n')) && !gzeof(f)) {
+      throw InputError(path_, line_number_, "a NUL byte: not a text file");
+    }
     if (n > 0 && buffer_[n - 1] == '\n') {
       line.append(buffer_, n - 1);
       return true;

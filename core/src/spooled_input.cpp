@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
 #include "nav/core/input_error.hpp"
 #include "nav/core/line_input.hpp"
+#include "nav/core/stop_request.hpp"
 
 namespace nav {
 namespace {
@@ -18,10 +20,13 @@ namespace {
   throw InputError(path, 0, what + ": " + std::strerror(errno));
 }
 
-/// Copies everything readable from `in` to `out`.
+/// Copies everything readable from `in` to `out`, at most SpooledInput::kMaxBytes; a signal
+/// (stopRequested) ends it.
 void copyAll(int in, int out, const std::string& name) {
   char buf[1 << 16];
+  std::uint64_t copied = 0;
   while (true) {
+    if (stopRequested()) throw InputError(name, 0, "interrupted while reading the input");
     const ssize_t n = ::read(in, buf, sizeof(buf));
     if (n == 0) return;
     if (n < 0) {
@@ -33,6 +38,12 @@ void copyAll(int in, int out, const std::string& name) {
       if (w < 0 && errno == EINTR) continue;
       if (w <= 0) failOn(name, "cannot copy the input to a temporary file");
       done += w;
+    }
+    copied += static_cast<std::uint64_t>(n);
+    if (copied > SpooledInput::kMaxBytes) {
+      throw InputError(name, 0,
+                       "more than 8 GiB through a pipe: not a drive log (give a file to read "
+                       "longer drives)");
     }
   }
 }

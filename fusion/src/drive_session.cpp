@@ -83,7 +83,10 @@ bool DriveSession::push(const DriveInstant& in) {
     pushSamples(in);
     row = in.gyro.has_value() || bridged;
   } else {
-    // A step with the turn unknown to this instant, its measurements, then the map.
+    // A step with the turn unknown to this instant, its measurements, then the map. An instant
+    // without a sample (a drive-log row of truth only) is no step: an API that pushes samples
+    // never sees one.
+    if (!in.odometer && !in.speed && !in.compass && !in.fix) return false;
     if (!engine_.predictWithoutGyro(in.time_s)) return false;
     pushSamples(in);
     engine_.afterSamplesWithoutGyro(in.time_s);

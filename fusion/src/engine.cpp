@@ -181,11 +181,18 @@ bool Engine::bridgeGyroGap(double time_s) {
   if (!last_gyro_time_s_ || !std::isfinite(time_s)) return false;
   const double dt = time_s - *last_gyro_time_s_;
   if (dt <= 0.0) return bridging_gyro_gap_;
+  if (dt > cfg_.time.max_time_jump_s) {
+    // The clock jumped (during the gap too): nothing is integrated over it, as for the gyro.
+    if (!bridging_gyro_gap_) return false;
+    onTimeJump(dt);
+    last_gyro_time_s_ = time_s;
+    return true;
+  }
   if (!bridging_gyro_gap_) {
     // A slower sensor between two gyro samples, or a gap the clock treats as a jump.
     const double late_after_s =
         gyro_interval_s_ > 0.0 ? 1.5 * gyro_interval_s_ : cfg_.gyro.max_step_s;
-    if (dt < late_after_s || dt > cfg_.time.max_time_jump_s) return false;
+    if (dt < late_after_s) return false;
     bridging_gyro_gap_ = true;
     ++counters_.gyro_gaps_bridged;
   }

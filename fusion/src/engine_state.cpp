@@ -117,8 +117,16 @@ void readPositionAndHeading(const Values& v, EngineState& s) {
 }  // namespace
 
 std::optional<EngineState> readEngineState(const std::string& path, std::string& why) {
-  if (!std::filesystem::exists(path)) {
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::not_found) {
     why = "no state file " + path;
+    return std::nullopt;
+  }
+  if (ec || type != std::filesystem::file_type::regular) {
+    // A folder, a FIFO, a device (it would block or never end), one behind an unreadable
+    // folder or a symlink loop: not read.
+    why = path + ": " + (ec ? ec.message() : std::string("not a regular file"));
     return std::nullopt;
   }
   KeyValueFile f;
@@ -159,14 +167,26 @@ std::string nonFiniteField(const EngineState& s) {
                                                    {"mag_off_y", s.mag_off_y},
                                                    {"mag_amp_x", s.mag_amp_x},
                                                    {"mag_amp_y", s.mag_amp_y},
-                                                   {"gyro_scale_error", s.gyro_scale_error},
-                                                   {"lat_deg", s.lat_deg},
-                                                   {"lon_deg", s.lon_deg},
-                                                   {"heading_deg", s.heading_deg}};
+                                                   {"gyro_scale_error", s.gyro_scale_error}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value)) return name;
   }
+  // A state without a position (a drive of gyro and compass only) or heading is a valid state.
+  if (s.has_position && !std::isfinite(s.lat_deg)) return "lat_deg";
+  if (s.has_position && !std::isfinite(s.lon_deg)) return "lon_deg";
+  if (s.has_heading && !std::isfinite(s.heading_deg)) return "heading_deg";
   return {};
+}
+
+bool mayReplaceStateFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return true;
+  try {
+    const KeyValueFile f = readKeyValueFile(path);
+    return f.first_line == kMagic || f.first_line == kMagicV1;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 void writeEngineState(std::ostream& o, const EngineState& s) {

@@ -2,6 +2,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -180,9 +182,29 @@ void checkMap(Db& db, MapInfo& info) {
   }
 }
 
+/// Whether the map has its R-tree of roads; throws InputError when something else (a view, a
+/// plain table) has its name, or when the index does not hold one entry per road (an empty or
+/// garbled index would make the drive's area look empty).
 bool hasRoadIndex(Db& db) {
-  Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE name = 'rtree_roads_geom'");
-  return t.row() && t.int64(0) == 1;
+  Stmt t(db, "SELECT type, sql FROM sqlite_master WHERE name = 'rtree_roads_geom'");
+  if (!t.row()) return false;
+  std::string sql(t.text(1));
+  std::transform(sql.begin(), sql.end(), sql.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (t.text(0) != "table" || sql.rfind("create virtual table", 0) != 0 ||
+      sql.find("using rtree") == std::string::npos) {
+    throw InputError(db.path(), 0,
+                     "rtree_roads_geom is not an R-tree table: the map's spatial index is broken "
+                     "(import the map again)");
+  }
+  Stmt n(db, "SELECT (SELECT count(*) FROM rtree_roads_geom), (SELECT count(*) FROM roads)");
+  if (n.row() && n.int64(0) != n.int64(1)) {
+    throw InputError(db.path(), 0,
+                     "the spatial index rtree_roads_geom holds " + std::to_string(n.int64(0)) +
+                         " entries for " + std::to_string(n.int64(1)) +
+                         " roads: it is broken (import the map again)");
+  }
+  return true;
 }
 
 /// Whether any point of `r` lies in `box` (a road that only crosses it with no vertex inside
@@ -246,8 +268,15 @@ void readRoads(Db& db, const std::optional<GeoBox>& area, bool keep, MapInfo& in
 RoadNetworkData load(const std::string& path, MapInfo& info, bool keep,
                      const std::optional<GeoBox>& area = std::nullopt) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw InputError(path, 0, "cannot open the map: no such file");
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    throw InputError(path, 0,
+                     std::string("cannot open the map: ") +
+                         (err == ENOENT ? "no such file" : std::strerror(err)));
+  }
+  // SQLite would block on a FIFO (and ignore signals there) and say "disk I/O error" of a folder.
+  if (S_ISDIR(st.st_mode)) throw InputError(path, 0, "is a folder, not a map");
+  if (!S_ISREG(st.st_mode)) throw InputError(path, 0, "not a regular file: a map must be one");
   Db db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, readOnlyUri(path));
   db.exec("PRAGMA trusted_schema = OFF");  // no schema code of the file runs with side effects
   checkMap(db, info);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "nav/core/input_error.hpp"
+#include "nav/core/stop_request.hpp"
 
 namespace nav::maps {
 
@@ -22,6 +23,9 @@ class Db {
       db_ = nullptr;
       throw InputError(path, 0, "cannot open: " + why);
     }
+    // Every query is bounded: a signal (stopRequested) or a run over kMaxSteps virtual-machine
+    // steps ends it (a hostile map's view over an endless recursive query, say).
+    sqlite3_progress_handler(db_, kStepsPerCheck, &Db::onProgress, this);
   }
   ~Db() { sqlite3_close(db_); }
   Db(const Db&) = delete;
@@ -36,17 +40,35 @@ class Db {
   }
   sqlite3* get() const { return db_; }
   const std::string& path() const { return path_; }
+  /// The error of the last failed call, with why a query was stopped when it was.
+  std::string lastError() const {
+    if (over_limit_) return "a query of the map ran over its limit (a hostile or broken file?)";
+    if (stopped_) return "interrupted";
+    return sqlite3_errmsg(db_);
+  }
+
+  /// Virtual-machine steps between two checks, and the most a connection may run.
+  static constexpr int kStepsPerCheck = 100000;
+  static constexpr long long kMaxSteps = 20'000'000'000LL;
 
  private:
+  static int onProgress(void* self) {
+    auto* db = static_cast<Db*>(self);
+    if (nav::stopRequested()) db->stopped_ = true;
+    if (++db->checks_ > kMaxSteps / kStepsPerCheck) db->over_limit_ = true;
+    return db->stopped_ || db->over_limit_ ? 1 : 0;
+  }
   std::string path_;
   sqlite3* db_ = nullptr;
+  long long checks_ = 0;
+  bool stopped_ = false, over_limit_ = false;
 };
 
 class Stmt {
  public:
   Stmt(Db& db, const char* sql) : db_(db) {
     if (sqlite3_prepare_v2(db.get(), sql, -1, &s_, nullptr) != SQLITE_OK) {
-      throw InputError(db.path(), 0, std::string(sqlite3_errmsg(db.get())));
+      throw InputError(db.path(), 0, db.lastError());
     }
   }
   ~Stmt() { sqlite3_finalize(s_); }
@@ -74,7 +96,7 @@ class Stmt {
   }
   /// Runs an INSERT-like statement and resets it for the next binding.
   void step() {
-    if (sqlite3_step(s_) != SQLITE_DONE) throw InputError(db_.path(), 0, sqlite3_errmsg(db_.get()));
+    if (sqlite3_step(s_) != SQLITE_DONE) throw InputError(db_.path(), 0, db_.lastError());
     sqlite3_reset(s_);
   }
   /// Advances a query; false at its end.
@@ -82,7 +104,7 @@ class Stmt {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw InputError(db_.path(), 0, sqlite3_errmsg(db_.get()));
+    throw InputError(db_.path(), 0, db_.lastError());
   }
   std::int64_t int64(int c) const { return sqlite3_column_int64(s_, c); }
   double real(int c) const { return sqlite3_column_double(s_, c); }

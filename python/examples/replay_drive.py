@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Replays a drive log through the engine from Python (ctypes over libnavigator.so) and writes
-one row per gyro row: time_s,lat_deg,lon_deg,heading_deg,heading_sd_deg,pos_sd_m,speed_mps,
+one row per gyro row (per fix for a log without a gyro): time_s,lat_deg,lon_deg,heading_deg,heading_sd_deg,pos_sd_m,speed_mps,
 way_id,match_conf, every number with 17 significant digits (the C example's format).
 
 Usage: replay_drive.py DRIVE.csv[.gz] OUT.csv [--map MAP.gpkg] [--config FILE]

@@ -276,12 +276,14 @@ def _cell(row, col, name):
 
 def replay_drive_log(path, map_path=None, config_path=None):
     """Runs a drive log (plain or gzip) through a new engine; yields (row time, Estimate) after
-    every row with a yaw rate, in the order `navigator run` pushes a row's samples."""
+    every row with a yaw rate (every row with a fix when the log has no yaw_rate_dps column),
+    in the order `navigator run` pushes a row's samples."""
     opener = gzip.open if open(path, "rb").read(2) == b"\x1f\x8b" else open
     with opener(path, "rt", newline="") as f, Engine(map_path, config_path) as eng:
         lines = (line for line in f if line.strip() and not line.startswith("#"))
         reader = csv.reader(lines)
         col = {name.strip(): k for k, name in enumerate(next(reader))}
+        gyro_log = "yaw_rate_dps" in col
         reverse = False
         for row in reader:
             t = _cell(row, col, "time_s")
@@ -309,8 +311,11 @@ def replay_drive_log(path, map_path=None, config_path=None):
                     value = _cell(row, col, name)
                     if value is not None:
                         setattr(fix, field, value)
-                eng.push_gps(fix)
-            if w is not None:
+                try:
+                    eng.push_gps(fix)
+                except NavigatorError:
+                    pass  # an implausible fix: refused (and named), as `navigator run` skips it
+            if (w is not None) if gyro_log else (lat is not None and lon is not None):
                 yield t, eng.estimate()
 
 

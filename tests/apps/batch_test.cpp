@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "run_command.hpp"
 #include "test_inputs.hpp"
@@ -103,15 +104,68 @@ TEST_F(Batch, GivenAListWhenRunThenItsPathsAreTakenRelativeToItAndAForeignOneIsR
   EXPECT_NE(bad.output.find("list2.txt:2"), std::string::npos) << bad.output;
 }
 
+TEST_F(Batch,
+       GivenHostileAndClashingDriveNamesWhenRunThenEveryFolderIsInsideOutdirAndNoInputIsTouched) {
+  // GIVEN drives named "...csv" (stem ".."), "..csv" (stem "."), and sim1.csv beside sim1.csv.gz,
+  // and a track.csv in OUTDIR's parent that must survive
+  ASSERT_EQ(runCommand("rm " + drives() + "/sim2.csv " + drives() + "/sim3.csv " + drives() +
+                       "/trace.gpx && cp " + drives() + "/sim1.csv " + drives() + "/...csv && cp " +
+                       drives() + "/sim1.csv " + drives() + "/..csv && gzip -c " + drives() +
+                       "/sim1.csv > " + drives() + "/sim1.csv.gz")
+                .exit_code,
+            0);
+  const std::string before = readFile(drives() + "/sim1.csv");
+  dir_.write("track.csv", "keep me\n");
+  // WHEN the batch runs into OUTDIR, and again with OUTDIR the drives' own folder
+  const JsonResult r = runJson(navigator() + " batch --quiet --json --jobs 2 --map " + map_ +
+                               " --drives " + drives() + " --out " + out());
+  const CommandResult in_place = runCommand(navigator() + " batch --quiet --jobs 2 --map " + map_ +
+                                            " --drives " + drives() + " --out " + drives());
+  // THEN every drive ran into a folder of its own inside OUTDIR (suffixes where names met)
+  ASSERT_EQ(r.exit_code, 0) << r.errors;
+  ASSERT_EQ(r.json["drives"].size(), 4u);
+  std::vector<std::string> stems;
+  for (const auto& d : r.json["drives"]) stems.push_back(d["stem"]);
+  EXPECT_EQ(stems, (std::vector<std::string>{"_..", "_.", "sim1", "sim1-2"}));
+  for (const std::string& stem : stems) {
+    EXPECT_EQ(runCommand("test -s '" + out() + "/" + stem + "/track.csv'").exit_code, 0) << stem;
+  }
+  EXPECT_EQ(readFile(dir_.file("track.csv")), "keep me\n") << "OUTDIR's parent untouched";
+  EXPECT_NE(runCommand("test -e " + out() + "/track.csv").exit_code, 0) << "nothing in OUTDIR";
+  // AND into the drives' own folder the inputs are untouched (each drive in its own subfolder)
+  EXPECT_EQ(in_place.exit_code, 0) << in_place.output;
+  EXPECT_EQ(readFile(drives() + "/sim1.csv"), before);
+  EXPECT_EQ(runCommand("test -s " + drives() + "/_./track.csv").exit_code, 0);
+}
+
+TEST_F(Batch, GivenAListWhoseDriveIsAnotherDrivesOutputWhenRunThenExit2AndNothingRuns) {
+  // GIVEN a list naming a drive at out/sim1/track.csv (where sim1's track would go)
+  ASSERT_EQ(runCommand("mkdir -p " + out() + "/sim1 && cp " + drives() + "/sim2.csv " + out() +
+                       "/sim1/track.csv")
+                .exit_code,
+            0);
+  dir_.write("list.txt", "drives/sim1.csv\nout/sim1/track.csv\n");
+  const std::string before = readFile(out() + "/sim1/track.csv");
+  // WHEN the batch runs
+  const CommandResult r = runCommand(navigator() + " batch --quiet --map " + map_ + " --drives " +
+                                     dir_.file("list.txt") + " --out " + out());
+  // THEN it refuses before any drive runs and the input is as it was
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is the same file as the input"), std::string::npos) << r.output;
+  EXPECT_EQ(readFile(out() + "/sim1/track.csv"), before);
+}
+
+TEST_F(Batch, GivenASymlinkLoopInTheFolderWhenRunThenItIsSkippedAndReported) {
+  ASSERT_EQ(runCommand("ln -s loop.csv " + drives() + "/loop.csv").exit_code, 0);
+  const CommandResult r = runCommand(navigator() + " batch --quiet --jobs 2 --map " + map_ +
+                                     " --drives " + drives() + " --out " + out());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("loop.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("skipped"), std::string::npos) << r.output;
+  EXPECT_EQ(runCommand("test -s " + out() + "/sim3/track.csv").exit_code, 0);
+}
+
 TEST_F(Batch, GivenBadUsageWhenRunThenExit2AndNothingRuns) {
-  // two drives that would write to one folder
-  ASSERT_EQ(
-      runCommand("gzip -c " + drives() + "/sim1.csv > " + drives() + "/sim1.csv.gz").exit_code, 0);
-  const CommandResult same = runCommand(navigator() + " batch --quiet --map " + map_ +
-                                        " --drives " + drives() + " --out " + out());
-  EXPECT_EQ(same.exit_code, 2);
-  EXPECT_NE(same.output.find("would both write to 'sim1/'"), std::string::npos) << same.output;
-  EXPECT_NE(runCommand("test -e " + out()).exit_code, 0) << "nothing written";
   const CommandResult missing = runCommand(navigator() + " batch --map " + map_ + " --drives " +
                                            dir_.file("nope") + " --out " + out());
   EXPECT_EQ(missing.exit_code, 2);

@@ -85,9 +85,12 @@ TEST_F(Live,
   const CommandResult r =
       runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
                  dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" + port +
-                 " --map " + map_ + " --out " + dir_.file("track.csv") + " --route-out " +
-                 dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
-  ASSERT_EQ(r.exit_code, 0) << r.output << readFile(dir_.file("gpsfake.log"));
+                 " --gpsd-wait-s 3 --map " + map_ + " --out " + dir_.file("track.csv") +
+                 " --route-out " + dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  // gpsfake's gpsd ends with the file: live connects again for --gpsd-wait-s, then gives up
+  // with exit 1 (a supervisor can tell), every row and the route kept
+  ASSERT_EQ(r.exit_code, 1) << r.output << readFile(dir_.file("gpsfake.log"));
+  EXPECT_NE(r.output.find("the GPS source is gone"), std::string::npos) << r.output;
   // THEN one TRACK row per fix, flushed as it came, and a latency figure
   EXPECT_EQ(lineCount(dir_.file("track.csv")), 1501u) << r.output;
   EXPECT_NE(r.output.find("GPS fixes: 1500"), std::string::npos) << r.output;
@@ -135,9 +138,12 @@ TEST_F(Live, GivenGpsfakeReplayingNmeaWithZeroSpeedsWhenLiveReadsGpsdThenTheCarS
   const CommandResult r =
       runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
                  dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" + port +
-                 " --map " + map_ + " --out " + dir_.file("track.csv") + " --route-out " +
-                 dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
-  ASSERT_EQ(r.exit_code, 0) << r.output << readFile(dir_.file("gpsfake.log"));
+                 " --gpsd-wait-s 3 --map " + map_ + " --out " + dir_.file("track.csv") +
+                 " --route-out " + dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  // gpsfake's gpsd ends with the file: live connects again for --gpsd-wait-s, then gives up
+  // with exit 1 (a supervisor can tell), every row and the route kept
+  ASSERT_EQ(r.exit_code, 1) << r.output << readFile(dir_.file("gpsfake.log"));
+  EXPECT_NE(r.output.find("the GPS source is gone"), std::string::npos) << r.output;
   // THEN the zeros are refused (counted, reported), the fixes' motion moves the car, the
   // matcher runs at nearly every fix and the route is `match`'s (before: 0 epochs, 0 points)
   EXPECT_NE(r.output.find("speeds and"), std::string::npos) << r.output;

@@ -2,7 +2,8 @@
  * the test that the C ABI gives the same track as `navigator run`.
  * Usage: replay_drive DRIVE.csv OUT.csv [MAP.gpkg|-] [CONFIG|-]
  * OUT.csv: time_s,lat_deg,lon_deg,heading_deg,heading_sd_deg,pos_sd_m,speed_mps,way_id,
- * match_conf, one row per drive-log row with a yaw rate, every number with 17 digits. */
+ * match_conf, one row per drive-log row with a yaw rate (per row with a fix when the log has
+ * no yaw_rate_dps column: the engine steps without a gyro), every number with 17 digits. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
   char* cells[kMaxCells];
   int index[NCOL];
   int have_header = 0, reverse = 0;
-  long rows = 0;
+  long rows = 0, refused = 0;
   fprintf(out,
           "time_s,lat_deg,lon_deg,heading_deg,heading_sd_deg,pos_sd_m,speed_mps,way_id,"
           "match_conf\n");
@@ -104,13 +105,18 @@ int main(int argc, char** argv) {
       fix.speed_mps = cell(cells, n, index, GSPD);
       fix.course_deg = cell(cells, n, index, GCRS);
       fix.alt_m = cell(cells, n, index, ALT);
-      status |= nav_push_gps(h, &fix);
+      const int fix_status = nav_push_gps(h, &fix);
+      if (fix_status == NAV_EINVAL) {
+        ++refused; /* an implausible fix: refused and counted, as `navigator run` does */
+      } else {
+        status |= fix_status;
+      }
     }
     if (status != NAV_OK) {
       fprintf(stderr, "replay_drive: %s\n", nav_last_error(h));
       return 1;
     }
-    if (isnan(w)) continue;
+    if (index[W] >= 0 ? isnan(w) : isnan(lat)) continue;
     nav_estimate e;
     if (nav_get_estimate(h, &e) != NAV_OK) return 1;
     fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g\n", e.time_s, e.lat_deg,
@@ -121,6 +127,6 @@ int main(int argc, char** argv) {
   nav_engine_destroy(h);
   fclose(in);
   if (fclose(out) != 0) return 1;
-  fprintf(stderr, "replay_drive: %ld rows\n", rows);
+  fprintf(stderr, "replay_drive: %ld rows, %ld fixes refused\n", rows, refused);
   return 0;
 }

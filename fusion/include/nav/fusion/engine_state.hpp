@@ -35,7 +35,11 @@ void writeEngineState(std::ostream& out, const EngineState& s);
 /// Writes the state file atomically, readable by its owner only (0600). Throws nav::InputError
 /// if the file cannot be written, std::runtime_error as above.
 void writeEngineState(const std::string& path, const EngineState& s);
-/// The first value of `s` that is not finite, by its key; empty when all are.
+/// The first value of `s` that is not finite, by its key; empty when all are (the position and
+/// heading count only when the state has them).
 std::string nonFiniteField(const EngineState& s);
+/// Whether a state may be written to `path`: nothing is there, or a state file (of either
+/// version). A file of anything else is the user's, kept.
+bool mayReplaceStateFile(const std::string& path);
 
 }  // namespace nav::fusion
