@@ -193,5 +193,91 @@ TEST_F(CApi, GivenAStartedEngineWhenItsStateIsSavedAndRestoredThenTheNewEngineSt
   nav_engine_destroy(b);
 }
 
+/// A car driving north at 15 m/s from 43.7 N, 7.42 E: the fix at second `i`.
+nav_gps_fix northFix(int i, bool zero_initialised) {
+  nav_gps_fix f;
+  if (zero_initialised) {
+    f = nav_gps_fix{};  // as C programmers write `nav_gps_fix f = {0};`
+  } else {
+    nav_gps_fix_init(&f);
+  }
+  f.time_s = 1000.0 + i;
+  f.lat_deg = 43.7 + 15.0 * i / 111132.0;
+  f.lon_deg = 7.42;
+  f.acc_m = 3.0;
+  return f;
+}
+
+TEST_F(CApi, GivenAGpsOnlyClientWhenItPushesFixesAloneThenTheEstimateFollowsTheCar) {
+  for (const bool zero : {false, true}) {
+    // GIVEN an engine fed nothing but 121 fixes of a car driving north at 15 m/s (a phone, a
+    // gpsd-only head unit), once with fixes made by nav_gps_fix_init and once by `= {0}`
+    nav_engine* h = nav_engine_create(nullptr, nullptr);
+    ASSERT_NE(h, nullptr) << nav_last_error(nullptr);
+    ASSERT_EQ(nav_set_declination(h, 0.0), NAV_OK);
+    for (int i = 0; i <= 120; ++i) {
+      const nav_gps_fix f = northFix(i, zero);
+      ASSERT_EQ(nav_push_gps(h, &f), NAV_OK) << nav_last_error(h);
+      if (i < 10) continue;
+      // THEN from 10 s on it follows the car: within 10 m, heading within 5 deg, at speed
+      nav_estimate e;
+      ASSERT_EQ(nav_get_estimate(h, &e), NAV_OK);
+      EXPECT_NEAR(e.time_s, f.time_s, 1e-9) << "zero " << zero;
+      const double north_m = (e.lat_deg - f.lat_deg) * 111132.0;
+      const double east_m = (e.lon_deg - f.lon_deg) * 111320.0 * std::cos(43.7 * M_PI / 180.0);
+      EXPECT_LT(std::hypot(north_m, east_m), 10.0) << "zero " << zero << " t " << i;
+      EXPECT_LT(std::abs(std::remainder(e.heading_deg, 360.0)), 5.0)
+          << "zero " << zero << " t " << i;
+      EXPECT_NEAR(e.speed_mps, 15.0, 2.0) << "zero " << zero << " t " << i;
+      if (HasFailure()) break;
+    }
+    nav_engine_destroy(h);
+  }
+}
+
+TEST_F(CApi, GivenAFixItCannotUseWhenPushedThenEinvalNamesTheFieldAndASuccessClearsIt) {
+  nav_engine* h = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(h, nullptr);
+  nav_gps_fix f = northFix(0, false);
+  f.acc_m = 1e200;  // squares to infinity
+  EXPECT_EQ(nav_push_gps(h, &f), NAV_EINVAL);
+  EXPECT_NE(std::string(nav_last_error(h)).find("acc_m"), std::string::npos) << nav_last_error(h);
+  f = northFix(0, false);
+  f.hdop = 1e200;
+  EXPECT_EQ(nav_push_gps(h, &f), NAV_EINVAL);
+  EXPECT_NE(std::string(nav_last_error(h)).find("hdop"), std::string::npos) << nav_last_error(h);
+  f = northFix(0, false);
+  f.lat_deg = f.lon_deg = 0.0;
+  EXPECT_EQ(nav_push_gps(h, &f), NAV_EINVAL);
+  f = northFix(0, false);
+  EXPECT_EQ(nav_push_gps(h, &f), NAV_OK);
+  EXPECT_STREQ(nav_last_error(h), "") << "a call that succeeds clears the error";
+  nav_engine_destroy(h);
+}
+
+TEST_F(CApi, GivenAnEngineWithoutAPositionWhenItsStateIsSavedThenItIsAValidState) {
+  nav_engine* h = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(h, nullptr);
+  for (int i = 1; i <= 50; ++i) ASSERT_EQ(nav_push_gyro(h, 0.1 * i, 0.5), NAV_OK);
+  const std::string state = dir_.file("no_position.state");
+  ASSERT_EQ(nav_save_state(h, state.c_str()), NAV_OK) << nav_last_error(h);
+  EXPECT_EQ(readFile(state).find("lat_deg"), std::string::npos);
+  nav_engine* b = nav_engine_create(nullptr, nullptr);
+  EXPECT_EQ(nav_restore_state(b, state.c_str()), NAV_OK) << nav_last_error(b);
+  nav_engine_destroy(b);
+  nav_engine_destroy(h);
+}
+
+TEST_F(CApi, GivenDevZeroOrAFifoAsAStateWhenRestoredThenNavEioAtOnce) {
+  ASSERT_EQ(runCommand("mkfifo " + dir_.file("fifo")).exit_code, 0);
+  nav_engine* h = nav_engine_create(nullptr, nullptr);
+  ASSERT_NE(h, nullptr);
+  for (const std::string& path : {std::string("/dev/zero"), dir_.file("fifo"), dir_.path()}) {
+    EXPECT_EQ(nav_restore_state(h, path.c_str()), NAV_EIO) << path;
+    EXPECT_NE(std::string(nav_last_error(h)).find(path), std::string::npos) << nav_last_error(h);
+  }
+  nav_engine_destroy(h);
+}
+
 }  // namespace
 }  // namespace nav::test
