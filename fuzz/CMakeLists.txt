@@ -28,3 +28,12 @@ target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/naviga
 nav_fuzzer(geopackage SOURCES fuzz_geopackage.cpp LIBS nav::maps)
 nav_fuzzer(osm_xml SOURCES fuzz_osm_xml.cpp LIBS nav::maps)
 nav_fuzzer(osm_pbf SOURCES fuzz_osm_pbf.cpp LIBS nav::maps)
+
+# The C ABI (navigator_c.cpp over the libraries) and gpsd's JSON as live reads it.
+nav_fuzzer(capi SOURCES fuzz_capi.cpp ${PROJECT_SOURCE_DIR}/capi/src/navigator_c.cpp
+  LIBS nav::fusion nav::maps)
+target_include_directories(fuzz_capi PRIVATE ${PROJECT_SOURCE_DIR}/capi/include
+                                             ${PROJECT_SOURCE_DIR}/capi/src)
+nav_fuzzer(gpsd_json SOURCES fuzz_gpsd_json.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/live_sources.cpp
+  LIBS nav::core nav::gps nlohmann_json::nlohmann_json)
+target_include_directories(fuzz_gpsd_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)

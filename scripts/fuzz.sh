@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 FUZZ=build/fuzz
 TARGETS=(drive_log drive_log_gzip nmea gpx trace track route_csv state config geopackage osm_xml
-         osm_pbf)
+         osm_pbf capi gpsd_json)
 
 build() {
   CC=clang CXX=clang++ cmake -S . -B "$FUZZ" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -72,6 +72,19 @@ PY
   seed route_csv data/sample/monaco_truth_route.csv tests/data/kubicka/gt_route_nodes.csv
   seed state "$w/car.state"
   seed config "$w/all.conf" data/config/mems-gyro.conf
+  # gpsd's JSON as gpspipe -w shows it; the C ABI's call sequences from bytes of real files.
+  cat >"$w/gpsd.json" <<'JSON'
+{"class":"VERSION","release":"3.22","rev":"3.22","proto_major":3,"proto_minor":14}
+{"class":"DEVICES","devices":[{"class":"DEVICE","path":"/dev/ttyACM0","driver":"u-blox"}]}
+{"class":"WATCH","enable":true,"json":true}
+{"class":"SKY","device":"/dev/ttyACM0","hdop":0.9,"satellites":[]}
+{"class":"TPV","device":"/dev/ttyACM0","mode":3,"time":"2024-05-18T08:58:00.000Z","lat":43.2307,"lon":7.2754,"altHAE":58.0,"track":45.0,"speed":5.4}
+{"class":"TPV","device":"/dev/ttyACM0","mode":2,"time":"2024-05-18T08:58:01.000Z","lat":43.2308,"lon":7.2755,"track":45.5,"speed":5.5}
+{"class":"SKY","device":"/dev/ttyACM0","hdop":1e200}
+{"class":"TPV","device":"/dev/ttyACM0","mode":1,"time":"9999-12-31T23:59:59.000Z"}
+JSON
+  seed gpsd_json "$w/gpsd.json"
+  seed capi "$w/rav4.csv" "$w/fixes.nmea" "$w/car.state"
   mkdir -p "$FUZZ/seeds/geopackage" && cp "$w/tiny.gpkg" "$FUZZ/seeds/geopackage/"
   mkdir -p "$FUZZ/seeds/osm_xml" && cp "$w/tiny.osm" "$FUZZ/seeds/osm_xml/"
   mkdir -p "$FUZZ/seeds/osm_pbf" && cp "$w/tiny.osm.pbf" "$FUZZ/seeds/osm_pbf/"

@@ -58,7 +58,7 @@ nav_add_test(test_project SOURCES project/project_checks_test.cpp)
 # builds them in build/fuzz with clang and makes the seeds first).
 if(NAV_FUZZ_TESTS)
   foreach(target drive_log drive_log_gzip nmea gpx trace track route_csv state config geopackage
-                 osm_xml osm_pbf)
+                 osm_xml osm_pbf capi gpsd_json)
     add_test(NAME Fuzz.${target}.SeedCorpusAndFiveSeconds
              COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh run ${target} 5)
     set_tests_properties(Fuzz.${target}.SeedCorpusAndFiveSeconds PROPERTIES TIMEOUT 120)

@@ -49,7 +49,7 @@ class Db {
 
   /// Virtual-machine steps between two checks, and the most a connection may run.
   static constexpr int kStepsPerCheck = 100000;
-  static constexpr long long kMaxSteps = 20'000'000'000LL;
+  static constexpr long long kMaxSteps = 20000000000LL;
 
  private:
   static int onProgress(void* self) {
