@@ -11,6 +11,12 @@ function(nav_add_test name)
     NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NAV_NAVIGATOR_EXE="$<TARGET_FILE:navigator>")
   nav_set_warnings(${name})
+  # The suite's build time is mostly the tests' own files: GoogleTest and JSON parsed once per
+  # binary, and -O1 for the test code (the libraries it tests keep the build type's -O3).
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <string>
+                                            <vector> <cmath>)
+  # (GCC 12 warns falsely of out-of-bounds std::string copies at -O1.)
+  target_compile_options(${name} PRIVATE -O1 -Wno-array-bounds -Wno-stringop-overflow)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 

@@ -282,13 +282,12 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
   }
   predictStep(time_s, step);
   if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {
-    const UpdateResult r = filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable);
+    const UpdateResult r = applyProposal(*zupt);
     if (auto widen = standstill_.record(time_s, r, filter_)) {
       // Still windows agree on a bias the filter is too sure is wrong: it moved, and turned the
       // heading since it was last checked. Widen both, fuse.
       filter_.widenBiasHistory(widen->var, widen->span_s);
-      standstill_.record(time_s, filter_.apply(zupt->measurement, zupt->gate_chi2, zupt->movable),
-                         filter_);
+      standstill_.record(time_s, applyProposal(*zupt), filter_);
     }
   }
   afterMeasurements(time_s);
@@ -338,7 +337,7 @@ void Engine::pushCompass(const CompassSample& s) {
     return;
   }
   const Proposal<2>& p = *step.proposal;
-  const UpdateResult r = filter_.apply(p.measurement, p.gate_chi2, p.movable);
+  const UpdateResult r = applyProposal(p);
   sample_status_.compass = compass_.record(s.time_s, z, r, filter_);
 }
 

@@ -74,7 +74,7 @@ MeasurementStatus Engine::fusePosition(const GpsFix& f, const EastNorth& fix,
     return gps_.restartPosition(fix, filter_);
   }
   if (!step.proposal) return step.status;
-  const UpdateResult r = filter_.apply(step.proposal->measurement, step.proposal->gate_chi2);
+  const UpdateResult r = applyProposal(*step.proposal);
   return gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
 }
 
@@ -88,7 +88,7 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
     GpsAid::CourseStep c =
         gps_.proposeCourse(course_deg, f.speed_mps, reverse_, filter_, heading_source_);
     if (c.proposal) {
-      const UpdateResult r = filter_.apply(c.proposal->measurement, c.proposal->gate_chi2);
+      const UpdateResult r = applyProposal(*c.proposal);
       c = gps_.recordCourse(r, filter_);
     }
     if (c.heading_restarted) compass_.onHeadingRestart(filter_);
@@ -103,7 +103,7 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
       speed_time_s_ && std::abs(f.time_s - *speed_time_s_) <= cfg_.time.speed_timeout_s;
   if (speed_fresh && !have_odometer_) {
     if (auto p = gps_.proposeSpeed(f.speed_mps, speed_mps_, filter_)) {
-      gps_.recordSpeed(filter_.apply(p->measurement, p->gate_chi2, p->movable));
+      gps_.recordSpeed(applyProposal(*p));
     }
   }
 }

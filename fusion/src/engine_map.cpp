@@ -20,7 +20,7 @@ void Engine::feedMap(double time_s) {
 template <int M>
 UpdateResult Engine::applyMapProposal(const Proposal<M>& p) {
   const Eigen::Vector2d before(filter_.state()(kEast), filter_.state()(kNorth));
-  const UpdateResult r = filter_.apply(p.measurement, p.gate_chi2, p.movable);
+  const UpdateResult r = applyProposal(p);
   const Eigen::Vector2d after(filter_.state()(kEast), filter_.state()(kNorth));
   if (r.fused()) map_aid_->noteCorrection(after - before);
   return r;

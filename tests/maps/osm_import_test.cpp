@@ -102,15 +102,21 @@ TEST(OsmImport, GivenMonacoWhenImportedThenOneWayRulesHoldOnRealWays) {
 
   // The loaded graph honours it: no edge drives way 24672730 forward.
   const MemoryRoadNetwork net(d);
+  std::size_t backward_edges = 0, forward_edges = 0;
   for (std::uint32_t e = 0; e < net.edgeCount(); ++e) {
     const EdgeInfo& info = net.edge(EdgeIndex(e));
     if (info.way_id.value() == 24672730) {
       EXPECT_FALSE(info.forward);
+      ++backward_edges;
     }
     if (info.way_id.value() == 4229900) {
       EXPECT_TRUE(info.forward);
+      ++forward_edges;
     }
   }
+  // ... and the graph has edges of both ways (else the loop above asserts nothing)
+  EXPECT_GT(backward_edges, 0u);
+  EXPECT_GT(forward_edges, 0u);
 }
 
 TEST(OsmImport,

@@ -156,6 +156,11 @@ class Engine {
   void afterMeasurements(double time_s);
   void feedMap(double time_s);
   void applyMapEpoch(const MapEpoch& epoch);
+  /// Every aid's proposal is applied here: its measurement, gate and movable states.
+  template <int M>
+  UpdateResult applyProposal(const Proposal<M>& p) {
+    return filter_.apply(p.measurement, p.gate_chi2, p.movable);
+  }
   template <int M>
   UpdateResult applyMapProposal(const Proposal<M>& p);
   void alignFromGps(double time_s, const EastNorth& fix, double sigma_m);
