@@ -69,7 +69,13 @@ TEST_F(Batch, GivenAFolderWithABadDriveWhenRunThenTheOthersSucceedAndTheBadOneIs
   EXPECT_EQ(lines(csv), 6u) << csv;
   EXPECT_NE(csv.find(",drive_log,ok,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",trace,ok,"), std::string::npos) << csv;
-  EXPECT_GT(numberAt(r.json, "/drives/1/summary/truth/position_error_m/rms"), 0.0);
+  // the summary carries each drive's scores: sim1 with the map as `run` alone gives it (1.37 m
+  // RMS, 0.07 deg), well inside what the engine holds on a simulated urban drive
+  EXPECT_EQ(r.json["drives"][1]["stem"], "sim1");
+  const double rms = numberAt(r.json, "/drives/1/summary/truth/position_error_m/rms");
+  EXPECT_GT(rms, 0.5);
+  EXPECT_LT(rms, 3.0);
+  EXPECT_LT(numberAt(r.json, "/drives/1/summary/truth/heading_error_deg/rms"), 0.5);
 }
 
 TEST_F(Batch, GivenDrivesWhenRunOnTwoThreadsThenEachTrackIsTheOneRunAloneWrites) {
