@@ -178,7 +178,10 @@ class LiveLoop {
   void reconnectGps() {
     std::fprintf(stderr, "navigator live: %s closed: connecting again\n", gps_->describe().c_str());
     try {
+      GpsSourceCounts before = gps_->carried;
+      before += gps_->counts();
       gps_owner_ = reconnect_();
+      gps_owner_->carried = before;
       gps_ = gps_owner_.get();
       gps_open_ = true;
     } catch (const InputError& e) {

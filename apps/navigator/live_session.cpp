@@ -135,7 +135,8 @@ void LiveSession::printSummary(const GpsSource* gps, bool interrupted_by_signal)
                opt_.out_path.c_str(), interrupted_by_signal ? " (ended by a signal)" : "");
   std::fprintf(stderr, "track rows: %zu, GPS fixes: %zu", rows_, fixes_);
   if (gps) {
-    const GpsSourceCounts& c = gps->counts();
+    GpsSourceCounts c = gps->carried;
+    c += gps->counts();
     std::fprintf(stderr, " (%zu lines read, %zu reports without a fix, %zu lines skipped)", c.lines,
                  c.no_fix, c.skipped + c.overlong);
   }

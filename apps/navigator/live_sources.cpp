@@ -184,8 +184,9 @@ bool tpvToFix(const nlohmann::json& j, double hdop, GpsFix& fix, GpsSourceCounts
   fix.speed_mps = jsonNumber(j, "speed");
   fix.course_deg = jsonNumber(j, "track");
   fix.hdop = hdop;
-  if (!std::isfinite(fix.time_s) || !std::isfinite(fix.lat_deg) || !std::isfinite(fix.lon_deg)) {
-    ++c.skipped;
+  if (!std::isfinite(fix.time_s) || !(std::abs(fix.lat_deg) <= 90.0) ||
+      !(std::abs(fix.lon_deg) <= 180.0)) {
+    ++c.skipped;  // no time, or a position off the globe
     return false;
   }
   return true;
@@ -201,7 +202,9 @@ bool gpsdReportToFix(const std::string& line, double& hdop, GpsFix& fix, GpsSour
   }
   const std::string cls = j["class"].get<std::string>();
   if (cls == "SKY") {
-    if (const double h = jsonNumber(j, "hdop"); std::isfinite(h)) hdop = h;
+    // An HDOP of 0 or below is none (gpsd before a solution); an absurd one is kept, for the
+    // engine to refuse the fixes it comes with (plausibility.hpp).
+    if (const double h = jsonNumber(j, "hdop"); std::isfinite(h)) hdop = h > 0.0 ? h : kNaN;
     return false;
   }
   return cls == "TPV" && tpvToFix(j, hdop, fix, c);

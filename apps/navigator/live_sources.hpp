@@ -44,6 +44,15 @@ struct GpsSourceCounts {
   std::size_t no_fix = 0;    ///< reports without a 2D/3D fix
   std::size_t skipped = 0;   ///< lines not understood (JSON of no interest, broken lines)
   std::size_t overlong = 0;  ///< lines over the length limit, skipped unread
+  /// Counts of an earlier connection added in (gpsd connected to again).
+  GpsSourceCounts& operator+=(const GpsSourceCounts& o) {
+    lines += o.lines;
+    fixes += o.fixes;
+    no_fix += o.no_fix;
+    skipped += o.skipped;
+    overlong += o.overlong;
+    return *this;
+  }
 };
 
 class GpsSource {
@@ -55,7 +64,10 @@ class GpsSource {
   virtual bool readFixes(std::vector<GpsFix>& fixes) = 0;
   /// Nothing arrived for a while: a receiver's burst is over (NMEA closes its epoch).
   virtual void idle(std::vector<GpsFix>& fixes) { (void)fixes; }
+  /// What this connection counted (the summary adds `carried`).
   virtual const GpsSourceCounts& counts() const = 0;
+  /// Counts of the connections before this one, added to counts() by the summary.
+  GpsSourceCounts carried;
   virtual std::string describe() const = 0;
   /// Whether the samples come as they happen (a receiver, gpsd), not from a file read as fast
   /// as it can be: only then is a latency worth measuring.

@@ -2,6 +2,9 @@
 // blind the filter, hostile streams and files do not hang a command. Hangs are tested under
 // `timeout`: a hang is the failure (exit 124).
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <cstdio>
 #include <cstdlib>
@@ -226,6 +229,54 @@ TEST_F(Hardening2, GivenYesThroughStandardInputWhenRunIsInterruptedThenItStopsAt
   // THEN it stops with 130 (before: it copied until the disk was full, ignoring the signal)
   EXPECT_NE(r.output.find("status 130"), std::string::npos) << r.output;
   EXPECT_NE(runCommand("test -e " + dir_.file("t.csv")).exit_code, 0) << "no track written";
+}
+
+TEST_F(Hardening2,
+       GivenAGpsdThatRestartsAndSendsHostileReportsWhenLiveReadsItThenItReconnectsAndSkipsThem) {
+  // GIVEN a gpsd stand-in: a first connection with an HDOP of -1, a TPV off the globe and one
+  // stamped 9999-12-31 among 20 good fixes, then it closes (a restart); a second connection
+  // with 20 more fixes; then it is gone
+  const std::string server = dir_.write("gpsd.py", R"PY(
+import datetime, json, socket, sys, time
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+s.bind(("127.0.0.1", int(sys.argv[1])))
+s.listen(1)
+t0 = datetime.datetime(2024, 5, 18, 8, 58, tzinfo=datetime.timezone.utc)
+def tpv(i, lat=48.0, when=None):
+    when = when or (t0 + datetime.timedelta(seconds=i)).strftime("%Y-%m-%dT%H:%M:%S.000Z")
+    return json.dumps({"class": "TPV", "mode": 3, "time": when, "lat": lat + i * 1e-4,
+                       "lon": 11.0, "speed": 11.1, "track": 0.0})
+for session in range(2):
+    c, _ = s.accept()
+    lines = ['{"class":"VERSION","release":"3.22","proto_major":3,"proto_minor":14}']
+    if session == 0:
+        lines.append('{"class":"SKY","hdop":-1}')
+    for i in range(20):
+        lines.append(tpv(session * 20 + i))
+        if session == 0 and i == 10:
+            lines.append(tpv(0, lat=95.0))
+            lines.append(tpv(11, when="9999-12-31T23:59:59.000Z"))
+    c.sendall(("\n".join(lines) + "\n").encode())
+    time.sleep(0.5)
+    c.close()
+s.close()
+)PY");
+  const std::string port = std::to_string(30000 + ::getpid() % 900);
+  // WHEN live reads it
+  const CommandResult r =
+      runCommand("(python3 " + server + " " + port + " & sleep 0.5; " + navigator() +
+                 " live --gpsd 127.0.0.1:" + port + " --gpsd-wait-s 2 --out " +
+                 dir_.file("track.csv") + "; s=$?; wait; exit $s)");
+  // THEN it connected again after the restart, skipped the hostile reports, and when gpsd was
+  // gone for good it ended with exit 1, every row kept
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("connecting again"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("after 2100"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the GPS source is gone"), std::string::npos) << r.output;
+  const std::string track = readFile(dir_.file("track.csv"));
+  EXPECT_EQ(std::count(track.begin(), track.end(), '\n'), 41) << r.output;  // header + 40 fixes
+  EXPECT_EQ(track.find("9999"), std::string::npos);
 }
 
 }  // namespace
