@@ -106,6 +106,16 @@ TEST_P(
       // The reported uncertainty holds with the map's feedback too.
       EXPECT_GT(on.heading_within_3sd, 0.95) << sc << ' ' << seed;
       EXPECT_GT(on.position_within_3sd, 0.95) << sc << ' ' << seed;
+      // With all feedback off the map changes nothing of the position: the no-map run's.
+      EXPECT_NEAR(all_off.outage_worst_m, no_map.outage_worst_m, 0.01) << sc << ' ' << seed;
+      // With a compass the heading is the compass's: the road's feedback costs it nothing
+      // (0.07-0.11 deg in every case, on or off) ...
+      EXPECT_LE(on.heading_rms_deg, all_off.heading_rms_deg + 0.01) << sc << ' ' << seed;
+      EXPECT_LE(heading_off.heading_rms_deg, all_off.heading_rms_deg + 0.01) << sc << ' ' << seed;
+      // ... and the position in the outage at most 3 m (measured: up to 2.4 m more than without
+      // feedback on north Bayreuth's highway, up to 1.4 m less on Monaco's).
+      EXPECT_LE(on.outage_worst_m, all_off.outage_worst_m + 3.0) << sc << ' ' << seed;
+      EXPECT_LE(heading_off.outage_worst_m, all_off.outage_worst_m + 3.0) << sc << ' ' << seed;
     }
   }
 }
