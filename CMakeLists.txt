@@ -13,7 +13,7 @@ if(NAV_BUILD_FUZZERS)
   # Coverage for the fuzzer and both sanitizers in every object; the harnesses add the
   # fuzzer's main when they link.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   set(NAV_BUILD_TESTS OFF)
   set(NAV_BUILD_BENCH OFF)

@@ -16,8 +16,10 @@ TARGETS=(drive_log drive_log_gzip nmea gpx trace track route_csv state config ge
          osm_pbf capi gpsd_json)
 
 build() {
+  # -O1 and line tables only: the sanitizers' reports keep file and line, the build is faster.
   CC=clang CXX=clang++ cmake -S . -B "$FUZZ" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DNAV_BUILD_FUZZERS=ON >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DNAV_BUILD_FUZZERS=ON >/dev/null
   cmake --build "$FUZZ" -j2
 }
 
@@ -66,8 +68,11 @@ PY
   seed drive_log "$w/sample_drive.csv" "$w/rav4.csv" "$w/berlin.csv"
   seed drive_log_gzip "$w/sample_drive.csv" "$w/berlin.csv"
   seed nmea "$w/fixes.nmea" "$w/kubicka_head.nmea" "$w/gpspipe.nmea"
-  seed gpx "$w/kubicka_head.gpx" tests/data/graphhopper/issue-13.gpx
-  seed trace "$w/kubicka_head.gpx" "$w/fixes.nmea" "$w/gpspipe.nmea" "$w/berlin.csv"
+  # Findings once fixed stay in the seeds: every run replays them under the sanitizers.
+  seed gpx "$w/kubicka_head.gpx" tests/data/graphhopper/issue-13.gpx \
+    tests/data/fuzz/gpx_nul_byte_leak.gpx
+  seed trace "$w/kubicka_head.gpx" "$w/fixes.nmea" "$w/gpspipe.nmea" "$w/berlin.csv" \
+    tests/data/fuzz/trace_nul_byte_leak.gpx
   seed track "$w/track.csv"
   seed route_csv data/sample/monaco_truth_route.csv tests/data/kubicka/gt_route_nodes.csv
   seed state "$w/car.state"

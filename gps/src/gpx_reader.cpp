@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -105,7 +108,11 @@ GpsTrace readGpx(LineInput& in) {
   trace.format = "gpx";
   GpxState state;
   state.trace = &trace;
-  XML_Parser p = XML_ParserCreateNS(nullptr, ':');
+  // Freed however the read ends (a line reader's InputError too: a NUL byte, a line too long).
+  const std::unique_ptr<std::remove_pointer_t<XML_Parser>, decltype(&XML_ParserFree)> parser(
+      XML_ParserCreateNS(nullptr, ':'), &XML_ParserFree);
+  if (!parser) throw std::bad_alloc();
+  XML_Parser p = parser.get();
   XML_SetUserData(p, &state);
   XML_SetElementHandler(p, onStart, onEnd);
   XML_SetCharacterDataHandler(p, onText);
@@ -118,11 +125,9 @@ GpsTrace readGpx(LineInput& in) {
     if (XML_Parse(p, line.data(), static_cast<int>(line.size()), !more) == XML_STATUS_ERROR) {
       const std::size_t line_no = lines_before + XML_GetCurrentLineNumber(p);
       const std::string why = XML_ErrorString(XML_GetErrorCode(p));
-      XML_ParserFree(p);
       throw InputError(in.path(), line_no, "broken XML: " + why);
     }
   }
-  XML_ParserFree(p);
   if (!state.saw_gpx) throw InputError(in.path(), 0, "not a GPX file (no <gpx> element)");
   return trace;
 }

@@ -12,48 +12,10 @@
 
 #include "run_command.hpp"
 #include "test_inputs.hpp"
+#include "track_compare.hpp"
 
 namespace nav::test {
 namespace {
-
-using Rows = std::vector<std::vector<std::string>>;
-
-/// A CSV file's data rows as cells (the header dropped).
-Rows csvRows(const std::string& path) {
-  std::istringstream in(readFile(path));
-  std::string line;
-  Rows rows;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-double num(const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); }
-
-/// Digits after the point of a TRACK.csv cell ("12.345" -> 3).
-int decimals(const std::string& s) {
-  const auto dot = s.find('.');
-  return dot == std::string::npos ? 0 : static_cast<int>(s.size() - dot - 1);
-}
-
-/// The C ABI's full-precision value equals TRACK.csv's rounded one: within half its last digit.
-void expectSameAsTrack(const std::string& c_cell, const std::string& track_cell, const char* what,
-                       std::size_t row) {
-  const double c = num(c_cell), t = num(track_cell);
-  if (std::isnan(t)) {
-    EXPECT_TRUE(std::isnan(c)) << what << " row " << row << ": " << c_cell << " vs empty";
-    return;
-  }
-  const double half_unit = 0.5 * std::pow(10.0, -decimals(track_cell)) + 1e-9;
-  EXPECT_NEAR(c, t, half_unit) << what << " row " << row;
-}
 
 class CApi : public ::testing::Test {
  protected:

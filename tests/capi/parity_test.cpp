@@ -18,55 +18,24 @@
 
 #include "run_command.hpp"
 #include "test_inputs.hpp"
+#include "track_compare.hpp"
 
 namespace nav::test {
 namespace {
-
-using Rows = std::vector<std::vector<std::string>>;
-
-Rows csvRows(const std::string& path) {
-  std::istringstream in(readFile(path));
-  std::string line;
-  Rows rows;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-double num(const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); }
-
-int decimals(const std::string& s) {
-  const auto dot = s.find('.');
-  return dot == std::string::npos ? 0 : static_cast<int>(s.size() - dot - 1);
-}
 
 /// Rows of the C program's (or Python's) full-precision track equal TRACK.csv's rounded ones:
 /// count and each value within half the last digit TRACK.csv writes.
 void expectSameTrack(const Rows& full, const Rows& track, const char* who) {
   ASSERT_EQ(full.size(), track.size()) << who;
-  for (std::size_t i = 1; i < track.size(); ++i) {
-    for (int k = 0; k < 7; ++k) {
-      const double f = num(full[i][k]), t = num(track[i][k]);
-      if (std::isnan(t)) {
-        ASSERT_TRUE(std::isnan(f)) << who << " row " << i << " column " << k;
-        continue;
-      }
-      ASSERT_NEAR(f, t, 0.5 * std::pow(10.0, -decimals(track[i][k])) + 1e-9)
-          << who << " row " << i << " column " << k;
-    }
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    for (int k = 0; k < 7; ++k) expectSameAsTrack(full[i][k], track[i][k], who, i);
+    if (::testing::Test::HasFailure()) return;
   }
 }
 
 /// The RAV4 log's fixes (and truth) only: what a phone or a gpsd-only head unit has.
 std::string gpsOnlyLog(const std::string& path) {
-  const Rows rows = csvRows(dataPath("rav4_i280.csv"));
+  const Rows rows = csvRows(dataPath("rav4_i280.csv"), true);
   std::map<std::string, std::size_t> col;
   for (std::size_t k = 0; k < rows[0].size(); ++k) col[rows[0][k]] = k;
   const std::vector<std::string> keep = {"time_s",        "gps_lat_deg",    "gps_lon_deg",
@@ -86,6 +55,16 @@ std::string gpsOnlyLog(const std::string& path) {
 
 class Parity : public ::testing::Test {
  protected:
+  /// `run --causal` (live has no hindsight: it writes each row once) and `live --sensors` on
+  /// `drive` with `cfg`, into run.csv and live.csv; their TRACK lines, which must be the same.
+  void runAndLive(const std::string& drive, const std::string& cfg) {
+    const CommandResult run = runCommand(navigator() + " run --quiet --causal --drive " + drive +
+                                         " --config " + cfg + " --out " + dir_.file("run.csv"));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const CommandResult live = runCommand(navigator() + " live --quiet --sensors " + drive +
+                                          " --config " + cfg + " --out " + dir_.file("live.csv"));
+    ASSERT_EQ(live.exit_code, 0) << live.output;
+  }
   TempDir dir_;
 };
 
@@ -114,13 +93,7 @@ TEST_F(Parity, GivenTheRav4LogWithAGyroWhenRunAndLiveReplayItThenTheirTracksAreT
   const std::string drive = dataPath("rav4_i280.csv");
   const std::string cfg = dir_.write("rav4.conf", "declination_deg = 12.81\n");
   // WHEN `run --causal` and `live --sensors` replay it
-  ASSERT_EQ(runCommand(navigator() + " run --quiet --causal --drive " + drive + " --config " + cfg +
-                       " --out " + dir_.file("run.csv"))
-                .exit_code,
-            0);
-  const CommandResult live = runCommand(navigator() + " live --quiet --sensors " + drive +
-                                        " --config " + cfg + " --out " + dir_.file("live.csv"));
-  ASSERT_EQ(live.exit_code, 0) << live.output;
+  ASSERT_NO_FATAL_FAILURE(runAndLive(drive, cfg));
   // THEN row for row the same TRACK text (the C ABI's and Python's: capi_test.cpp)
   const auto run = trackLines(dir_.file("run.csv")), lv = trackLines(dir_.file("live.csv"));
   ASSERT_EQ(run.size(), 6257u);
@@ -133,13 +106,7 @@ TEST_F(Parity, GivenAGpsOnlyLogWhenRunLiveTheCAbiAndPythonReplayItThenOneTrackAn
   const std::string drive = gpsOnlyLog(dir_.file("gps_only.csv"));
   const std::string cfg = dir_.write("g.conf", "declination_deg = 12.81\n");
   // WHEN run, live, the C program and Python replay it
-  ASSERT_EQ(runCommand(navigator() + " run --quiet --causal --drive " + drive + " --config " + cfg +
-                       " --out " + dir_.file("run.csv"))
-                .exit_code,
-            0);
-  const CommandResult live = runCommand(navigator() + " live --quiet --sensors " + drive +
-                                        " --config " + cfg + " --out " + dir_.file("live.csv"));
-  ASSERT_EQ(live.exit_code, 0) << live.output;
+  ASSERT_NO_FATAL_FAILURE(runAndLive(drive, cfg));
   const CommandResult c = cReplay(drive, dir_.file("c.csv"), cfg);
   ASSERT_EQ(c.exit_code, 0) << c.output;
   const CommandResult py = pyReplay(drive, dir_.file("py.csv"), cfg);
@@ -160,7 +127,7 @@ TEST_F(Parity, GivenAGpsOnlyLogWhenRunLiveTheCAbiAndPythonReplayItThenOneTrackAn
   // projection, exact to far below a metre over these distances)
   const Rows truth_rows = csvRows(dataPath("rav4_i280.csv"));
   std::vector<std::array<double, 4>> truth;  // t, lat, lon, heading
-  for (std::size_t i = 1; i < truth_rows.size(); ++i) {
+  for (std::size_t i = 0; i < truth_rows.size(); ++i) {
     const auto& r = truth_rows[i];
     if (r.size() > 12 && !r[10].empty())
       truth.push_back({num(r[0]), num(r[10]), num(r[11]), num(r[12])});
@@ -169,7 +136,7 @@ TEST_F(Parity, GivenAGpsOnlyLogWhenRunLiveTheCAbiAndPythonReplayItThenOneTrackAn
   const Rows capi = csvRows(dir_.file("c.csv"));
   double worst_m = 0.0, worst_deg = 0.0;
   std::size_t compared = 0, k = 0;
-  for (std::size_t i = 1; i < capi.size(); ++i) {
+  for (std::size_t i = 0; i < capi.size(); ++i) {
     const double t = num(capi[i][0]);
     if (t < 10.0) continue;
     while (k + 1 < truth.size() && std::abs(truth[k + 1][0] - t) <= std::abs(truth[k][0] - t)) ++k;

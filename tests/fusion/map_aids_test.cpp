@@ -9,6 +9,7 @@
 #include "nav/fusion/across_road_aid.hpp"
 #include "nav/fusion/curve_heading_aid.hpp"
 #include "nav/fusion/map_epoch.hpp"
+#include "nav/fusion/road_heading_aid.hpp"
 
 namespace nav::fusion {
 namespace {
@@ -105,6 +106,70 @@ TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBe
   // A gyro that did not turn with the road: the car is not on the bend; nothing proposed.
   ep.epoch_turn_rad = 0.0;
   EXPECT_FALSE(aid.propose(ep, f).has_value());
+}
+
+TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBearingIsAHeading) {
+  // GIVEN the road due north, 200 m along it, a car heading 3 deg that drove straight
+  const auto net = roadAndBend();
+  MapEpoch ep = epochAt(net, edgeOf(net, 10), 200.0);
+  ep.car_straight = true;
+  const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 3.0);
+  RoadHeadingAid aid({});
+  // WHEN it proposes THEN the road's bearing, 3 deg left of the filter's heading, on theta alone
+  const auto p = aid.propose(ep, f);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(radToDeg(p->measurement.innovation(0)), -3.0, 1e-3);  // the drawn road: 0.0004 deg
+  EXPECT_NEAR(p->measurement.H(0, kTheta), 1.0, 1e-12);
+  EXPECT_NEAR(radToDeg(std::sqrt(p->measurement.R(0, 0))), 1.5, 1e-9);  // the map's sd
+  // Backing up the road, its bearing turns round (the car points south)
+  ep.reverse = true;
+  const auto back =
+      aid.propose(ep, filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 177.0));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(radToDeg(back->measurement.innovation(0)), 3.0, 1e-3);
+  ep.reverse = false;
+  // Not a heading: a car that turned, a point 10 m from the junction, the bend
+  MapEpoch turned = ep;
+  turned.car_straight = false;
+  EXPECT_FALSE(aid.propose(turned, f).has_value());
+  EXPECT_FALSE(aid.propose(epochAt(net, edgeOf(net, 10), 10.0), f).has_value());
+  MapEpoch bend = epochAt(net, edgeOf(net, 11), 80.0);
+  bend.car_straight = true;
+  EXPECT_FALSE(aid.propose(bend, f).has_value());
+}
+
+TEST(RoadHeadingAid,
+     GivenThreeRejectionsOnOneSideWhenRecordedThenTheHeadingIsWidenedUnlessVouchedFor) {
+  const auto net = roadAndBend();
+  MapEpoch ep = epochAt(net, edgeOf(net, 10), 200.0);
+  ep.car_straight = true;
+  const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 10.0);
+  UpdateResult gated;
+  gated.outcome = UpdateOutcome::kRejectedGate;
+  RoadHeadingAid aid({});
+  // GIVEN a filter 10 deg off the road, sure of itself: two rejections are not yet enough
+  EXPECT_FALSE(aid.record(gated, ep, f).has_value());
+  EXPECT_FALSE(aid.record(gated, ep, f).has_value());
+  // WHEN the third comes on the same side THEN widen by the disagreement squared
+  const auto widen = aid.record(gated, ep, f);
+  ASSERT_TRUE(widen.has_value());
+  EXPECT_NEAR(*widen, std::pow(degToRad(10.0), 2), 1e-5);
+  EXPECT_EQ(aid.widenings(), 1u);
+  EXPECT_EQ(aid.outcomes().rejected, 3u);
+  // A heading another reference vouches for is not widened: the road is the suspect then
+  RoadHeadingAid vouched({});
+  ep.heading_vouched = true;
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(vouched.record(gated, ep, f).has_value());
+  // A fused road heading ends the run
+  ep.heading_vouched = false;
+  RoadHeadingAid fused({});
+  UpdateResult ok;
+  ok.outcome = UpdateOutcome::kFused;
+  fused.record(gated, ep, f);
+  fused.record(gated, ep, f);
+  fused.record(ok, ep, f);
+  EXPECT_FALSE(fused.record(gated, ep, f).has_value());
+  EXPECT_EQ(fused.outcomes().fused, 1u);
 }
 
 }  // namespace nav::fusion

@@ -116,4 +116,18 @@ TEST(TraceTime, GivenIsoTimesWhenParsedThenOffsetsAndFractionsCount) {
   EXPECT_TRUE(std::isnan(parseIsoTime("yesterday")));
 }
 
+TEST(GpxReader, GivenAGpxWithANulByteWhenReadThenInputErrorNamesItsLine) {
+  // A finding of fuzz_gpx: the NUL byte the line reader refuses ended the read with the XML
+  // parser not freed (LeakSanitizer); it is freed now, and the error names the line.
+  for (const char* f : {"fuzz/gpx_nul_byte_leak.gpx", "fuzz/trace_nul_byte_leak.gpx"}) {
+    try {
+      readGpsTrace(dataPath(f));
+      ADD_FAILURE() << f << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("NUL byte"), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0u) << f;
+    }
+  }
+}
+
 }  // namespace nav::gps
