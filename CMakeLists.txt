@@ -50,6 +50,7 @@ if(NAV_BUILD_FUZZERS)
   add_subdirectory(fuzz)  # the readers only: no simulator, no programs
 else()
   add_subdirectory(sim)
+  add_subdirectory(jobs)
   add_subdirectory(apps)
   add_subdirectory(capi)
   include(NavInstall)  # install(), the CMake package and navigator.pc

@@ -1,30 +1,4 @@
 configure_file(navigator/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
-# What a command does once its flags are read: run, match and a batch's drive with their
-# outputs and summaries. The program and libnavigator.so (nav_batch_drive) share it.
-add_library(nav_jobs STATIC
-  navigator/args.cpp
-  navigator/interrupt.cpp
-  navigator/run_options.cpp
-  navigator/run_setup.cpp
-  navigator/run_replay.cpp
-  navigator/run_summary.cpp
-  navigator/run_job.cpp
-  navigator/match_job.cpp
-  navigator/match_config.cpp
-  navigator/batch_drives.cpp
-  navigator/batch_job.cpp
-  navigator/map_area.cpp
-  navigator/score_print.cpp
-  navigator/track_export.cpp
-  navigator/trace_observations.cpp
-  navigator/report_model.cpp
-  navigator/report_svg.cpp
-  navigator/report_page.cpp)
-target_include_directories(nav_jobs PUBLIC navigator PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(nav_jobs PUBLIC nav::core nav::gps nav::maps nav::mapmatch nav::fusion
-  nlohmann_json::nlohmann_json)
-nav_set_warnings(nav_jobs)
-
 add_executable(navigator
   navigator/main.cpp
   navigator/cmd_inspect.cpp

@@ -20,11 +20,10 @@ nav_fuzzer(track SOURCES fuzz_track.cpp LIBS nav::core)
 nav_fuzzer(route_csv SOURCES fuzz_route_csv.cpp LIBS nav::core)
 nav_fuzzer(state SOURCES fuzz_state.cpp LIBS nav::fusion)
 nav_fuzzer(config
-  SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/run_options.cpp
-          ${PROJECT_SOURCE_DIR}/apps/navigator/args.cpp
-          ${PROJECT_SOURCE_DIR}/apps/navigator/map_area.cpp
+  SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/jobs/run_options.cpp
+          ${PROJECT_SOURCE_DIR}/jobs/args.cpp ${PROJECT_SOURCE_DIR}/jobs/map_area.cpp
   LIBS nav::fusion nav::maps)
-target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)
+target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/jobs)
 nav_fuzzer(geopackage SOURCES fuzz_geopackage.cpp LIBS nav::maps)
 nav_fuzzer(osm_xml SOURCES fuzz_osm_xml.cpp LIBS nav::maps)
 nav_fuzzer(osm_pbf SOURCES fuzz_osm_pbf.cpp LIBS nav::maps)
@@ -36,4 +35,5 @@ target_include_directories(fuzz_capi PRIVATE ${PROJECT_SOURCE_DIR}/capi/include
                                              ${PROJECT_SOURCE_DIR}/capi/src)
 nav_fuzzer(gpsd_json SOURCES fuzz_gpsd_json.cpp ${PROJECT_SOURCE_DIR}/apps/navigator/live_sources.cpp
   LIBS nav::core nav::gps nlohmann_json::nlohmann_json)
-target_include_directories(fuzz_gpsd_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator)
+target_include_directories(fuzz_gpsd_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/navigator
+                                                  ${PROJECT_SOURCE_DIR}/jobs)

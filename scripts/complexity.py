@@ -17,7 +17,7 @@ import subprocess
 import sys
 import tempfile
 
-FOLDERS = ["core", "gps", "maps", "mapmatch", "fusion", "sim", "apps"]
+FOLDERS = ["core", "gps", "maps", "mapmatch", "fusion", "sim", "jobs", "apps"]
 MAX_LONG, LONG_LINES, MAX_LINES = 3, 60, 80
 MAX_COMPLEX, COMPLEX_CC, MAX_CC = 3, 15, 25
 NESTED = re.compile(r"^(\s*)namespace\s+([A-Za-z_][\w:]*::[\w:]+)\s*\{(.*)$")

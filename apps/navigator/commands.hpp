@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "interrupt.hpp"
+
 namespace nav::cli {
 
 using Argv = std::vector<std::string>;
@@ -21,18 +23,9 @@ int runReport(const Argv& args);
 int runBatch(const Argv& args);
 int runPerturb(const Argv& args);
 
-/// Installs the handler of SIGINT, SIGTERM and SIGHUP: the first one sets interrupted(), which
-/// long loops poll (they stop at the next sample, and the uncommitted outputs remove their
-/// temporary files as the command returns); a second one removes every temporary file at once
-/// and ends the process with interruptedExitStatus().
-void installInterruptHandler();
-bool interrupted();
 /// When one of `outputs` is `-` (standard output), the summary a command prints afterwards must
 /// not mix with that data: flushes standard output and points it at standard error from now on.
 /// Call it after the outputs are committed.
 void summaryToStandardErrorIfStreamed(const std::vector<std::string>& outputs);
-
-/// 128 + the signal's number: 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP.
-int interruptedExitStatus();
 
 }  // namespace nav::cli

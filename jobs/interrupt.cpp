@@ -1,10 +1,10 @@
-// The interrupt state of every command (commands.hpp): SIGINT, SIGTERM and SIGHUP.
+// The interrupt state of every command and job (interrupt.hpp): SIGINT, SIGTERM and SIGHUP.
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 
-#include "commands.hpp"
+#include "interrupt.hpp"
 #include "nav/core/output_file.hpp"
 #include "nav/core/stop_request.hpp"
 

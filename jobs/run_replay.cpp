@@ -4,7 +4,7 @@
 #include <iostream>
 #include <optional>
 
-#include "commands.hpp"
+#include "interrupt.hpp"
 #include "nav/core/angles.hpp"
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_samples.hpp"

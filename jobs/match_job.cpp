@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "commands.hpp"
+#include "interrupt.hpp"
 #include "nav/core/angles.hpp"
 #include "nav/core/output_file.hpp"
 #include "nav/gps/trace.hpp"
