@@ -1,5 +1,5 @@
 // libFuzzer: the C ABI (navigator/navigator.h) as an embedding program drives it. The input is
-// decoded into a sequence of calls: pushes of every kind with times and values that go forward,
+// decoded into a sequence of up to 1,000 calls: pushes of every kind with times and values that go forward,
 // backward, jump, or are NaN, inf, 1e300, zero; fixes of any content; start, declination, state
 // saved and restored (its own file, or the input's bytes as a state), NULL arguments. Every call
 // must return a status; the estimate must stay on the globe and its figures finite or NaN as
@@ -83,7 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!h) std::abort();  // the defaults always make an engine
   double t = 0.0;
   int reverse = 0;
-  for (int op = 0; in.more() && op < 4000; ++op) {
+  int saves = 0;  // each a file written and an engine made: a few per input keep it fast
+  for (int op = 0; in.more() && op < 1000; ++op) {
     switch (in.byte() % 14) {
       case 0:
       case 1:
@@ -112,6 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 8: nav_set_start(h, in.value(), in.value(), in.value()); break;
       case 9: nav_set_declination(h, in.value()); break;
       case 10: {
+        if (++saves > 4) break;
         const std::string p = path(".state");
         if (nav_save_state(h, p.c_str()) == NAV_OK) {
           nav_engine* b = nav_engine_create(nullptr, nullptr);
@@ -122,6 +124,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       }
       case 11: {
+        if (++saves > 4) break;
         const std::string p = path(".bytes.state");
         std::ofstream(p, std::ios::binary) << in.rest(in.byte() * 4u);
         nav_restore_state(h, p.c_str());
