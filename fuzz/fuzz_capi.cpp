@@ -1,16 +1,17 @@
 // libFuzzer: the C ABI (navigator/navigator.h) as an embedding program drives it. The input is
-// decoded into a sequence of up to 1,000 calls: pushes of every kind with times and values that go forward,
-// backward, jump, or are NaN, inf, 1e300, zero; fixes of any content; start, declination, state
-// saved and restored (its own file, or the input's bytes as a state), NULL arguments. Every call
-// must return a status; the estimate must stay on the globe and its figures finite or NaN as
+// decoded into a sequence of up to 1,000 calls: pushes of every kind with times and values that go
+// forward, backward, jump, or are NaN, inf, 1e300, zero; fixes of any content; start, declination,
+// state saved and restored (its own file, or the input's bytes as a state), NULL arguments. Every
+// call must return a status; the estimate must stay on the globe and its figures finite or NaN as
 // documented; a state the engine saved must restore.
+#include <unistd.h>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "navigator/navigator.h"
 
@@ -24,9 +25,9 @@ class Bytes {
   std::uint8_t byte() { return i_ < n_ ? d_[i_++] : 0; }
   /// A value: one of the hostile ones, a small number, or the raw bits of a double.
   double value() {
-    static const double kHostile[] = {0.0,     -0.0,  NAN,   INFINITY, -INFINITY, 1e300,
-                                      -1e300,  1e200, 1e-300, 1.7e12,  -1.0,      90.0,
-                                      180.0,   360.0, 1e6,   4e9};
+    static const double kHostile[] = {0.0,    -0.0,  NAN,    INFINITY, -INFINITY, 1e300,
+                                      -1e300, 1e200, 1e-300, 1.7e12,   -1.0,      90.0,
+                                      180.0,  360.0, 1e6,    4e9};
     const std::uint8_t k = byte();
     if (k < 64) return kHostile[k % 16];
     if (k < 192) return (static_cast<double>(byte()) - 128.0) / 4.0;
@@ -88,10 +89,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     switch (in.byte() % 14) {
       case 0:
       case 1:
-      case 2: nav_push_gyro(h, in.time(t), in.value()); break;
-      case 3: nav_push_compass(h, in.time(t), in.value(), in.value()); break;
-      case 4: nav_push_speed(h, in.time(t), in.value(), reverse = in.byte() & 1); break;
-      case 5: nav_push_odometer(h, in.time(t), in.value(), reverse); break;
+      case 2:
+        nav_push_gyro(h, in.time(t), in.value());
+        break;
+      case 3:
+        nav_push_compass(h, in.time(t), in.value(), in.value());
+        break;
+      case 4:
+        nav_push_speed(h, in.time(t), in.value(), reverse = in.byte() & 1);
+        break;
+      case 5:
+        nav_push_odometer(h, in.time(t), in.value(), reverse);
+        break;
       case 6: {
         nav_gps_fix f;
         if (in.byte() & 1) {
@@ -109,15 +118,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         nav_push_gps(h, &f);
         break;
       }
-      case 7: checkEstimate(h); break;
-      case 8: nav_set_start(h, in.value(), in.value(), in.value()); break;
-      case 9: nav_set_declination(h, in.value()); break;
+      case 7:
+        checkEstimate(h);
+        break;
+      case 8:
+        nav_set_start(h, in.value(), in.value(), in.value());
+        break;
+      case 9:
+        nav_set_declination(h, in.value());
+        break;
       case 10: {
         if (++saves > 4) break;
         const std::string p = path(".state");
         if (nav_save_state(h, p.c_str()) == NAV_OK) {
           nav_engine* b = nav_engine_create(nullptr, nullptr);
-          if (nav_restore_state(b, p.c_str()) != NAV_OK) std::abort();  // ours must restore
+          if (nav_restore_state(b, p.c_str()) != NAV_OK) {  // a state it saved must restore
+            std::fprintf(stderr, "saved state refused: %s\n", nav_last_error(b));
+            std::abort();
+          }
           checkEstimate(b);
           nav_engine_destroy(b);
         }
@@ -136,7 +154,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         nav_save_state(h, nullptr);
         nav_restore_state(h, nullptr);
         break;
-      default: (void)nav_last_error(h); break;
+      default:
+        (void)nav_last_error(h);
+        break;
     }
   }
   checkEstimate(h);

@@ -89,7 +89,8 @@ PY
 {"class":"TPV","device":"/dev/ttyACM0","mode":1,"time":"9999-12-31T23:59:59.000Z"}
 JSON
   seed gpsd_json "$w/gpsd.json"
-  seed capi "$w/rav4.csv" "$w/fixes.nmea" "$w/car.state"
+  seed capi "$w/rav4.csv" "$w/fixes.nmea" "$w/car.state" \
+    tests/data/fuzz/capi_state_mag_amp_over_range.bin
   mkdir -p "$FUZZ/seeds/geopackage" && cp "$w/tiny.gpkg" "$FUZZ/seeds/geopackage/"
   mkdir -p "$FUZZ/seeds/osm_xml" && cp "$w/tiny.osm" "$FUZZ/seeds/osm_xml/"
   mkdir -p "$FUZZ/seeds/osm_pbf" && cp "$w/tiny.osm.pbf" "$FUZZ/seeds/osm_pbf/"

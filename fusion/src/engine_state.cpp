@@ -8,6 +8,7 @@
 #include <map>
 #include <ostream>
 #include <stdexcept>
+#include <string_view>
 
 #include "nav/core/csv_line.hpp"
 #include "nav/core/input_error.hpp"
@@ -189,10 +190,42 @@ bool mayReplaceStateFile(const std::string& path) {
   }
 }
 
-void writeEngineState(std::ostream& o, const EngineState& s) {
-  if (const std::string bad = nonFiniteField(s); !bad.empty()) {
+namespace {
+
+/// `s` as the reader will take it back: a value past its key's range (a compass whose fitted
+/// semi-axis ran past 1e6 units, say) would make the whole file refused; such a value is
+/// written as a fresh engine's instead, and a compass value so drops the compass calibration.
+EngineState withinFileRanges(const EngineState& s) {
+  EngineState w = s;
+  const EngineState fresh;
+  const auto in = [](const char* key, double v) {
+    for (const KeyRange& r : kRanges) {
+      if (std::string_view(r.key) == key) return v >= r.lo && v <= r.hi;
+    }
+    return true;
+  };
+  if (!in("gyro_bias_dps", w.gyro_bias_dps)) w.gyro_bias_dps = fresh.gyro_bias_dps;
+  if (!in("odo_scale", w.odo_scale)) w.odo_scale = fresh.odo_scale;
+  if (!in("gyro_scale_error", w.gyro_scale_error)) w.gyro_scale_error = fresh.gyro_scale_error;
+  if (!in("mag_off_x", w.mag_off_x) || !in("mag_off_y", w.mag_off_y) ||
+      !in("mag_amp_x", w.mag_amp_x) || !in("mag_amp_y", w.mag_amp_y)) {
+    w.compass_calibrated = false;
+    w.mag_off_x = fresh.mag_off_x;
+    w.mag_off_y = fresh.mag_off_y;
+    w.mag_amp_x = fresh.mag_amp_x;
+    w.mag_amp_y = fresh.mag_amp_y;
+  }
+  if (w.has_heading && !in("heading_deg", w.heading_deg)) w.has_heading = false;
+  return w;
+}
+
+}  // namespace
+
+void writeEngineState(std::ostream& o, const EngineState& state) {
+  if (const std::string bad = nonFiniteField(state); !bad.empty()) {
     throw std::runtime_error("the engine's state is not finite (" + bad + "): not saved");
   }
+  const EngineState s = withinFileRanges(state);
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "%s\ngyro_bias_dps = %.6f\nodo_scale = %.6f\ncompass_calibrated = %d\n"

@@ -141,6 +141,27 @@ TEST(EngineStateFile, GivenAStateWhenWrittenAndReadThenTheSameValues) {
   EXPECT_NEAR(r->heading_deg, 123.4, 1e-4);
 }
 
+TEST(EngineStateFile, GivenAStateWithAValuePastItsRangeWhenWrittenThenItReadsBackWithoutIt) {
+  // A finding of fuzz_capi: a compass semi-axis fitted past 1e6 units was saved as it was, and
+  // the whole file was then refused (a cold start). Now the state reads back, the compass
+  // calibration dropped, the rest kept.
+  test::TempDir dir;
+  EngineState s;
+  s.gyro_bias_dps = 0.12;
+  s.compass_calibrated = true;
+  s.mag_amp_x = 1e6 + 1.0;
+  s.mag_amp_y = 30.0;
+  s.has_heading = true;
+  s.heading_deg = 45.0;
+  writeEngineState(dir.file("car.state"), s);
+  std::string why;
+  const auto r = readEngineState(dir.file("car.state"), why);
+  ASSERT_TRUE(r.has_value()) << why;
+  EXPECT_FALSE(r->compass_calibrated);
+  EXPECT_NEAR(r->gyro_bias_dps, 0.12, 1e-6);
+  EXPECT_NEAR(r->heading_deg, 45.0, 1e-4);
+}
+
 TEST(EngineStateFile, GivenAVersion1FileWithTheScaleCorrectionKWhenReadThenItBecomesEqs4E) {
   test::TempDir dir;
   // Version 1 saved k (true rate = (measured - b)(1 + k)); eq. 4's e = -k / (1 + k).
