@@ -69,10 +69,23 @@ void requireNavigatorTables(Db& db, const std::string& path) {
     if (t.row() && t.int64(0) == 1) continue;
     missing += missing.empty() ? table : std::string(", ") + table;
   }
-  if (missing.empty()) return;
-  throw InputError(path, 0,
-                   "not a whole navigator map: no " + missing +
-                       " (a copy of some layers only? copy every table: ogr2ogr -f GPKG NEW MAP)");
+  if (!missing.empty()) {
+    throw InputError(
+        path, 0,
+        "not a whole navigator map: no " + missing +
+            " (a copy of some layers only? copy every table: ogr2ogr -f GPKG NEW MAP)");
+  }
+  // Stored columns only: a generated (computed) column runs the file's own expressions as the
+  // map is read, and can make a value of any size (memory) or take any time.
+  for (const char* table : {"roads", "nodes", "edges", "turn_restrictions"}) {
+    Stmt c(db, "SELECT count(*) FROM pragma_table_xinfo(?) WHERE hidden IN (2, 3)");
+    c.bind(1, std::string(table));
+    if (c.row() && c.int64(0) > 0) {
+      throw InputError(path, 0,
+                       std::string("table ") + table +
+                           " has a generated column: not a map navigator import wrote");
+    }
+  }
 }
 
 bool parseIds(std::string_view s, std::vector<OsmNodeId>& out) {

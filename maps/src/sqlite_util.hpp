@@ -26,6 +26,8 @@ class Db {
     // Every query is bounded: a signal (stopRequested) or a run over kMaxSteps virtual-machine
     // steps ends it (a hostile map's view over an endless recursive query, say).
     sqlite3_progress_handler(db_, kStepsPerCheck, &Db::onProgress, this);
+    // No value (a geometry, a name) over 64 MiB: a hostile file cannot make one of any size.
+    sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, 64 << 20);
   }
   ~Db() { sqlite3_close(db_); }
   Db(const Db&) = delete;

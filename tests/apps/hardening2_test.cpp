@@ -197,6 +197,27 @@ TEST_F(Hardening2, GivenAMapWhoseRtreeIsAnEndlessViewOrEmptyWhenReadByAreaThenEx
   }
 }
 
+TEST_F(Hardening2, GivenAMapWithAGeneratedColumnWhenReadThenExit2BeforeItsExpressionRuns) {
+  // GIVEN the map with a generated column added to its roads (one that makes a 1 GB blob)
+  const std::string hostile = dir_.file("generated.gpkg");
+  const CommandResult made = runCommand(
+      "cp " + map_ + " " + hostile +
+      " && python3 -c \"import sqlite3, sys\n"
+      "h = sqlite3.connect(sys.argv[1])\n"
+      "h.execute('ALTER TABLE roads ADD COLUMN big BLOB GENERATED ALWAYS AS (zeroblob(1000000000)) "
+      "VIRTUAL')\n"
+      "h.commit()\" " +
+      hostile);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  // WHEN run reads it, under a 600 MB memory limit
+  const CommandResult r =
+      runCommand("(ulimit -v 600000; timeout 60 " + navigator() + " run --quiet --drive " +
+                 sample_ + " --map " + hostile + " --out " + dir_.file("t.csv") + ")");
+  // THEN it refuses the map, naming the table
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("generated column"), std::string::npos) << r.output;
+}
+
 TEST_F(Hardening2, GivenLiveOnStandardInputWhenItEndsThenTheNextReaderReadsAsBefore) {
   // GIVEN a pipe that live reads first and python after it
   const CommandResult r =
