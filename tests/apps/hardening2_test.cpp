@@ -300,5 +300,48 @@ s.close()
   EXPECT_EQ(track.find("9999"), std::string::npos);
 }
 
+TEST_F(Hardening2,
+       GivenAGpsdClockThatJumpsBackAnHourWhenLiveReadsItThenStaleFixesAreSkippedUntilItStays) {
+  // GIVEN a gpsd stand-in: 20 fixes, 5 stamped an hour earlier, 10 more in order, then 12 an
+  // hour and a bit earlier, one after the other (the receiver's clock was set back and stays)
+  const std::string server = dir_.write("gpsd_back.py", R"PY(
+import datetime, json, socket, sys, time
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+s.bind(("127.0.0.1", int(sys.argv[1])))
+s.listen(1)
+t0 = datetime.datetime(2024, 5, 18, 8, 58, tzinfo=datetime.timezone.utc)
+def tpv(sec, k):
+    when = (t0 + datetime.timedelta(seconds=sec)).strftime("%Y-%m-%dT%H:%M:%S.000Z")
+    return json.dumps({"class": "TPV", "mode": 3, "time": when, "lat": 48.0 + k * 1e-4,
+                       "lon": 11.0, "speed": 11.1, "track": 0.0})
+secs = list(range(20)) + [i - 3600 for i in range(5)] + [20 + i for i in range(10)] + \
+       [100 - 3600 + i for i in range(12)]
+c, _ = s.accept()
+lines = ['{"class":"VERSION","release":"3.22","proto_major":3,"proto_minor":14}']
+lines += [tpv(sec, k) for k, sec in enumerate(secs)]
+c.sendall(("\n".join(lines) + "\n").encode())
+time.sleep(0.5)
+c.close()
+s.close()
+)PY");
+  const std::string port = std::to_string(31000 + ::getpid() % 900);
+  // WHEN live reads it
+  const CommandResult r =
+      runCommand("(python3 " + server + " " + port + " & sleep 0.5; " + navigator() +
+                 " live --gpsd 127.0.0.1:" + port + " --gpsd-wait-s 2 --out " +
+                 dir_.file("track.csv") + "; s=$?; wait; exit $s)");
+  // THEN the five stale fixes and the first nine of the new clock are skipped (warned once,
+  // counted), the tenth starts the new clock: 20 + 10 + 3 rows, none out of order but that one
+  EXPECT_NE(r.output.find("is before the last row's"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("taken as a new clock"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fixes skipped for their time (before the last row's, or after "
+                          "2100): 14"),
+            std::string::npos)
+      << r.output;
+  const std::string track = readFile(dir_.file("track.csv"));
+  EXPECT_EQ(std::count(track.begin(), track.end(), '\n'), 34) << r.output;  // header + 33
+}
+
 }  // namespace
 }  // namespace nav::test
