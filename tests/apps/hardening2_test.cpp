@@ -60,6 +60,15 @@ class Hardening2 : public ::testing::Test {
   std::string map_, sample_;
 };
 
+/// The start of a gpsd stand-in in Python: listening on the port of argv[1]; t0 the drive's start.
+constexpr const char* kGpsdStandIn = R"PY(import datetime, json, socket, sys, time
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+s.bind(("127.0.0.1", int(sys.argv[1])))
+s.listen(1)
+t0 = datetime.datetime(2024, 5, 18, 8, 58, tzinfo=datetime.timezone.utc)
+)PY";
+
 // Sample columns: 0 time, 1 yaw, 2 mag_x, 3 mag_y, 4 speed, 5 odo, 6 lat, 7 lon, 8 hdop, ...
 constexpr int kTime = 0, kYaw = 1, kLat = 6, kHdop = 8;
 
@@ -257,13 +266,7 @@ TEST_F(Hardening2,
   // GIVEN a gpsd stand-in: a first connection with an HDOP of -1, a TPV off the globe and one
   // stamped 9999-12-31 among 20 good fixes, then it closes (a restart); a second connection
   // with 20 more fixes; then it is gone
-  const std::string server = dir_.write("gpsd.py", R"PY(
-import datetime, json, socket, sys, time
-s = socket.socket()
-s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-s.bind(("127.0.0.1", int(sys.argv[1])))
-s.listen(1)
-t0 = datetime.datetime(2024, 5, 18, 8, 58, tzinfo=datetime.timezone.utc)
+  const std::string server = dir_.write("gpsd.py", std::string(kGpsdStandIn) + R"PY(
 def tpv(i, lat=48.0, when=None):
     when = when or (t0 + datetime.timedelta(seconds=i)).strftime("%Y-%m-%dT%H:%M:%S.000Z")
     return json.dumps({"class": "TPV", "mode": 3, "time": when, "lat": lat + i * 1e-4,
@@ -304,13 +307,7 @@ TEST_F(Hardening2,
        GivenAGpsdClockThatJumpsBackAnHourWhenLiveReadsItThenStaleFixesAreSkippedUntilItStays) {
   // GIVEN a gpsd stand-in: 20 fixes, 5 stamped an hour earlier, 10 more in order, then 12 an
   // hour and a bit earlier, one after the other (the receiver's clock was set back and stays)
-  const std::string server = dir_.write("gpsd_back.py", R"PY(
-import datetime, json, socket, sys, time
-s = socket.socket()
-s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-s.bind(("127.0.0.1", int(sys.argv[1])))
-s.listen(1)
-t0 = datetime.datetime(2024, 5, 18, 8, 58, tzinfo=datetime.timezone.utc)
+  const std::string server = dir_.write("gpsd_back.py", std::string(kGpsdStandIn) + R"PY(
 def tpv(sec, k):
     when = (t0 + datetime.timedelta(seconds=sec)).strftime("%Y-%m-%dT%H:%M:%S.000Z")
     return json.dumps({"class": "TPV", "mode": 3, "time": when, "lat": 48.0 + k * 1e-4,

@@ -26,6 +26,19 @@ std::size_t lineCount(const std::string& path) {
 
 std::string sentence(const std::string& body) { return nmeaSentence(body, "\r\n"); }
 
+/// 600 GGA epochs without a fix before midnight (a receiver acquiring while live connects).
+std::string epochsWithoutAFix() {
+  std::string out;
+  for (int i = 0; i < 600; ++i) {
+    const int t = 86400 - 600 + i;
+    char body[64];
+    std::snprintf(body, sizeof(body), "GNGGA,%02d%02d%02d.00,,,,,0,00,99.9,,M,,M,,", t / 3600,
+                  t % 3600 / 60, t % 60);
+    out += sentence(body);
+  }
+  return out;
+}
+
 /// A matched route (osm_node_id,piece) as ground-truth pairs (from_node_id,to_node_id).
 std::string routeAsPairs(const std::string& route_csv) {
   std::istringstream in(readFile(route_csv));
@@ -62,6 +75,14 @@ class Live : public ::testing::Test {
                                  dir_.file("live_route.csv") + " --gt-route " + pairs);
     return numberAt(e.json, "/route_accuracy");
   }
+  /// `log` replayed by gpsfake on loopback at `port` and read by `live --gpsd --map` (it retries
+  /// until gpsfake's gpsd listens) into track.csv and live_route.csv.
+  CommandResult liveThroughGpsfake(const std::string& log, const std::string& port) {
+    return runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
+                      dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" +
+                      port + " --gpsd-wait-s 3 --map " + map_ + " --out " + dir_.file("track.csv") +
+                      " --route-out " + dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  }
   TempDir dir_;
   std::string nav_ = navigator();
   std::string map_;
@@ -71,22 +92,10 @@ TEST_F(Live,
        GivenGpsfakeReplayingTheKubickaDriveWhenLiveReadsGpsdThenEveryFixIsARowAndTheRouteIsMatchs) {
   // GIVEN the real drive's NMEA behind 600 epochs without a fix (the receiver acquiring, while
   // live connects), replayed by gpsfake on loopback
-  std::string padded;
-  for (int i = 0; i < 600; ++i) {
-    const int t = 86400 - 600 + i;
-    char body[64];
-    std::snprintf(body, sizeof(body), "GNGGA,%02d%02d%02d.00,,,,,0,00,99.9,,M,,M,,", t / 3600,
-                  t % 3600 / 60, t % 60);
-    padded += sentence(body);
-  }
-  const std::string log = dir_.write("replay.nmea", padded + readFile(kNmea));
+  const std::string log = dir_.write("replay.nmea", epochsWithoutAFix() + readFile(kNmea));
   const std::string port = std::to_string(29000 + ::getpid() % 900);
   // WHEN live reads gpsd (it retries until gpsfake's gpsd listens)
-  const CommandResult r =
-      runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
-                 dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" + port +
-                 " --gpsd-wait-s 3 --map " + map_ + " --out " + dir_.file("track.csv") +
-                 " --route-out " + dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  const CommandResult r = liveThroughGpsfake(log, port);
   // gpsfake's gpsd ends with the file: live connects again for --gpsd-wait-s, then gives up
   // with exit 1 (a supervisor can tell), every row and the route kept
   ASSERT_EQ(r.exit_code, 1) << r.output << readFile(dir_.file("gpsfake.log"));
@@ -124,22 +133,11 @@ std::string zeroSpeedAndCourse(const std::string& text) {
 TEST_F(Live, GivenGpsfakeReplayingNmeaWithZeroSpeedsWhenLiveReadsGpsdThenTheCarStillMoves) {
   // GIVEN the real drive's NMEA with 0.00 knots and 0.00 deg in every RMC and VTG while its
   // fixes move at up to 30 m/s, behind 600 epochs without a fix, replayed by gpsfake
-  std::string padded;
-  for (int i = 0; i < 600; ++i) {
-    const int t = 86400 - 600 + i;
-    char body[64];
-    std::snprintf(body, sizeof(body), "GNGGA,%02d%02d%02d.00,,,,,0,00,99.9,,M,,M,,", t / 3600,
-                  t % 3600 / 60, t % 60);
-    padded += sentence(body);
-  }
-  const std::string log = dir_.write("zero.nmea", padded + zeroSpeedAndCourse(readFile(kNmea)));
+  const std::string log =
+      dir_.write("zero.nmea", epochsWithoutAFix() + zeroSpeedAndCourse(readFile(kNmea)));
   const std::string port = std::to_string(29900 + ::getpid() % 90);
   // WHEN live reads gpsd with the map
-  const CommandResult r =
-      runCommand("(gpsfake -1 -q -t -W 2 -P " + port + " -c 0.002 " + log + " > " +
-                 dir_.file("gpsfake.log") + " 2>&1 & " + nav_ + " live --gpsd 127.0.0.1:" + port +
-                 " --gpsd-wait-s 3 --map " + map_ + " --out " + dir_.file("track.csv") +
-                 " --route-out " + dir_.file("live_route.csv") + "; s=$?; wait; exit $s)");
+  const CommandResult r = liveThroughGpsfake(log, port);
   // gpsfake's gpsd ends with the file: live connects again for --gpsd-wait-s, then gives up
   // with exit 1 (a supervisor can tell), every row and the route kept
   ASSERT_EQ(r.exit_code, 1) << r.output << readFile(dir_.file("gpsfake.log"));
