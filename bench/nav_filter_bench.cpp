@@ -8,6 +8,7 @@
 #include "latency.hpp"
 #include "nav/fusion/engine.hpp"
 #include "nav/fusion/models/compass_model.hpp"
+#include "nav/fusion/state_starts.hpp"
 #include "nav/sim/sensor_models.hpp"
 #include "nav/sim/urban_drive.hpp"
 
@@ -18,9 +19,8 @@ using namespace nav;
 fusion::NavFilter liveFilter() {
   fusion::NavFilter f;
   f.startHeading(0.7, 1e-4);
-  f.startStates<4>({fusion::kMagOffX, fusion::kMagOffY, fusion::kMagAmpX, fusion::kMagAmpY},
-                   Eigen::Vector4d(2.0, -1.0, 30.0, 29.0), Eigen::Matrix4d::Identity() * 0.04);
-  f.activateCompass();
+  f.start(fusion::compassCalibrationStart(Eigen::Vector4d(2.0, -1.0, 30.0, 29.0),
+                                          Eigen::Matrix4d::Identity() * 0.04));
   f.startPosition(0.0, 0.0, 3.0);
   return f;
 }

@@ -39,7 +39,9 @@ add_library(nav_fusion
   src/config_file.cpp
   src/speed_from_fixes.cpp
   src/drive_session.cpp
-  src/measurement_status.cpp)
+  src/measurement_status.cpp
+  src/aid_status.cpp
+  src/state_starts.cpp)
 add_library(nav::fusion ALIAS nav_fusion)
 target_include_directories(nav_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_fusion PUBLIC nav::core nav::gps nav::mapmatch Eigen3::Eigen)

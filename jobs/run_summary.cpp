@@ -1,5 +1,6 @@
 #include "run_summary.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -169,6 +170,45 @@ void printTruth(const RunReport& r) {
 
 nlohmann::json truthJson(const RunReport& r) { return trackScoresJson(r.scores); }
 
+/// One aid's status record (fusion/aid_decision.hpp); times relative to the drive's start.
+nlohmann::json aidJson(const fusion::AidStatus& a, double first_s) {
+  auto rel = [&](double t) { return std::isfinite(t) ? nlohmann::json(t - first_s) : nullptr; };
+  nlohmann::json innovation = nlohmann::json::array(), variance = nlohmann::json::array();
+  for (int i = 0; i < a.dim; ++i) {
+    innovation.push_back(a.innovation[i]);
+    variance.push_back(a.innovation_variance[i]);
+  }
+  return {{"fused", a.fused_count},
+          {"refused", a.refused_count},
+          {"started", a.started_count},
+          {"widened", a.widened_count},
+          {"last", fusion::measurementStatusName(a.last)},
+          {"last_at_s", rel(a.time_last_decision_s)},
+          {"last_fused_at_s", rel(a.time_last_fused_s)},
+          {"innovation", innovation},
+          {"innovation_variance", variance},
+          {"test_ratio", std::isfinite(a.test_ratio) ? nlohmann::json(a.test_ratio) : nullptr}};
+}
+
+nlohmann::json aidsJson(const fusion::AidStatuses& aids, double first_s) {
+  nlohmann::json j = nlohmann::json::object();
+  aids.forEach([&](const char* name, const fusion::AidStatus& a) { j[name] = aidJson(a, first_s); });
+  return j;
+}
+
+/// The aids that decided anything, one line each.
+void printAids(const RunReport& r) {
+  const double t0 = r.replay.first_s;
+  r.diagnostics.aids.forEach([&](const char* name, const fusion::AidStatus& a) {
+    if (!std::isfinite(a.time_last_decision_s)) return;
+    std::printf("aid %-18s fused %zu, refused %zu, started %zu, widened %zu; last %s at %.1f s",
+                name, a.fused_count, a.refused_count, a.started_count, a.widened_count,
+                fusion::measurementStatusName(a.last), a.time_last_decision_s - t0);
+    if (std::isfinite(a.test_ratio)) std::printf(" (test ratio %.2f)", a.test_ratio);
+    std::printf("\n");
+  });
+}
+
 nlohmann::json engineJson(const RunReport& r) {
   const fusion::Diagnostics& d = r.diagnostics;
   const double t0 = r.replay.first_s;
@@ -231,6 +271,7 @@ nlohmann::json engineJson(const RunReport& r) {
             {"gyro_bridged_rows", d.samples.gyro_bridged_steps},
             {"steps_without_gyro", d.samples.steps_without_gyro}}},
           {"filter", {{"recoveries", d.filter_recoveries}}},
+          {"aids", aidsJson(d.aids, t0)},
           {"distance",
            {{"sensor_stuck", d.distance_sensor_stuck}, {"from_gps_s", d.distance_from_gps_s}}},
           {"sign_check",
@@ -295,6 +336,7 @@ void printRunSummary(const RunReport& r) {
   printCalibration(r);
   printSamples(r);
   printMap(r);
+  printAids(r);
   printTruth(r);
 }
 

@@ -18,8 +18,8 @@ Eigen::Vector2d lanePoint(const maps::RoadNetwork& net, EdgeIndex e, double offs
   return v;
 }
 
-std::optional<Proposal<1>> AcrossRoadAid::propose(const MapEpoch& epoch, const NavFilter& filter) {
-  if (!cfg_.enabled || !epoch.gps_quiet) return std::nullopt;
+AidDecision<1> AcrossRoadAid::propose(const MapEpoch& epoch, const NavFilter& filter) {
+  if (!cfg_.enabled || !epoch.gps_quiet) return AidDecision<1>::none();
   const mapmatch::OnlineMatch& m = epoch.match;
   const double gap_deg = std::abs(
       radToDeg(wrapPi(m.bearing_rad + (epoch.reverse ? kPi : 0.0) - filter.state()(kTheta))));
@@ -27,14 +27,14 @@ std::optional<Proposal<1>> AcrossRoadAid::propose(const MapEpoch& epoch, const N
       std::max(cfg_.max_heading_gap_deg, cfg_.heading_gap_sigmas * radToDeg(filter.headingSdRad()));
   if (gap_deg > limit_deg) {
     ++held_heading_gap_;
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   const Eigen::Vector2d lane = lanePoint(*epoch.net, m.edge, m.offset_m, cfg_.lane_offset_m);
   Proposal<1> p;
   p.measurement =
       models::acrossRoadMeasurement(filter.state(), {lane.x(), lane.y()}, m.bearing_rad, cfg_.sd_m);
   p.gate_chi2 = cfg_.gate_chi2;
-  return p;
+  return AidDecision<1>::fuse(p);
 }
 
 }  // namespace nav::fusion

@@ -5,6 +5,7 @@
 #include "nav/core/angles.hpp"
 #include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/models/compass_model.hpp"
+#include "nav/fusion/state_starts.hpp"
 
 namespace nav::fusion {
 namespace {
@@ -73,8 +74,7 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
   const Eigen::Matrix4d Pc =
       Eigen::Vector4d(off_sd * off_sd, off_sd * off_sd, amp_sd * amp_sd, amp_sd * amp_sd)
           .asDiagonal();
-  filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, cal, Pc);
-  filter.activateCompass();
+  filter.start(compassCalibrationStart(cal, Pc));
   startLearning(filter, cal, off_sd, amp_sd, false);
   if (filter.headingKnown()) return {MeasurementStatus::kCalibrationOnly, std::nullopt};
   // eq. 3 with the default calibration, plus declination: the learning fit of this one
@@ -92,8 +92,8 @@ CompassAid::Step CompassAid::start(double time_s, const Eigen::Vector2d& z, NavF
   P5(0, 0) = (J * Pc).dot(J) + noise * noise;
   Eigen::Matrix<double, 5, 1> v;
   v << theta, cal;
-  filter.startHeading(theta, P5(0, 0));
-  filter.startStates<5>({kTheta, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, v, P5);
+  filter.start(StateStart::of<5>({kTheta, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, v, P5)
+                   .activating(true, false, true));
   learner_.offer(time_s, z, filter);
   return {MeasurementStatus::kInitialized, std::nullopt};
 }
@@ -106,8 +106,23 @@ void CompassAid::forgetCalibrationTheFilterDropped(const NavFilter& filter) {
   disturbance_.reset();
 }
 
-CompassAid::Step CompassAid::propose(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
-                                     bool external_heading, bool stopped) {
+AidDecision<2> CompassAid::propose(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
+                                   bool external_heading, bool stopped) {
+  const Step s = decide(time_s, z, filter, external_heading, stopped);
+  if (s.proposal) return AidDecision<2>::fuse(*s.proposal);
+  switch (s.status) {
+    case MeasurementStatus::kRejectedInvalid:
+    case MeasurementStatus::kRejectedDisturbance:
+    case MeasurementStatus::kRejectedMagnitude:
+    case MeasurementStatus::kRejectedGate:
+      return AidDecision<2>::refuse(s.status);
+    default:
+      return AidDecision<2>::handled(s.status);
+  }
+}
+
+CompassAid::Step CompassAid::decide(double time_s, const Eigen::Vector2d& z, NavFilter& filter,
+                                    bool external_heading, bool stopped) {
   if (!z.allFinite() || z.isZero()) return {MeasurementStatus::kRejectedInvalid, std::nullopt};
   forgetCalibrationTheFilterDropped(filter);
   if (calibration_.state() == CompassCalibrationState::kUnseen) {
@@ -154,8 +169,9 @@ void CompassAid::putFilterOnFit(NavFilter& filter, const CompassFit& fit, bool s
   const double k = cfg_.learn.fit_sd_inflation;
   const CompassFitMatrix P = fit.covariance * (k * k);
   if (!steer) {
-    filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, fit.x.segment<4>(kFitOffX),
-                          P.block<4, 4>(kFitOffX, kFitOffX));
+    filter.start(StateStart::of<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY},
+                                   Eigen::Vector4d(fit.x.segment<4>(kFitOffX)),
+                                   Eigen::Matrix4d(P.block<4, 4>(kFitOffX, kFitOffX))));
     return;
   }
   // The heading, the bias (and its drift) and the calibration, with the fit's covariance among
@@ -169,11 +185,12 @@ void CompassAid::putFilterOnFit(NavFilter& filter, const CompassFit& fit, bool s
     for (int a = 0; a < 7; ++a) {
       for (int b = 0; b < 7; ++b) C(a, b) = P(at[a], at[b]);
     }
-    filter.startStates<7>(
-        {kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY, kGyroBiasRate}, v, C);
+    filter.start(StateStart::of<7>(
+        {kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY, kGyroBiasRate}, v, C));
   } else {
-    filter.startStates<6>({kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY},
-                          fit.x.head<6>(), P.topLeftCorner<6, 6>());
+    filter.start(StateStart::of<6>({kTheta, kGyroBias, kMagOffX, kMagOffY, kMagAmpX, kMagAmpY},
+                                   Eigen::Matrix<double, 6, 1>(fit.x.head<6>()),
+                                   Eigen::Matrix<double, 6, 6>(P.topLeftCorner<6, 6>())));
   }
 }
 
@@ -276,17 +293,15 @@ std::optional<CompassAid::Step> CompassAid::screenDisturbance(double time_s,
   return std::nullopt;
 }
 
-MeasurementStatus CompassAid::record(double time_s, const Eigen::Vector2d& z, const UpdateResult& r,
-                                     NavFilter& filter) {
-  (void)z;
+AidDecision<2> CompassAid::afterUpdate(double time_s, const UpdateResult& r, NavFilter& filter) {
   if (r.outcome == UpdateOutcome::kRejectedGate) {
-    return reject(MeasurementStatus::kRejectedGate, time_s, filter).status;
+    return AidDecision<2>::handled(reject(MeasurementStatus::kRejectedGate, time_s, filter).status);
   }
-  if (!r.fused()) return MeasurementStatus::kRejectedInvalid;
+  if (!r.fused()) return AidDecision<2>::handled(MeasurementStatus::kRejectedInvalid);
   calibration_.noteAccepted();
   ++counters_.fused;
   last_fused_s_ = time_s;
-  return MeasurementStatus::kFused;
+  return AidDecision<2>::handled(MeasurementStatus::kFused);
 }
 
 CompassAid::Step CompassAid::reject(MeasurementStatus why, double time_s, NavFilter& filter) {
@@ -308,8 +323,7 @@ void CompassAid::restartCalibration(NavFilter& filter) {
   const double amp = models::compassAmplitude(filter.state());
   const double off_sd = cfg_.initial_offset_sd_frac * amp;
   const double amp_sd = cfg_.initial_amp_sd_frac * amp;
-  for (NavIndex i : {kMagOffX, kMagOffY}) filter.reopenState(i, off_sd * off_sd);
-  for (NavIndex i : {kMagAmpX, kMagAmpY}) filter.reopenState(i, amp_sd * amp_sd);
+  filter.start(compassCalibrationReopened(filter, off_sd, amp_sd));
   start_amplitude_ = amp;
   // The gyro carries the heading into the new window: its heading there is the fit's prior.
   const NavVector& x = filter.state();
@@ -328,7 +342,8 @@ void CompassAid::adoptMagnetizationChange(double time_s, NavFilter& filter) {
   const Eigen::Vector2d off = Eigen::Vector2d(filter.state()(kMagOffX), filter.state()(kMagOffY)) +
                               disturbance_.persistentShift();
   learner_.addStep(disturbance_.referenceTimeS(), disturbance_.persistentShift());
-  filter.startStates<2>({kMagOffX, kMagOffY}, off, Eigen::Matrix2d::Identity() * (sd * sd));
+  filter.start(StateStart::of<2>({kMagOffX, kMagOffY}, off,
+                                 Eigen::Matrix2d(Eigen::Matrix2d::Identity() * (sd * sd))));
   ++counters_.relearned;
   // The detector sized the change from the last seconds; the watching fit weighs every kept
   // reading with the step free, and overrules it when they disagree.
@@ -345,8 +360,7 @@ void CompassAid::restore(NavFilter& filter, const Eigen::Vector4d& cal, double o
   const Eigen::Matrix4d Pc = Eigen::Vector4d(offset_sd * offset_sd, offset_sd * offset_sd,
                                              amp_sd * amp_sd, amp_sd * amp_sd)
                                  .asDiagonal();
-  filter.startStates<4>({kMagOffX, kMagOffY, kMagAmpX, kMagAmpY}, cal, Pc);
-  filter.activateCompass();
+  filter.start(compassCalibrationStart(cal, Pc));
   // A calibration from an earlier drive is watched as a learned one is: the car may have been
   // magnetized since.
   startLearning(filter, cal, offset_sd, amp_sd, filter.headingKnown());

@@ -37,13 +37,13 @@ Chord chordOf(const maps::RoadNetwork& net, EdgeIndex e, double from_m, double t
 
 }  // namespace
 
-std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
+AidDecision<1> CurveHeadingAid::propose(const MapEpoch& epoch,
                                                     const NavFilter& filter) const {
   const double d = epoch.epoch_distance_m;
   const mapmatch::OnlineMatch& m = epoch.match;
   if (!cfg_.enabled || epoch.reverse || !epoch.epoch_turn_known || d < cfg_.min_distance_m ||
       m.offset_m < d) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   const maps::RoadNetwork& net = *epoch.net;
   const double half = std::max(cfg_.tangent_half_window_m, 0.5 * d);
@@ -51,14 +51,14 @@ std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
   const Chord back = chordOf(net, m.edge, m.offset_m - d - half, m.offset_m - d + half);
   const double road_turn = wrapPi(now.bearing_rad - back.bearing_rad);
   if (std::abs(road_turn - epoch.epoch_turn_rad) > degToRad(cfg_.follow_max_deg)) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   // The curvature from two chords either side of the car, each over several vertices.
   const double w = cfg_.curvature_window_m;
   const Chord before = chordOf(net, m.edge, now.middle_m - w, now.middle_m);
   const Chord after = chordOf(net, m.edge, now.middle_m, now.middle_m + w);
   const double between_m = after.middle_m - before.middle_m;
-  if (between_m < 0.25 * w) return std::nullopt;  // too near the edge's ends to tell
+  if (between_m < 0.25 * w) return AidDecision<1>::none();  // too near the edge's ends to tell
   models::RoadTangent road;
   road.on_road = maps::pointAlongEdge(net, m.edge, now.middle_m).snapped;
   road.bearing_rad = now.bearing_rad;
@@ -75,7 +75,7 @@ std::optional<Proposal<1>> CurveHeadingAid::propose(const MapEpoch& epoch,
   if (!cfg_.moves_position)
     p.movable = StateMask::all().without(StateMask::of({kEast, kNorth, kOdoScale}));
   p.gate_chi2 = cfg_.gate_chi2;
-  return p;
+  return AidDecision<1>::fuse(p);
 }
 
 }  // namespace nav::fusion

@@ -281,13 +281,15 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
     compass_.onTurnUnknown(filter_);
   }
   predictStep(time_s, step);
-  if (auto zupt = standstill_.addGyro(time_s, rate_rad_s, filter_)) {
-    const UpdateResult r = applyProposal(*zupt);
-    if (auto widen = standstill_.record(time_s, r, filter_)) {
-      // Still windows agree on a bias the filter is too sure is wrong: it moved, and turned the
-      // heading since it was last checked. Widen both, fuse.
-      filter_.widenBiasHistory(widen->var, widen->span_s);
-      standstill_.record(time_s, applyProposal(*zupt), filter_);
+  const AidDecision<1> zupt = standstill_.addGyro(time_s, rate_rad_s, filter_);
+  if (zupt.action == AidAction::kFuse) {
+    AidStatus& status = standstill_.status();
+    const Applied a = apply(status, time_s, zupt);
+    // Still windows that agree on a bias the filter is too sure is wrong: it moved, and turned
+    // the heading since it was last checked. Widened both, the window is fused again.
+    const AidDecision<1> widen = standstill_.afterUpdate(time_s, a.result, filter_);
+    if (widen.action == AidAction::kWiden) {
+      standstill_.afterUpdate(time_s, apply(status, time_s, widen).result, filter_);
     }
   }
   afterMeasurements(time_s);
@@ -325,20 +327,19 @@ void Engine::pushCompass(const CompassSample& s) {
   const Eigen::Vector2d z(s.mag_x, s.mag_y);
   sign_check_.addCompass(z);
   const bool had_heading = filter_.headingKnown();
-  const CompassAid::Step step =
+  AidStatus& status = compass_.status();
+  const AidDecision<2> d =
       compass_.propose(s.time_s, z, filter_, heading_source_ == HeadingSource::kExternal,
                        standstill_.speedZero(s.time_s));
   if (!had_heading && filter_.headingKnown()) {
     heading_source_ = HeadingSource::kCompass;
     noteHeadingStart(s.time_s, HeadingOrigin::kCompass);
   }
-  if (!step.proposal) {
-    sample_status_.compass = step.status;
-    return;
+  Applied a = apply(status, s.time_s, d);
+  if (d.action == AidAction::kFuse) {
+    a = apply(status, s.time_s, compass_.afterUpdate(s.time_s, a.result, filter_), &a);
   }
-  const Proposal<2>& p = *step.proposal;
-  const UpdateResult r = applyProposal(p);
-  sample_status_.compass = compass_.record(s.time_s, z, r, filter_);
+  sample_status_.compass = a.status;
 }
 
 CompassCalibrationState Engine::compassState() const { return compass_.calibration().state(); }

@@ -3,6 +3,7 @@
 
 #include "nav/core/angles.hpp"
 #include "nav/fusion/engine.hpp"
+#include "nav/fusion/state_starts.hpp"
 
 namespace nav::fusion {
 
@@ -58,24 +59,28 @@ void Engine::pushGps(const GpsFix& raw) {
 
 MeasurementStatus Engine::fusePosition(const GpsFix& f, const EastNorth& fix,
                                        const gps::FixSigma& sigma) {
+  AidStatus& status = gps_.positionStatus();
   // The consensus of the fixes against the dead-reckoned path: only with a gyro (without one
   // the path is the fixes' own course) and once the heading is known (the path has a
   // direction), whether the position is known or not (a first fix may be the wrong one).
   FixConsensus::Verdict v;
   if (counters_.gyro > 0 && filter_.headingKnown()) {
     v = gps_.judge(f.time_s, fix, deadReckoned(), sigma);
-    if (!v.trusted) return gps_.refuse();
+    if (!v.trusted) return apply(status, f.time_s, gps_.refuseInconsistent()).status;
   }
-  GpsAid::PositionStep step = gps_.proposePosition(f.time_s, fix, sigma, filter_);
-  if ((v.chain_changed || restart_position_) && step.proposal) {
+  double bias_var = 0.0;
+  AidDecision<2> d = gps_.proposePosition(f.time_s, fix, sigma, filter_, bias_var);
+  if (d.action != AidAction::kRefuse) filter_.setGpsBiasVariance(bias_var);
+  if ((v.chain_changed || restart_position_) && d.action == AidAction::kFuse) {
     // The fixes the position rests on were refused with hindsight, or the dead reckoning was
     // wrong: it starts again here.
     restart_position_ = false;
-    return gps_.restartPosition(fix, filter_);
+    d = gps_.restartPosition(filter_);
   }
-  if (!step.proposal) return step.status;
-  const UpdateResult r = applyProposal(*step.proposal);
-  return gps_.recordPosition(f.time_s, fix, step.proposal->measurement, r, filter_);
+  const Applied a = apply(status, f.time_s, d);
+  if (d.action != AidAction::kFuse) return a.status;
+  return apply(status, f.time_s, gps_.afterPositionUpdate(f.time_s, a.result, filter_), &a)
+      .status;
 }
 
 void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
@@ -85,14 +90,17 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
     const bool had_heading = filter_.headingKnown();
     // The course is a true bearing: as a grid heading, less the plane's convergence here.
     const double course_deg = radToDeg(gridFromTrueRad(degToRad(f.course_deg)) + turned_since_rad);
-    GpsAid::CourseStep c =
+    AidStatus& status = gps_.courseStatus();
+    AidDecision<1> d =
         gps_.proposeCourse(course_deg, f.speed_mps, reverse_, filter_, heading_source_);
-    if (c.proposal) {
-      const UpdateResult r = applyProposal(*c.proposal);
-      c = gps_.recordCourse(r, filter_);
+    Applied a = apply(status, f.time_s, d);
+    if (d.action == AidAction::kFuse) {
+      d = gps_.afterCourseUpdate(a.result, filter_);
+      a = apply(status, f.time_s, d, &a);
     }
-    if (c.heading_restarted) compass_.onHeadingRestart(filter_);
-    if (c.status == MeasurementStatus::kFused || c.status == MeasurementStatus::kInitialized) {
+    const MeasurementStatus st = a.status;
+    if (d.action == AidAction::kStart && had_heading) compass_.onHeadingRestart(filter_);
+    if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
       heading_source_ = HeadingSource::kExternal;
     }
     if (!had_heading && filter_.headingKnown()) {
@@ -102,8 +110,9 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
   const bool speed_fresh =
       speed_time_s_ && std::abs(f.time_s - *speed_time_s_) <= cfg_.time.speed_timeout_s;
   if (speed_fresh && !have_odometer_) {
-    if (auto p = gps_.proposeSpeed(f.speed_mps, speed_mps_, filter_)) {
-      gps_.recordSpeed(applyProposal(*p));
+    const AidDecision<1> d = gps_.proposeSpeed(f.speed_mps, speed_mps_, filter_);
+    if (d.action == AidAction::kFuse) {
+      gps_.afterSpeedUpdate(apply(gps_.speedStatus(), f.time_s, d).result);
     }
   }
 }
@@ -130,28 +139,8 @@ void Engine::alignFromGps(double time_s, const EastNorth& fix, double sigma_m) {
 }
 
 void Engine::startFromAlignment(const AlignmentSolution& sol) {
-  // (theta, b, east, north) from the fit; the position's error is then mostly the receiver's
-  // correlated error over the fit (the fit averages it): P_pp = fit + var(c), P_pc = -var(c).
-  // The fit is of the motion's direction, the course theta + delta: theta's error includes
-  // delta's (P_theta,delta = -var(delta)), as a course's does.
-  const double c = filter_.gpsBiasVariance();
-  const double vd = filter_.covariance()(kCourseOffset, kCourseOffset);
-  const double bias = filter_.state()(kGyroBias) + sol.bias_correction_rad_s;
-  filter_.startHeading(sol.heading_rad, sol.covariance(0, 0));
-  filter_.startPosition(sol.position.east_m, sol.position.north_m, 1.0);
-  Eigen::Matrix<double, 7, 7> P = Eigen::Matrix<double, 7, 7>::Zero();
-  P.topLeftCorner<4, 4>() = sol.covariance;
-  P(0, 0) += vd;
-  P(0, 6) = P(6, 0) = -vd;
-  P(6, 6) = vd;
-  P(2, 2) += c;
-  P(3, 3) += c;
-  P(4, 4) = P(5, 5) = c;
-  P(2, 4) = P(4, 2) = P(3, 5) = P(5, 3) = -c;
-  Eigen::Matrix<double, 7, 1> v;
-  v << sol.heading_rad, bias, sol.position.east_m, sol.position.north_m, 0.0, 0.0, 0.0;
-  filter_.startStates<7>(
-      {kTheta, kGyroBias, kEast, kNorth, kGpsBiasEast, kGpsBiasNorth, kCourseOffset}, v, P);
+  apply(alignment_status_, last_gyro_time_s_.value_or(0.0),
+        AidDecision<1>::startStates(alignmentStart(filter_, sol)));
 }
 
 }  // namespace nav::fusion

@@ -18,42 +18,38 @@ void Engine::feedMap(double time_s) {
 }
 
 template <int M>
-UpdateResult Engine::applyMapProposal(const Proposal<M>& p) {
+Engine::Applied Engine::applyMap(AidStatus& status, double time_s, const AidDecision<M>& d,
+                                 const Applied* verdict) {
   const Eigen::Vector2d before(filter_.state()(kEast), filter_.state()(kNorth));
-  const UpdateResult r = applyProposal(p);
+  const Applied a = apply(status, time_s, d, verdict);
   const Eigen::Vector2d after(filter_.state()(kEast), filter_.state()(kNorth));
-  if (r.fused()) map_aid_->noteCorrection(after - before);
-  return r;
+  const bool updated = d.action == AidAction::kFuse || d.action == AidAction::kWiden;
+  if (updated && a.result.fused()) map_aid_->noteCorrection(after - before);
+  return a;
 }
 
 void Engine::applyMapEpoch(const MapEpoch& epoch) {
   MapAid& aid = *map_aid_;
-  if (auto p = aid.roadHeading().propose(epoch, filter_)) {
-    const UpdateResult r = applyMapProposal(*p);
-    if (auto widen = aid.roadHeading().record(r, epoch, filter_)) {
-      // Overconfident: widen the heading by the disagreement and offer the road again.
-      filter_.widen(kTheta, *widen);
-      if (auto again = aid.roadHeading().propose(epoch, filter_)) {
-        aid.roadHeading().record(applyMapProposal(*again), epoch, filter_);
-      }
+  const double t = epoch.time_s;
+  RoadHeadingAid& road = aid.roadHeading();
+  const AidDecision<1> heading = road.propose(epoch, filter_);
+  if (heading.action == AidAction::kFuse) {
+    const Applied a = applyMap(road.status(), t, heading);
+    // Overconfident: the heading widened by the disagreement and the road offered again.
+    const AidDecision<1> widen = road.afterUpdate(a.result, epoch, filter_);
+    if (widen.action == AidAction::kWiden) {
+      road.afterUpdate(applyMap(road.status(), t, widen).result, epoch, filter_);
     }
-  } else if (auto c = aid.curveHeading().propose(epoch, filter_)) {
-    const UpdateResult rr = applyMapProposal(*c);
-    aid.curveHeading().record(rr);
+  } else {
+    applyMap(aid.curveHeading().status(), t, aid.curveHeading().propose(epoch, filter_));
   }
   if (!epoch.gps_quiet) return;
-  bool moved = false;
-  if (auto t = aid.junctionTurn().propose(epoch, filter_)) {
-    const UpdateResult r = applyMapProposal(*t);
-    aid.junctionTurn().record(r);
-    moved = r.fused();
-  }
-  if (auto a = aid.acrossRoad().propose(epoch, filter_)) {
-    const UpdateResult r = applyMapProposal(*a);
-    aid.acrossRoad().record(r);
-    moved = moved || r.fused();
-  }
-  if (moved) source_ = PositionSource::kMap;
+  JunctionTurnAid& turn = aid.junctionTurn();
+  const Applied at_turn = applyMap(turn.status(), t, turn.propose(epoch, filter_));
+  turn.afterUpdate(at_turn.result);
+  const Applied across =
+      applyMap(aid.acrossRoad().status(), t, aid.acrossRoad().propose(epoch, filter_));
+  if (at_turn.result.fused() || across.result.fused()) source_ = PositionSource::kMap;
 }
 
 const mapmatch::OnlineMatch& Engine::lastMatch() const {

@@ -62,17 +62,17 @@ MapDiagnostics mapDiagnostics(const MapAid& aid) {
   m.epochs = aid.counters().epochs;
   m.matched = aid.counters().matched;
   m.confident = aid.counters().confident;
-  m.road_heading_fused = aid.roadHeading().outcomes().fused;
-  m.road_heading_rejected = aid.roadHeading().outcomes().rejected;
+  m.road_heading_fused = aid.roadHeading().status().fused_count;
+  m.road_heading_rejected = aid.roadHeading().status().refused_count;
   m.road_heading_widened = aid.roadHeading().widenings();
-  m.curve_heading_fused = aid.curveHeading().outcomes().fused;
-  m.curve_heading_rejected = aid.curveHeading().outcomes().rejected;
-  m.across_fused = aid.acrossRoad().outcomes().fused;
-  m.across_rejected = aid.acrossRoad().outcomes().rejected;
+  m.curve_heading_fused = aid.curveHeading().status().fused_count;
+  m.curve_heading_rejected = aid.curveHeading().status().refused_count;
+  m.across_fused = aid.acrossRoad().status().fused_count;
+  m.across_rejected = aid.acrossRoad().status().refused_count;
   m.across_held_heading_gap = aid.acrossRoad().heldHeadingGap();
   m.turns_detected = aid.junctionTurn().turnsDetected();
-  m.turn_fused = aid.junctionTurn().outcomes().fused;
-  m.turn_rejected = aid.junctionTurn().outcomes().rejected;
+  m.turn_fused = aid.junctionTurn().status().fused_count;
+  m.turn_rejected = aid.junctionTurn().status().refused_count;
   return m;
 }
 }  // namespace
@@ -100,6 +100,18 @@ Diagnostics Engine::diagnostics() const {
   d.filter_recoveries = filter_.recoveries();
   d.distance_sensor_stuck = distance_check_.episodes();
   d.distance_from_gps_s = distance_check_.stuckSeconds();
+  d.aids.compass = compass_.status();
+  d.aids.gps_position = gps_.positionStatus();
+  d.aids.gps_course = gps_.courseStatus();
+  d.aids.gps_speed = gps_.speedStatus();
+  d.aids.gps_motion_heading = alignment_status_;
+  d.aids.zero_rate = standstill_.status();
+  if (map_aid_) {
+    d.aids.road_heading = map_aid_->roadHeading().status();
+    d.aids.curve_heading = map_aid_->curveHeading().status();
+    d.aids.junction_turn = map_aid_->junctionTurn().status();
+    d.aids.across_road = map_aid_->acrossRoad().status();
+  }
   return d;
 }
 
@@ -125,21 +137,22 @@ EngineState Engine::saveState() const {
 
 void Engine::restoreState(const EngineState& s) {
   const StartConfig& w = cfg_.start;
-  filter_.startStates<1>(
+  filter_.start(StateStart::of<1>(
       {kGyroBias}, Eigen::Matrix<double, 1, 1>(degToRad(s.gyro_bias_dps)),
-      Eigen::Matrix<double, 1, 1>(std::pow(degToRad(w.warm_gyro_bias_sd_dps), 2)));
+      Eigen::Matrix<double, 1, 1>(std::pow(degToRad(w.warm_gyro_bias_sd_dps), 2))));
   if (filter_.active().gyro_scale) {
-    filter_.startStates<1>(
+    filter_.start(StateStart::of<1>(
         {kGyroScale}, Eigen::Matrix<double, 1, 1>(s.gyro_scale_error),
-        Eigen::Matrix<double, 1, 1>(w.warm_gyro_scale_sd * w.warm_gyro_scale_sd));
+        Eigen::Matrix<double, 1, 1>(w.warm_gyro_scale_sd * w.warm_gyro_scale_sd)));
   }
   if (s.compass_calibrated) {
     const double amp = 0.5 * (s.mag_amp_x + s.mag_amp_y);
     compass_.restore(filter_, Eigen::Vector4d(s.mag_off_x, s.mag_off_y, s.mag_amp_x, s.mag_amp_y),
                      w.warm_compass_offset_sd_frac * amp, w.warm_compass_amp_sd_frac * amp);
   }
-  filter_.startStates<1>({kOdoScale}, Eigen::Matrix<double, 1, 1>(s.odo_scale),
-                         Eigen::Matrix<double, 1, 1>(w.warm_odo_scale_sd * w.warm_odo_scale_sd));
+  filter_.start(
+      StateStart::of<1>({kOdoScale}, Eigen::Matrix<double, 1, 1>(s.odo_scale),
+                        Eigen::Matrix<double, 1, 1>(w.warm_odo_scale_sd * w.warm_odo_scale_sd)));
   if (s.has_position) {
     ensureFrame({s.lat_deg, s.lon_deg});
     const EastNorth p = frame_->forward({s.lat_deg, s.lon_deg});

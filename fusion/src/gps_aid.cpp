@@ -7,14 +7,17 @@
 #include "nav/fusion/models/gps_position_model.hpp"
 #include "nav/fusion/models/gps_speed_model.hpp"
 #include "nav/fusion/models/heading_model.hpp"
+#include "nav/fusion/state_starts.hpp"
 
 namespace nav::fusion {
 
-GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix,
-                                             const gps::FixSigma& sigma, NavFilter& filter) {
+AidDecision<2> GpsAid::proposePosition(double time_s, const EastNorth& fix,
+                                       const gps::FixSigma& sigma, const NavFilter& filter,
+                                       double& gps_bias_var_m2) {
   const double sigma_m = sigma.sigma_m;
+  gps_bias_var_m2 = filter.gpsBiasVariance();
   if (!std::isfinite(fix.east_m) || !std::isfinite(fix.north_m) || !(sigma_m > 0.0)) {
-    return {};
+    return AidDecision<2>::refuse(MeasurementStatus::kRejectedInvalid);
   }
   const GpsErrorConfig& e = cfg_.error;
   const bool reported = sigma.source == gps::SigmaSource::kReceiverAccuracy;
@@ -25,57 +28,55 @@ GpsAid::PositionStep GpsAid::proposePosition(double time_s, const EastNorth& fix
   const double since = last_fix_s_ ? std::max(time_s - *last_fix_s_, 0.0) : 0.0;
   const double gain =
       have_bias_level_ ? 1.0 - std::exp(-since / e.bias_level_time_constant_s) : 1.0;
-  filter.setGpsBiasVariance(filter.gpsBiasVariance() + gain * (level - filter.gpsBiasVariance()));
+  gps_bias_var_m2 += gain * (level - gps_bias_var_m2);
   have_bias_level_ = true;
   // Fixes closer together than the white part's correlation time are not independent.
   const double spacing = last_fix_s_ ? std::max(since, 1e-3) : e.white_correlation_s;
   last_fix_s_ = time_s;
   last_white_var_m2_ =
       std::pow(white_frac * sigma_m, 2) * std::max(1.0, e.white_correlation_s / spacing);
+  pending_fix_ = fix;
   if (!filter.positionKnown() || !filter.headingKnown()) {
     // Without a heading the dead reckoning has no direction: the fix is the position.
     if (filter.positionKnown()) ++counters_.passed_through;
-    filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
-    return {MeasurementStatus::kInitialized, std::nullopt};
+    return AidDecision<2>::startStates(positionFromFix(fix, last_white_var_m2_, gps_bias_var_m2));
   }
   Proposal<2> p;
   p.measurement =
       models::gpsPositionMeasurement(filter.state(), fix, std::sqrt(last_white_var_m2_));
   p.gate_chi2 = cfg_.gate_chi2;
-  return {MeasurementStatus::kFused, p};
+  pending_offset_m_ = p.measurement.innovation.norm();
+  return AidDecision<2>::fuse(p);
 }
 
-MeasurementStatus GpsAid::recordPosition(double time_s, const EastNorth& fix,
-                                         const Measurement<2>& m, const UpdateResult& r,
-                                         NavFilter& filter) {
-  const double offset_m = m.innovation.norm();
+AidDecision<2> GpsAid::afterPositionUpdate(double time_s, const UpdateResult& r,
+                                           const NavFilter& filter) {
+  const double offset_m = pending_offset_m_;
   if (r.fused()) {
     consecutive_rejections_ = 0;
     last_fused_s_ = time_s;
     last_fused_offset_m_ = offset_m;
     ++counters_.fused;
-    return MeasurementStatus::kFused;
+    return AidDecision<2>::none();
   }
-  if (r.outcome != UpdateOutcome::kRejectedGate) return MeasurementStatus::kRejectedInvalid;
+  if (r.outcome != UpdateOutcome::kRejectedGate) return AidDecision<2>::none();
   ++counters_.rejected_outlier;
   if (consecutive_rejections_ == 0) {
     rejection_run_start_s_ = time_s;
     rejection_run_is_jump_ = last_fused_s_ && time_s - *last_fused_s_ <= cfg_.jump.max_gap_s &&
                              offset_m - last_fused_offset_m_ >= cfg_.jump.min_step_m;
   }
-  if (++consecutive_rejections_ < cfg_.reset_after_rejections) {
-    return MeasurementStatus::kRejectedGate;
-  }
+  if (++consecutive_rejections_ < cfg_.reset_after_rejections) return AidDecision<2>::none();
   if (rejection_run_is_jump_ && time_s - rejection_run_start_s_ < cfg_.jump.max_hold_s) {
     ++counters_.rejected_jump;  // the receiver jumped; the dead reckoning did not
-    return MeasurementStatus::kRejectedGate;
+    return AidDecision<2>::none();
   }
   // GPS has disagreed for a while: dead reckoning is what went wrong.
   ++counters_.resets;
   consecutive_rejections_ = 0;
   last_fused_s_.reset();
-  filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
-  return MeasurementStatus::kInitialized;
+  return AidDecision<2>::startStates(
+      positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance()));
 }
 
 FixConsensus::Verdict GpsAid::judge(double time_s, const EastNorth& fix,
@@ -119,12 +120,12 @@ GpsFix GpsAid::screenMotion(const GpsFix& f, const gps::FixSigma& sigma) {
   return out;
 }
 
-MeasurementStatus GpsAid::restartPosition(const EastNorth& fix, NavFilter& filter) {
+AidDecision<2> GpsAid::restartPosition(const NavFilter& filter) {
   ++counters_.repositioned;
   consecutive_rejections_ = 0;
   last_fused_s_.reset();
-  filter.startPositionFromFix(fix.east_m, fix.north_m, last_white_var_m2_);
-  return MeasurementStatus::kInitialized;
+  return AidDecision<2>::startStates(
+      positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance()));
 }
 
 double GpsAid::courseSdRad(double speed_mps) const {
@@ -132,19 +133,18 @@ double GpsAid::courseSdRad(double speed_mps) const {
                   std::atan2(cfg_.quality.speed_sigma_mps, speed_mps));
 }
 
-GpsAid::CourseStep GpsAid::proposeCourse(double course_deg, double speed_mps, bool reverse,
-                                         NavFilter& filter, HeadingSource source) {
+AidDecision<1> GpsAid::proposeCourse(double course_deg, double speed_mps, bool reverse,
+                                     const NavFilter& filter, HeadingSource source) {
   if (!cfg_.course.use || !std::isfinite(course_deg) || !std::isfinite(speed_mps) ||
       speed_mps < cfg_.course.min_speed_mps) {
-    return {};
+    return AidDecision<1>::none();
   }
   pending_course_sd_rad_ = courseSdRad(speed_mps);
   pending_course_rad_ = degToRad(course_deg + (reverse ? 180.0 : 0.0));
   const double var = pending_course_sd_rad_ * pending_course_sd_rad_;
   if (!filter.headingKnown()) {
-    filter.startHeadingFromCourse(pending_course_rad_, var);
     ++counters_.heading_resets;
-    return {MeasurementStatus::kInitialized, std::nullopt, false};
+    return AidDecision<1>::startStates(headingFromCourse(filter, pending_course_rad_, var));
   }
   Proposal<1> p;
   p.measurement =
@@ -154,46 +154,44 @@ GpsAid::CourseStep GpsAid::proposeCourse(double course_deg, double speed_mps, bo
       !(normalisedInnovation(filter.covariance(), p.measurement) <= p.gate_chi2)) {
     // The heading so far rests on the compass alone and the course contradicts it: the compass
     // calibration was wrong. Restart the heading from the course.
-    filter.startHeadingFromCourse(pending_course_rad_, var);
     ++counters_.heading_resets;
-    return {MeasurementStatus::kInitialized, std::nullopt, true};
+    return AidDecision<1>::startStates(headingFromCourse(filter, pending_course_rad_, var));
   }
-  return {MeasurementStatus::kFused, p, false};
+  return AidDecision<1>::fuse(p);
 }
 
-GpsAid::CourseStep GpsAid::recordCourse(const UpdateResult& r, NavFilter& filter) {
+AidDecision<1> GpsAid::afterCourseUpdate(const UpdateResult& r, const NavFilter& filter) {
   if (r.fused()) {
     ++counters_.course_fused;
     course_rejections_ = 0;
-    return {MeasurementStatus::kFused, std::nullopt, false};
+    return AidDecision<1>::none();
   }
   ++counters_.course_rejected;
   if (r.outcome != UpdateOutcome::kRejectedGate ||
       ++course_rejections_ < cfg_.course.rejections_to_reset) {
-    return {statusOf(r), std::nullopt, false};
+    return AidDecision<1>::none();
   }
   // The course, independent of magnetics, disagrees again and again: trust it.
-  filter.startHeadingFromCourse(pending_course_rad_,
-                                pending_course_sd_rad_ * pending_course_sd_rad_);
   ++counters_.heading_resets;
   course_rejections_ = 0;
-  return {MeasurementStatus::kInitialized, std::nullopt, true};
+  return AidDecision<1>::startStates(headingFromCourse(
+      filter, pending_course_rad_, pending_course_sd_rad_ * pending_course_sd_rad_));
 }
 
-std::optional<Proposal<1>> GpsAid::proposeSpeed(double gps_speed_mps, double measured_speed_mps,
-                                                const NavFilter& filter) const {
+AidDecision<1> GpsAid::proposeSpeed(double gps_speed_mps, double measured_speed_mps,
+                                    const NavFilter& filter) const {
   if (!cfg_.speed.use || !std::isfinite(gps_speed_mps) || !std::isfinite(measured_speed_mps) ||
       gps_speed_mps < cfg_.speed.min_speed_mps || measured_speed_mps < cfg_.speed.min_speed_mps) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   Proposal<1> p;
   p.measurement = models::gpsSpeedMeasurement(filter.state(), gps_speed_mps, measured_speed_mps,
                                               cfg_.quality.speed_sigma_mps);
   p.gate_chi2 = cfg_.speed.gate_chi2;
-  return p;
+  return AidDecision<1>::fuse(p);
 }
 
-void GpsAid::recordSpeed(const UpdateResult& r) {
+void GpsAid::afterSpeedUpdate(const UpdateResult& r) {
   if (r.fused()) {
     ++counters_.speed_fused;
   } else {

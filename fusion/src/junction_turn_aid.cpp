@@ -31,21 +31,21 @@ std::optional<EdgeIndex> JunctionTurnAid::wayIn(const MapEpoch& epoch) const {
   return std::nullopt;
 }
 
-std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
+AidDecision<2> JunctionTurnAid::propose(const MapEpoch& epoch,
                                                     const NavFilter& filter) const {
   (void)filter;
   if (!active_ || !pending_.turn || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
-    return std::nullopt;
+    return AidDecision<2>::none();
   }
   const std::optional<EdgeIndex> in = wayIn(epoch);
-  if (!in) return std::nullopt;
+  if (!in) return AidDecision<2>::none();
   const maps::RoadNetwork& net = *epoch.net;
   const EdgeIndex out = epoch.history.edges[0];
   const double in_bearing = maps::pointAlongEdge(net, *in, net.edge(*in).length_m).bearing_rad;
   const double out_bearing = maps::pointAlongEdge(net, out, 0.0).bearing_rad;
   const double road_turn = wrapPi(out_bearing - in_bearing);
   if (std::abs(wrapPi(road_turn - pending_.turn->turn_rad)) > degToRad(cfg_.match_max_deg)) {
-    return std::nullopt;
+    return AidDecision<2>::none();
   }
   // The car passed the junction where its turn was half done: in the corner of the two lanes.
   const EastNorth node = maps::pointAlongEdge(net, out, 0.0).snapped;
@@ -57,11 +57,10 @@ std::optional<Proposal<2>> JunctionTurnAid::propose(const MapEpoch& epoch,
   Proposal<2> p;
   p.measurement = models::positionOffsetMeasurement(corner - was, cfg_.point_sd_m);
   p.gate_chi2 = cfg_.gate_chi2;
-  return p;
+  return AidDecision<2>::fuse(p);
 }
 
-void JunctionTurnAid::record(const UpdateResult& r) {
-  record_.note(r);
+void JunctionTurnAid::afterUpdate(const UpdateResult& r) {
   if (r.fused()) pending_ = {};
 }
 

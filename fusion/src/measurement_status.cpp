@@ -50,6 +50,32 @@ const char* gpsStatusName(MeasurementStatus s) {
   return "ignored";
 }
 
+const char* measurementStatusName(MeasurementStatus s) {
+  switch (s) {
+    case MeasurementStatus::kFused:
+      return "fused";
+    case MeasurementStatus::kCalibrationOnly:
+      return "calibration";
+    case MeasurementStatus::kInitialized:
+      return "started";
+    case MeasurementStatus::kRejectedGate:
+      return "gated";
+    case MeasurementStatus::kRejectedMagnitude:
+      return "magnitude";
+    case MeasurementStatus::kRejectedDisturbance:
+      return "disturbed";
+    case MeasurementStatus::kHeldUnobservable:
+      return "held";
+    case MeasurementStatus::kRejectedInvalid:
+      return "invalid";
+    case MeasurementStatus::kRejectedInconsistent:
+      return "inconsistent";
+    case MeasurementStatus::kNotInitialized:
+      break;
+  }
+  return "none";
+}
+
 const char* compassStateName(CompassCalibrationState s) {
   switch (s) {
     case CompassCalibrationState::kLearning:

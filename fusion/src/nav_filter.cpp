@@ -5,6 +5,7 @@
 
 #include "nav/core/angles.hpp"
 #include "nav/fusion/models/compass_model.hpp"
+#include "nav/fusion/state_starts.hpp"
 
 namespace nav::fusion {
 namespace {
@@ -47,39 +48,29 @@ void NavFilter::predict(const MotionStep& step) {
   checkHealth(++predicts_ % kFullCheckInterval == 0);
 }
 
-void NavFilter::startHeading(double theta_rad, double var_rad2) {
-  P_.row(kTheta).setZero();
-  P_.col(kTheta).setZero();
-  x_(kTheta) = wrapPi(theta_rad);
-  P_(kTheta, kTheta) = var_rad2;
-  active_.heading = true;
+void NavFilter::start(const StateStart& s) {
+  for (int a = 0; a < s.started; ++a) {
+    P_.row(s.index[a]).setZero();
+    P_.col(s.index[a]).setZero();
+  }
+  for (int a = 0; a < s.count; ++a) {
+    if (a < s.started) x_(s.index[a]) = s.value(a);
+    for (int b = 0; b < s.count; ++b) {
+      if (a < s.started || b < s.started) P_(s.index[a], s.index[b]) = s.covariance(a, b);
+    }
+  }
+  if (s.activates_heading) active_.heading = true;
+  if (s.activates_position) active_.position = true;
+  if (s.activates_compass) active_.compass = true;
+  clampState();
 }
 
-void NavFilter::startHeadingFromCourse(double course_rad, double var_rad2) {
-  // The heading is the course less the offset delta, whose estimate stays 0: its error is the
-  // course's plus delta, and it is correlated with delta's by -var(delta).
-  const double vd = P_(kCourseOffset, kCourseOffset);
-  startHeading(course_rad, var_rad2 + vd);
-  P_(kTheta, kCourseOffset) = P_(kCourseOffset, kTheta) = -vd;
+void NavFilter::startHeading(double theta_rad, double var_rad2) {
+  start(headingStart(theta_rad, var_rad2));
 }
 
 void NavFilter::startPosition(double east_m, double north_m, double sd_m) {
-  for (int i : {kEast, kNorth, kGpsBiasEast, kGpsBiasNorth}) {
-    P_.row(i).setZero();
-    P_.col(i).setZero();
-  }
-  x_(kEast) = east_m;
-  x_(kNorth) = north_m;
-  x_(kGpsBiasEast) = x_(kGpsBiasNorth) = 0.0;
-  P_(kEast, kEast) = P_(kNorth, kNorth) = sd_m * sd_m;
-  P_(kGpsBiasEast, kGpsBiasEast) = P_(kGpsBiasNorth, kGpsBiasNorth) = gps_bias_var_m2_;
-  active_.position = true;
-}
-
-void NavFilter::startPositionFromFix(double east_m, double north_m, double white_var_m2) {
-  startPosition(east_m, north_m, std::sqrt(white_var_m2 + gps_bias_var_m2_));
-  P_(kEast, kGpsBiasEast) = P_(kGpsBiasEast, kEast) = -gps_bias_var_m2_;
-  P_(kNorth, kGpsBiasNorth) = P_(kGpsBiasNorth, kNorth) = -gps_bias_var_m2_;
+  start(positionStart(east_m, north_m, sd_m, gps_bias_var_m2_));
 }
 
 void NavFilter::deactivateCompass() {
@@ -90,10 +81,12 @@ void NavFilter::deactivateCompass() {
   active_.compass = false;
 }
 
-void NavFilter::reopenState(NavIndex i, double var) {
-  P_.row(i).setZero();
-  P_.col(i).setZero();
-  P_(i, i) = var;
+void NavFilter::widen(const Widening& w) {
+  if (w.kind == Widening::Kind::kBiasHistory) {
+    widenBiasHistory(w.var, w.span_s);
+  } else {
+    widen(w.state, w.var);
+  }
 }
 
 void NavFilter::widen(NavIndex i, double var) {

@@ -19,27 +19,26 @@ bool RoadHeadingAid::roadStraight(const maps::RoadNetwork& net, EdgeIndex e,
   return std::abs(wrapPi(b1 - b0)) < lim && std::abs(wrapPi(b2 - b1)) < lim;
 }
 
-std::optional<Proposal<1>> RoadHeadingAid::propose(const MapEpoch& epoch,
-                                                   const NavFilter& filter) const {
+AidDecision<1> RoadHeadingAid::propose(const MapEpoch& epoch, const NavFilter& filter) {
   if (!cfg_.enabled || (cfg_.require_car_straight && !epoch.car_straight) ||
       !roadStraight(*epoch.net, epoch.match.edge, epoch.match.offset_m)) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   const double road = epoch.match.bearing_rad + (epoch.reverse ? kPi : 0.0);
   Proposal<1> p;
   p.measurement = models::courseMeasurement(filter.state(), road, degToRad(cfg_.sd_deg));
   p.gate_chi2 = cfg_.gate_chi2;
-  return p;
+  pending_ = p;
+  return AidDecision<1>::fuse(p);
 }
 
-std::optional<double> RoadHeadingAid::record(const UpdateResult& r, const MapEpoch& epoch,
-                                             const NavFilter& filter) {
-  record_.note(r);
+AidDecision<1> RoadHeadingAid::afterUpdate(const UpdateResult& r, const MapEpoch& epoch,
+                                           const NavFilter& filter) {
   if (r.fused()) {
     run_ = {};
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
-  if (r.outcome != UpdateOutcome::kRejectedGate) return std::nullopt;
+  if (r.outcome != UpdateOutcome::kRejectedGate) return AidDecision<1>::none();
   const double road = epoch.match.bearing_rad + (epoch.reverse ? kPi : 0.0);
   const double disagreement = wrapPi(road - filter.state()(kTheta));
   const double sign = disagreement > 0.0 ? 1.0 : -1.0;
@@ -47,10 +46,12 @@ std::optional<double> RoadHeadingAid::record(const UpdateResult& r, const MapEpo
   run_.sign = sign;
   if (epoch.heading_vouched || run_.in_row < cfg_.overconfidence_after ||
       std::abs(disagreement) >= degToRad(cfg_.overconfidence_max_deg)) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
-  ++widenings_;
-  return disagreement * disagreement;
+  Widening w;
+  w.state = kTheta;
+  w.var = disagreement * disagreement;
+  return AidDecision<1>::widen(w, pending_);
 }
 
 void RoadHeadingAid::reset() { run_ = {}; }

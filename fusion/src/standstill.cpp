@@ -14,9 +14,11 @@ StandstillDetector::StandstillDetector(const StandstillConfig& cfg, double gyro_
 void StandstillDetector::reset() {
   const StandstillCounters kept = counters_;
   const std::optional<double> fused = last_fused_s_;
+  const AidStatus status = status_;
   *this = StandstillDetector(cfg_, radToDeg(gyro_noise_rad_s_));
   counters_ = kept;
   last_fused_s_ = fused;
+  status_ = status;
 }
 
 bool StandstillDetector::speedZero(double time_s) const {
@@ -49,22 +51,22 @@ void StandstillDetector::restartWindow(double time_s) {
   sum_ = sum2_ = 0.0;
 }
 
-std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rate_rad_s,
-                                                       const NavFilter& filter) {
+AidDecision<1> StandstillDetector::addGyro(double time_s, double rate_rad_s,
+                                           const NavFilter& filter) {
   if (!speedZero(time_s) || !stopped_since_s_) {
     still_ = false;
     window_start_s_.reset();
     rejected_.reset();
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
-  if (time_s - *stopped_since_s_ < cfg_.min_stopped_s) return std::nullopt;
+  if (time_s - *stopped_since_s_ < cfg_.min_stopped_s) return AidDecision<1>::none();
   if (!window_start_s_) restartWindow(time_s);
   ++n_;
   sum_ += rate_rad_s;
   sum2_ += rate_rad_s * rate_rad_s;
   if (time_s - *window_start_s_ < cfg_.window_s ||
       n_ < static_cast<std::size_t>(cfg_.min_window_samples)) {
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   const double n = static_cast<double>(n_);
   const double mean = sum_ / n;
@@ -74,41 +76,44 @@ std::optional<Proposal<1>> StandstillDetector::addGyro(double time_s, double rat
   still_ = spread <= cfg_.max_spread_sigmas * gyro_noise_rad_s_;
   if (!still_) {
     ++counters_.moving_windows;
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   ++counters_.still_windows;
   // The noise of the window's mean: the gyro's own (or the spread seen, if larger) over n.
   const double sd = std::max(gyro_noise_rad_s_, spread) / std::sqrt(n);
   window_mean_ = mean;
   window_sd_ = sd;
-  Proposal<1> p;
-  p.measurement = models::zeroRateMeasurement(filter.state(), mean, sd);
-  p.gate_chi2 = cfg_.gate_chi2;
-  return p;
+  pending_.measurement = models::zeroRateMeasurement(filter.state(), mean, sd);
+  pending_.gate_chi2 = cfg_.gate_chi2;
+  return AidDecision<1>::fuse(pending_);
 }
 
-std::optional<StandstillDetector::BiasWidening> StandstillDetector::record(
-    double time_s, const UpdateResult& r, const NavFilter& filter) {
+AidDecision<1> StandstillDetector::afterUpdate(double time_s, const UpdateResult& r,
+                                               const NavFilter& filter) {
   if (r.fused()) {
     ++counters_.zero_rate_fused;
     rejected_.reset();
     last_fused_s_ = time_s;
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   ++counters_.zero_rate_rejected;
-  if (r.outcome != UpdateOutcome::kRejectedGate) return std::nullopt;
+  if (r.outcome != UpdateOutcome::kRejectedGate) return AidDecision<1>::none();
   const double jump = window_mean_ - filter.state()(kGyroBias);
   const bool agrees = rejected_ && std::abs(window_mean_ - rejected_->first) <=
                                        3.0 * std::hypot(window_sd_, rejected_->second);
   if (!agrees || std::abs(jump) > degToRad(cfg_.max_bias_jump_dps)) {
     rejected_ = std::make_pair(window_mean_, window_sd_);
-    return std::nullopt;
+    return AidDecision<1>::none();
   }
   rejected_.reset();
   ++counters_.bias_widened;
   // Unchecked since the last fused window (or a long drive's worth when there was none).
   const double span = last_fused_s_ ? time_s - *last_fused_s_ : cfg_.unchecked_span_s;
-  return BiasWidening{jump * jump, std::min(span, cfg_.unchecked_span_s)};
+  Widening w;
+  w.kind = Widening::Kind::kBiasHistory;
+  w.var = jump * jump;
+  w.span_s = std::min(span, cfg_.unchecked_span_s);
+  return AidDecision<1>::widen(w, pending_);
 }
 
 }  // namespace nav::fusion

@@ -261,7 +261,8 @@ TEST(NavFilterHealth,
 
 TEST(NavFilterHealth, GivenANegativeBiasVarianceWhenPredictedThenItIsReopenedAtItsPrior) {
   NavFilter f = drivingFilter();
-  f.reopenState(kGyroBias, -1.0);
+  f.start(StateStart::of<1>({kGyroBias}, Eigen::Matrix<double, 1, 1>(f.state()(kGyroBias)),
+                            Eigen::Matrix<double, 1, 1>(-1.0)));
   MotionStep step;
   step.dt_s = 0.1;
   f.predict(step);
@@ -278,10 +279,10 @@ TEST(NavFilterHealth, GivenACovarianceThatIsNotPositiveDefiniteWhenTheFullCheckR
   NavFilter g = f;
   const double cross =
       2.0 * std::sqrt(f.covariance()(kTheta, kTheta) * f.covariance()(kGyroBias, kGyroBias));
-  // Built through startStates, which takes any covariance block.
+  // Built through NavFilter::start, which takes any covariance block.
   Eigen::Matrix2d bad;
   bad << f.covariance()(kTheta, kTheta), cross, cross, f.covariance()(kGyroBias, kGyroBias);
-  g.startStates<2>({kTheta, kGyroBias}, Eigen::Vector2d(g.state()(kTheta), 0.0), bad);
+  g.start(StateStart::of<2>({kTheta, kGyroBias}, Eigen::Vector2d(g.state()(kTheta), 0.0), bad));
   EXPECT_FALSE(g.covarianceHealthy());
   MotionStep step;
   step.dt_s = 0.1;

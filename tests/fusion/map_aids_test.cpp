@@ -14,6 +14,13 @@
 namespace nav::fusion {
 namespace {
 
+/// The proposal of a decision to fuse (none for any other decision).
+template <int M>
+std::optional<Proposal<M>> proposalOf(const AidDecision<M>& d) {
+  if (d.action != AidAction::kFuse) return std::nullopt;
+  return d.proposal;
+}
+
 /// A two-way road due north, 500 m, and a quarter circle of radius 100 m turning east after it.
 maps::MemoryRoadNetwork roadAndBend() {
   test::GridDrawer g;
@@ -71,7 +78,7 @@ TEST(AcrossRoadAid, GivenACarThreeMetresRightOfItsLaneWhenProposedThenAnInnovati
   const EastNorth at = ep.match.snapped;
   const NavFilter f = filterAt(at.east_m + 4.75, at.north_m, 0.0);
   AcrossRoadAid aid({});
-  const auto p = aid.propose(ep, f);
+  const auto p = proposalOf(aid.propose(ep, f));
   ASSERT_TRUE(p.has_value());
   EXPECT_NEAR(p->measurement.innovation(0), -3.0, 1e-6);
   EXPECT_NEAR(p->measurement.H(0, kEast), 1.0, 1e-4);  // across a road running north: east
@@ -80,8 +87,8 @@ TEST(AcrossRoadAid, GivenACarThreeMetresRightOfItsLaneWhenProposedThenAnInnovati
   // with the road (the match is suspect) holds it back.
   MapEpoch gps = ep;
   gps.gps_quiet = false;
-  EXPECT_FALSE(aid.propose(gps, f).has_value());
-  EXPECT_FALSE(aid.propose(ep, filterAt(at.east_m, at.north_m, 40.0)).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(gps, f)).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(ep, filterAt(at.east_m, at.north_m, 40.0))).has_value());
   EXPECT_EQ(aid.heldHeadingGap(), 1u);
 }
 
@@ -96,7 +103,7 @@ TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBe
   // segment there is up to half a vertex's 5 deg off it.
   const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, radToDeg(0.8));
   const CurveHeadingAid aid({}, 2.0);
-  const auto p = aid.propose(ep, f);
+  const auto p = proposalOf(aid.propose(ep, f));
   ASSERT_TRUE(p.has_value());
   // The heading and the along-road position together: dh/dp = -kappa along the road.
   const double kappa = p->measurement.H.block<1, 2>(0, kEast).norm();
@@ -105,7 +112,7 @@ TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBe
   EXPECT_LT(std::abs(radToDeg(p->measurement.innovation(0))), 0.5);
   // A gyro that did not turn with the road: the car is not on the bend; nothing proposed.
   ep.epoch_turn_rad = 0.0;
-  EXPECT_FALSE(aid.propose(ep, f).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(ep, f)).has_value());
 }
 
 TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBearingIsAHeading) {
@@ -116,7 +123,7 @@ TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBea
   const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 3.0);
   RoadHeadingAid aid({});
   // WHEN it proposes THEN the road's bearing, 3 deg left of the filter's heading, on theta alone
-  const auto p = aid.propose(ep, f);
+  const auto p = proposalOf(aid.propose(ep, f));
   ASSERT_TRUE(p.has_value());
   EXPECT_NEAR(radToDeg(p->measurement.innovation(0)), -3.0, 1e-3);  // the drawn road: 0.0004 deg
   EXPECT_NEAR(p->measurement.H(0, kTheta), 1.0, 1e-12);
@@ -124,18 +131,18 @@ TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBea
   // Backing up the road, its bearing turns round (the car points south)
   ep.reverse = true;
   const auto back =
-      aid.propose(ep, filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 177.0));
+      proposalOf(aid.propose(ep, filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 177.0)));
   ASSERT_TRUE(back.has_value());
   EXPECT_NEAR(radToDeg(back->measurement.innovation(0)), 3.0, 1e-3);
   ep.reverse = false;
   // Not a heading: a car that turned, a point 10 m from the junction, the bend
   MapEpoch turned = ep;
   turned.car_straight = false;
-  EXPECT_FALSE(aid.propose(turned, f).has_value());
-  EXPECT_FALSE(aid.propose(epochAt(net, edgeOf(net, 10), 10.0), f).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(turned, f)).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(epochAt(net, edgeOf(net, 10), 10.0), f)).has_value());
   MapEpoch bend = epochAt(net, edgeOf(net, 11), 80.0);
   bend.car_straight = true;
-  EXPECT_FALSE(aid.propose(bend, f).has_value());
+  EXPECT_FALSE(proposalOf(aid.propose(bend, f)).has_value());
 }
 
 TEST(RoadHeadingAid,
@@ -147,29 +154,34 @@ TEST(RoadHeadingAid,
   UpdateResult gated;
   gated.outcome = UpdateOutcome::kRejectedGate;
   RoadHeadingAid aid({});
+  const AidDecision<1> offered = aid.propose(ep, f);
+  ASSERT_EQ(offered.action, AidAction::kFuse);
   // GIVEN a filter 10 deg off the road, sure of itself: two rejections are not yet enough
-  EXPECT_FALSE(aid.record(gated, ep, f).has_value());
-  EXPECT_FALSE(aid.record(gated, ep, f).has_value());
-  // WHEN the third comes on the same side THEN widen by the disagreement squared
-  const auto widen = aid.record(gated, ep, f);
-  ASSERT_TRUE(widen.has_value());
-  EXPECT_NEAR(*widen, std::pow(degToRad(10.0), 2), 1e-5);
-  EXPECT_EQ(aid.widenings(), 1u);
-  EXPECT_EQ(aid.outcomes().rejected, 3u);
+  EXPECT_EQ(aid.afterUpdate(gated, ep, f).action, AidAction::kNone);
+  EXPECT_EQ(aid.afterUpdate(gated, ep, f).action, AidAction::kNone);
+  // WHEN the third comes on the same side THEN widen the heading by the disagreement squared
+  // and offer the same road heading again
+  const AidDecision<1> widen = aid.afterUpdate(gated, ep, f);
+  ASSERT_EQ(widen.action, AidAction::kWiden);
+  EXPECT_EQ(widen.widening.kind, Widening::Kind::kState);
+  EXPECT_EQ(widen.widening.state, kTheta);
+  EXPECT_NEAR(widen.widening.var, std::pow(degToRad(10.0), 2), 1e-5);
+  EXPECT_EQ(widen.proposal.measurement.innovation(0), offered.proposal.measurement.innovation(0));
   // A heading another reference vouches for is not widened: the road is the suspect then
   RoadHeadingAid vouched({});
   ep.heading_vouched = true;
-  for (int i = 0; i < 5; ++i) EXPECT_FALSE(vouched.record(gated, ep, f).has_value());
+  vouched.propose(ep, f);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(vouched.afterUpdate(gated, ep, f).action, AidAction::kNone);
   // A fused road heading ends the run
   ep.heading_vouched = false;
   RoadHeadingAid fused({});
+  fused.propose(ep, f);
   UpdateResult ok;
   ok.outcome = UpdateOutcome::kFused;
-  fused.record(gated, ep, f);
-  fused.record(gated, ep, f);
-  fused.record(ok, ep, f);
-  EXPECT_FALSE(fused.record(gated, ep, f).has_value());
-  EXPECT_EQ(fused.outcomes().fused, 1u);
+  fused.afterUpdate(gated, ep, f);
+  fused.afterUpdate(gated, ep, f);
+  fused.afterUpdate(ok, ep, f);
+  EXPECT_EQ(fused.afterUpdate(gated, ep, f).action, AidAction::kNone);
 }
 
 }  // namespace nav::fusion

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
@@ -35,16 +36,17 @@ Eigen::Vector2d lanePoint(const maps::RoadNetwork& net, EdgeIndex e, double offs
 class AcrossRoadAid {
  public:
   explicit AcrossRoadAid(const AcrossRoadConfig& cfg) : cfg_(cfg) {}
-  std::optional<Proposal<1>> propose(const MapEpoch& epoch, const NavFilter& filter);
-  void record(const UpdateResult& r) { record_.note(r); }
-  const AidRecord& outcomes() const { return record_; }
+  AidDecision<1> propose(const MapEpoch& epoch, const NavFilter& filter);
+  /// The status record (aid_decision.hpp), kept by the engine as it applies the decisions.
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
   /// Epochs held back because the road disagreed with the heading.
   std::size_t heldHeadingGap() const { return held_heading_gap_; }
   const AcrossRoadConfig& config() const { return cfg_; }
 
  private:
   AcrossRoadConfig cfg_;
-  AidRecord record_;
+  AidStatus status_;
   std::size_t held_heading_gap_ = 0;
 };
 

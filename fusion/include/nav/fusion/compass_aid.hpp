@@ -20,6 +20,7 @@
 #include "nav/fusion/compass_disturbance.hpp"
 #include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/compass_learner.hpp"
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 
@@ -60,21 +61,22 @@ class CompassAid {
  public:
   CompassAid(const CompassConfig& cfg, double declination_deg);
 
-  /// What a proposal step decided: a status, and a measurement when there is one to fuse.
-  struct Step {
-    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
-    std::optional<Proposal<2>> proposal;
-  };
-
-  /// Gates a reading. May start the compass states (first reading), adopt a change of body
-  /// magnetization or restart the calibration on `filter`. `external_heading`: another
-  /// reference steers the heading (then an uncalibrated compass only learns). `stopped`: the
-  /// speed sensor reads zero (the car cannot have turned: nothing to learn).
-  Step propose(double time_s, const Eigen::Vector2d& reading, NavFilter& filter,
-               bool external_heading, bool stopped = false);
-  /// The filter's verdict on the last proposal (a calibrated compass).
-  MeasurementStatus record(double time_s, const Eigen::Vector2d& reading, const UpdateResult& r,
-                           NavFilter& filter);
+  /// Gates a reading: refused (not a number, disturbed, off the ellipse), decided by the aid
+  /// itself (kept for the learning fit, the heading started, calibration only), or a proposal.
+  /// The calibration's lifecycle is the compass's own and changes `filter` through
+  /// NavFilter::start (state_starts.hpp) as it decides: the compass states started at the first
+  /// reading, the learning fit carried into the filter, a change of body magnetization
+  /// adopted, the calibration restarted. `external_heading`: another reference steers the
+  /// heading (then an uncalibrated compass only learns). `stopped`: the speed sensor reads zero
+  /// (the car cannot have turned: nothing to learn).
+  AidDecision<2> propose(double time_s, const Eigen::Vector2d& reading, NavFilter& filter,
+                         bool external_heading, bool stopped = false);
+  /// The filter's verdict on the last proposal (a calibrated compass): the reading's fate. A
+  /// minute of rejections loses the calibration (or puts the EKF on the watching fit).
+  AidDecision<2> afterUpdate(double time_s, const UpdateResult& r, NavFilter& filter);
+  /// The compass's status record (aid_decision.hpp).
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
   /// The heading was restarted from another reference that contradicted the compass: the
   /// calibration is learned again.
   void onHeadingRestart(NavFilter& filter);
@@ -98,6 +100,13 @@ class CompassAid {
   const CompassConfig& config() const { return cfg_; }
 
  private:
+  /// What a proposal step decided: a status, and a measurement when there is one to fuse.
+  struct Step {
+    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
+    std::optional<Proposal<2>> proposal;
+  };
+  Step decide(double time_s, const Eigen::Vector2d& reading, NavFilter& filter,
+              bool external_heading, bool stopped);
   Step start(double time_s, const Eigen::Vector2d& reading, NavFilter& filter);
   /// The jump detector's verdict; a Step to return when it decides the reading's fate.
   std::optional<Step> screenDisturbance(double time_s, const Eigen::Vector2d& reading,
@@ -132,6 +141,7 @@ class CompassAid {
   CompassDisturbanceDetector disturbance_;
   CompassCounters counters_;
   std::optional<double> last_fused_s_;
+  AidStatus status_;
   double start_amplitude_ = 1.0;  ///< |first reading| of the learning window (the priors' scale)
 };
 

@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
@@ -36,15 +37,16 @@ class CurveHeadingAid {
   /// `road_sd_deg`: the map's bearing accuracy on a straight (RoadHeadingConfig::sd_deg).
   CurveHeadingAid(const CurveHeadingConfig& cfg, double road_sd_deg)
       : cfg_(cfg), road_sd_deg_(road_sd_deg) {}
-  std::optional<Proposal<1>> propose(const MapEpoch& epoch, const NavFilter& filter) const;
-  void record(const UpdateResult& r) { record_.note(r); }
-  const AidRecord& outcomes() const { return record_; }
+  AidDecision<1> propose(const MapEpoch& epoch, const NavFilter& filter) const;
+  /// The status record (aid_decision.hpp), kept by the engine as it applies the decisions.
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
   const CurveHeadingConfig& config() const { return cfg_; }
 
  private:
   CurveHeadingConfig cfg_;
   double road_sd_deg_;
-  AidRecord record_;
+  AidStatus status_;
 };
 
 }  // namespace nav::fusion

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/compass_aid.hpp"
 #include "nav/fusion/gps_aid.hpp"
 #include "nav/fusion/sign_check.hpp"
@@ -51,6 +52,36 @@ struct MapDiagnostics {
   std::size_t turns_detected = 0, turn_fused = 0, turn_rejected = 0;
 };
 
+/// Every aid's status record (aid_decision.hpp): the last innovation, its variance, the test
+/// ratio, fused or refused and why, when it last fused, and how often each.
+struct AidStatuses {
+  AidStatus compass;             ///< compass readings (eqs. 18-19)
+  AidStatus gps_position;        ///< GPS fixes' positions
+  AidStatus gps_course;          ///< GPS courses as headings
+  AidStatus gps_speed;           ///< GPS speed against the speedometer
+  AidStatus gps_motion_heading;  ///< the heading fitted to the GPS motion (starts only)
+  AidStatus zero_rate;           ///< the gyro at a standstill
+  AidStatus road_heading;        ///< the matched road's bearing on straights
+  AidStatus curve_heading;       ///< the matched road's tangent on bends
+  AidStatus junction_turn;       ///< where a turn at a junction was half done
+  AidStatus across_road;         ///< the matched road's position across it
+
+  /// Calls `f(name, status)` for each, in the order above; names are snake_case as in --json.
+  template <class F>
+  void forEach(F&& f) const {
+    f("compass", compass);
+    f("gps_position", gps_position);
+    f("gps_course", gps_course);
+    f("gps_speed", gps_speed);
+    f("gps_motion_heading", gps_motion_heading);
+    f("zero_rate", zero_rate);
+    f("road_heading", road_heading);
+    f("curve_heading", curve_heading);
+    f("junction_turn", junction_turn);
+    f("across_road", across_road);
+  }
+};
+
 struct Diagnostics {
   EngineCounters samples;
   CompassCounters compass;
@@ -78,6 +109,7 @@ struct Diagnostics {
   /// the distance came from the GPS speed instead.
   std::size_t distance_sensor_stuck = 0;
   double distance_from_gps_s = 0.0;
+  AidStatuses aids;
 };
 
 }  // namespace nav::fusion

@@ -36,6 +36,7 @@
 
 #include "nav/core/local_frame.hpp"
 #include "nav/core/samples.hpp"
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/diagnostics.hpp"
 #include "nav/fusion/engine_config.hpp"
 #include "nav/fusion/engine_state.hpp"
@@ -156,13 +157,60 @@ class Engine {
   void afterMeasurements(double time_s);
   void feedMap(double time_s);
   void applyMapEpoch(const MapEpoch& epoch);
-  /// Every aid's proposal is applied here: its measurement, gate and movable states.
+  /// What applying a decision did: the filter's verdict on a proposal (singular when there was
+  /// none) and the measurement's fate.
+  struct Applied {
+    UpdateResult result;
+    MeasurementStatus status = MeasurementStatus::kNotInitialized;
+  };
+  /// The one place an aid's decision changes the filter (aid_decision.hpp): refuse, start
+  /// states, fuse the proposal (its measurement, gate and movable states), or widen and fuse
+  /// it again; `status` keeps the record. With `verdict` (what the last decision of this
+  /// measurement did), `d` is the aid's follow-up on that verdict: it replaces the verdict's
+  /// outcome instead of counting as one more measurement (nothing after it keeps the verdict).
   template <int M>
-  UpdateResult applyProposal(const Proposal<M>& p) {
-    return filter_.apply(p.measurement, p.gate_chi2, p.movable);
+  Applied apply(AidStatus& status, double time_s, const AidDecision<M>& d,
+                const Applied* verdict = nullptr) {
+    Applied a;
+    a.status = d.status;
+    switch (d.action) {
+      case AidAction::kNone:
+        if (d.status == MeasurementStatus::kNotInitialized) return verdict ? *verdict : a;
+        if (verdict) {
+          status.relabel(d.status);
+          a.result = verdict->result;
+        } else {
+          status.noteDecided(time_s, d.status);
+        }
+        return a;
+      case AidAction::kRefuse:
+        status.noteDecided(time_s, d.status);
+        return a;
+      case AidAction::kStart:
+        filter_.start(d.start);
+        if (verdict) {
+          status.relabel(MeasurementStatus::kInitialized);
+        } else {
+          status.noteStarted(time_s);
+        }
+        a.status = MeasurementStatus::kInitialized;
+        return a;
+      case AidAction::kWiden:
+        filter_.widen(d.widening);
+        status.noteWidened();
+        break;
+      case AidAction::kFuse:
+        break;
+    }
+    a.result = filter_.apply(d.proposal.measurement, d.proposal.gate_chi2, d.proposal.movable);
+    a.status = statusOf(a.result);
+    status.noteUpdate(time_s, d.proposal, a.result);
+    return a;
   }
+  /// apply() for a map aid: a fused correction is told to the map (MapAid::noteCorrection).
   template <int M>
-  UpdateResult applyMapProposal(const Proposal<M>& p);
+  Applied applyMap(AidStatus& status, double time_s, const AidDecision<M>& d,
+                   const Applied* verdict = nullptr);
   void alignFromGps(double time_s, const EastNorth& fix, double sigma_m);
   void startFromAlignment(const AlignmentSolution& sol);
   void fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad, bool position_rejected);
@@ -176,6 +224,7 @@ class Engine {
   CompassAid compass_;
   GpsAid gps_;
   HeadingAlignment alignment_;
+  AidStatus alignment_status_;  ///< the heading from the GPS motion (alignFromGps)
   SignCheck sign_check_;
   StandstillDetector standstill_;
   DistanceCheck distance_check_;

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/fix_consensus.hpp"
 #include "nav/fusion/gps_motion_check.hpp"
 #include "nav/fusion/measurement_status.hpp"
@@ -85,34 +86,40 @@ class GpsAid {
  public:
   explicit GpsAid(const GpsConfig& cfg) : cfg_(cfg), consensus_(cfg.consensus) {}
 
-  struct PositionStep {
-    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
-    std::optional<Proposal<2>> proposal;
-  };
-  /// A fix at `fix` (local frame, already moved to now if it came late) with its 1-sigma.
-  /// Starts the position at the first fix.
-  PositionStep proposePosition(double time_s, const EastNorth& fix, const gps::FixSigma& sigma,
-                               NavFilter& filter);
-  /// The filter's verdict on the proposal `m` for the fix at `time_s`; resets the position
-  /// after too many rejections in a row, unless they are a receiver's jump (GpsJumpConfig).
-  MeasurementStatus recordPosition(double time_s, const EastNorth& fix, const Measurement<2>& m,
-                                   const UpdateResult& r, NavFilter& filter);
+  /// A fix at `fix` (local frame, already moved to now if it came late) with its 1-sigma:
+  /// refused (not a number), the start of the position (none yet, or no heading to dead
+  /// reckon with), or a proposal. Sets `gps_bias_var_m2` to the level the receiver's
+  /// correlated error now has (it follows the fixes' sigma): the engine gives it to the filter
+  /// (NavFilter::setGpsBiasVariance) before it applies the decision.
+  AidDecision<2> proposePosition(double time_s, const EastNorth& fix, const gps::FixSigma& sigma,
+                                 const NavFilter& filter, double& gps_bias_var_m2);
+  /// The filter's verdict on the last position proposal: nothing more, or, after too many
+  /// rejections in a row that are no receiver's jump (GpsJumpConfig), the position started
+  /// again at that fix.
+  AidDecision<2> afterPositionUpdate(double time_s, const UpdateResult& r,
+                                     const NavFilter& filter);
 
-  struct CourseStep {
-    MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
-    std::optional<Proposal<1>> proposal;
-    bool heading_restarted = false;  ///< the heading was restarted from this course
-  };
-  /// The course over ground (deg) at `speed_mps`; + 180 deg in reverse.
-  CourseStep proposeCourse(double course_deg, double speed_mps, bool reverse, NavFilter& filter,
-                           HeadingSource source);
-  /// The filter's verdict; restarts the heading after too many rejections in a row.
-  CourseStep recordCourse(const UpdateResult& r, NavFilter& filter);
+  /// The course over ground (deg) at `speed_mps`; + 180 deg in reverse: nothing (too slow, not
+  /// a number, off), the start of the heading (none yet, or a compass-only heading the course
+  /// contradicts), or a proposal.
+  AidDecision<1> proposeCourse(double course_deg, double speed_mps, bool reverse,
+                               const NavFilter& filter, HeadingSource source);
+  /// The filter's verdict; after too many rejections in a row, the heading restarted from the
+  /// course.
+  AidDecision<1> afterCourseUpdate(const UpdateResult& r, const NavFilter& filter);
 
   /// GPS speed against the speedometer's reading at the same instant.
-  std::optional<Proposal<1>> proposeSpeed(double gps_speed_mps, double measured_speed_mps,
-                                          const NavFilter& filter) const;
-  void recordSpeed(const UpdateResult& r);
+  AidDecision<1> proposeSpeed(double gps_speed_mps, double measured_speed_mps,
+                              const NavFilter& filter) const;
+  void afterSpeedUpdate(const UpdateResult& r);
+
+  /// The status records of the three measurements a fix gives (aid_decision.hpp).
+  AidStatus& positionStatus() { return position_status_; }
+  AidStatus& courseStatus() { return course_status_; }
+  AidStatus& speedStatus() { return speed_status_; }
+  const AidStatus& positionStatus() const { return position_status_; }
+  const AidStatus& courseStatus() const { return course_status_; }
+  const AidStatus& speedStatus() const { return speed_status_; }
 
   /// The consensus's verdict on a fix at `fix` (local frame) whose dead-reckoned position is
   /// `dead_reckoned` (the path integrated along the filter's heading, never corrected). With
@@ -122,13 +129,13 @@ class GpsAid {
   /// `f` with its speed and course removed where its fixes' motion contradicts them (counted):
   /// what the rest of the engine is given.
   GpsFix screenMotion(const GpsFix& f, const gps::FixSigma& sigma);
-  /// A refused fix: counted.
-  MeasurementStatus refuse() {
+  /// A fix the consensus refused: counted.
+  AidDecision<2> refuseInconsistent() {
     ++counters_.refused_inconsistent;
-    return MeasurementStatus::kRejectedInconsistent;
+    return AidDecision<2>::refuse(MeasurementStatus::kRejectedInconsistent);
   }
-  /// The position starts again at this fix (the ones it was built on were wrong).
-  MeasurementStatus restartPosition(const EastNorth& fix, NavFilter& filter);
+  /// The position starts again at the last proposed fix (the ones it was built on were wrong).
+  AidDecision<2> restartPosition(const NavFilter& filter);
   /// The dead-reckoned path lost its thread (a time jump, the heading started again).
   void forgetConsensus() { consensus_.reset(); }
   /// Verdicts a replay applies instead of the consensus's (the hindsight of an earlier pass),
@@ -166,6 +173,9 @@ class GpsAid {
   int course_rejections_ = 0;
   double pending_course_rad_ = 0.0;  ///< the course of the last proposal (for a restart)
   double pending_course_sd_rad_ = 0.0;
+  EastNorth pending_fix_;  ///< the fix of the last position proposal (for a restart)
+  double pending_offset_m_ = 0.0;  ///< its innovation's length
+  AidStatus position_status_, course_status_, speed_status_;
   bool have_bias_level_ = false;
   FixConsensus consensus_;
   GpsMotionCheck motion_check_;

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
@@ -48,10 +49,13 @@ class JunctionTurnAid {
   void noteCorrection(const Eigen::Vector2d& delta) { corrections_ += delta; }
   /// Every matcher epoch, confident or not: a pending turn waits only so long.
   void onEpoch();
-  std::optional<Proposal<2>> propose(const MapEpoch& epoch, const NavFilter& filter) const;
-  void record(const UpdateResult& r);
+  AidDecision<2> propose(const MapEpoch& epoch, const NavFilter& filter) const;
+  /// The filter's verdict on the last proposal: a fused turn is done with.
+  void afterUpdate(const UpdateResult& r);
   void reset();
-  const AidRecord& outcomes() const { return record_; }
+  /// The status record (aid_decision.hpp), kept by the engine as it applies the decisions.
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
   std::size_t turnsDetected() const { return turns_detected_; }
   const JunctionTurnConfig& config() const { return cfg_; }
 
@@ -70,7 +74,7 @@ class JunctionTurnAid {
     int epochs = 0;
   } pending_;
   Eigen::Vector2d corrections_ = Eigen::Vector2d::Zero();  ///< sum of map corrections
-  AidRecord record_;
+  AidStatus status_;
   std::size_t turns_detected_ = 0;
 };
 

@@ -8,6 +8,7 @@
 /// Real-time rules: fixed sizes, no allocation, no exceptions.
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -37,6 +38,10 @@ enum class UpdateOutcome : std::uint8_t {
 struct UpdateResult {
   UpdateOutcome outcome = UpdateOutcome::kRejectedSingular;
   double nis = std::numeric_limits<double>::quiet_NaN();  ///< y^T S^-1 y
+  /// The diagonal of S = H P H^T + R (its first three; NaN where the update did not get so far).
+  std::array<double, 3> innovation_variance{std::numeric_limits<double>::quiet_NaN(),
+                                            std::numeric_limits<double>::quiet_NaN(),
+                                            std::numeric_limits<double>::quiet_NaN()};
   bool fused() const { return outcome == UpdateOutcome::kFused; }
 };
 
@@ -117,6 +122,7 @@ UpdateResult kalmanUpdate(NavVector& x, NavMatrix& P, const Measurement<M>& m, d
   if (!m.innovation.allFinite() || !m.H.allFinite() || !m.R.allFinite()) return r;
   const NavJacobian<M> HP = detail::timesCovariance<M>(m.H, P);
   const Eigen::Matrix<double, M, M> S = detail::timesJacobianTransposed<M>(HP, m.H) + m.R;
+  for (int i = 0; i < M && i < 3; ++i) r.innovation_variance[i] = S(i, i);
   Eigen::Matrix<double, M, M> S_inv;
   if (!detail::invertSymmetric<M>(S, S_inv)) return r;
   r.nis = m.innovation.dot(S_inv * m.innovation);

@@ -32,6 +32,10 @@ const char* compassStatusName(MeasurementStatus s);
 /// `invalid`, `ignored`.
 const char* gpsStatusName(MeasurementStatus s);
 
+/// The one word of an aid's status record (--json's `aids`): `fused`, `calibration`,
+/// `started`, `gated`, `magnitude`, `disturbed`, `held`, `invalid`, `inconsistent`, `none`.
+const char* measurementStatusName(MeasurementStatus s);
+
 /// A measurement an aid proposes; the engine applies it through NavFilter::apply.
 template <int M>
 struct Proposal {

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/kalman_update.hpp"
 #include "nav/fusion/process_model.hpp"
 
@@ -38,37 +39,18 @@ class NavFilter {
     return r;
   }
 
+  /// Starts (or restarts) states: the one way an aid's decision changes the filter's states
+  /// other than by a measurement (aid_decision.hpp; the builders are in state_starts.hpp).
+  void start(const StateStart& s);
   /// Starts (or restarts) the heading at `theta_rad` with variance `var_rad2`, uncorrelated.
   void startHeading(double theta_rad, double var_rad2);
-  /// Starts the heading from a measurement of the course (the motion's direction, theta +
-  /// delta) of variance `var_rad2`.
-  void startHeadingFromCourse(double course_rad, double var_rad2);
-  /// Starts states `idx` at `values` with covariance `cov` (their other covariances zero).
-  template <int K>
-  void startStates(const std::array<NavIndex, K>& idx, const Eigen::Matrix<double, K, 1>& values,
-                   const Eigen::Matrix<double, K, K>& cov) {
-    for (int a = 0; a < K; ++a) {
-      P_.row(idx[a]).setZero();
-      P_.col(idx[a]).setZero();
-    }
-    for (int a = 0; a < K; ++a) {
-      x_(idx[a]) = values(a);
-      for (int b = 0; b < K; ++b) P_(idx[a], idx[b]) = cov(a, b);
-    }
-    clampState();
-  }
   /// Starts the position at (east, north), sd `sd_m` per axis, independent of the GPS error
   /// (a given start); the GPS error states start at their stationary variance.
   void startPosition(double east_m, double north_m, double sd_m);
-  /// Starts the position at a GPS fix whose white noise has variance `white_var_m2`: its error
-  /// is that noise plus the receiver's correlated error c, so P_pp = white + var(c) and
-  /// P_pc = -var(c) (the next fix, sharing c, constrains the motion, not the place).
-  void startPositionFromFix(double east_m, double north_m, double white_var_m2);
-  /// Marks the compass calibration states live (their values and covariance set by the caller).
-  void activateCompass() { active_.compass = true; }
+  /// Stops the compass calibration states (their covariance dropped).
   void deactivateCompass();
-  /// Sets one state's variance, forgetting its correlations (e.g. reopening a calibration).
-  void reopenState(NavIndex i, double var);
+  /// Widens as an aid decided (aid_decision.hpp).
+  void widen(const Widening& w);
   /// Adds `var` to one state's variance (e.g. a time jump widening the heading).
   void widen(NavIndex i, double var);
   /// The bias was wrong by about sqrt(`var`) over the last `span_s` seconds, more than its model

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
@@ -34,21 +35,24 @@ class RoadHeadingAid {
  public:
   explicit RoadHeadingAid(const RoadHeadingConfig& cfg) : cfg_(cfg) {}
   /// The road's heading, if the road and the car are straight here.
-  std::optional<Proposal<1>> propose(const MapEpoch& epoch, const NavFilter& filter) const;
-  /// The filter's verdict. Returns the heading variance (rad^2) to add before offering the same
-  /// road heading once more, when the filter looks overconfident.
-  std::optional<double> record(const UpdateResult& r, const MapEpoch& epoch,
-                               const NavFilter& filter);
+  AidDecision<1> propose(const MapEpoch& epoch, const NavFilter& filter);
+  /// The filter's verdict on the last proposal. When the filter looks overconfident: its
+  /// heading widened by the disagreement and the same road heading offered once more; else
+  /// nothing.
+  AidDecision<1> afterUpdate(const UpdateResult& r, const MapEpoch& epoch,
+                             const NavFilter& filter);
   void reset();
-  const AidRecord& outcomes() const { return record_; }
-  std::size_t widenings() const { return widenings_; }
+  /// The status record (aid_decision.hpp), kept by the engine as it applies the decisions.
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
+  std::size_t widenings() const { return status_.widened_count; }
   const RoadHeadingConfig& config() const { return cfg_; }
 
  private:
   bool roadStraight(const maps::RoadNetwork& net, EdgeIndex e, double offset_m) const;
   RoadHeadingConfig cfg_;
-  AidRecord record_;
-  std::size_t widenings_ = 0;
+  AidStatus status_;
+  Proposal<1> pending_;  ///< the last proposal (offered again after a widening)
   /// The run of rejections, all on the same side; reset() assigns {}.
   struct RejectionRun {
     int in_row = 0;

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 
@@ -51,17 +52,13 @@ class StandstillDetector {
 
   /// The speed sensor's reading (or an odometer step's mean speed) at `time_s`.
   void addSpeed(double time_s, double speed_mps);
-  /// A gyro sample (rad/s, sign applied). Returns a zero-rate proposal when a still window ends.
-  std::optional<Proposal<1>> addGyro(double time_s, double yaw_rate_rad_s, const NavFilter& filter);
-  /// What to widen when the filter's bias looks overconfident: its variance (rad^2/s^2) and the
-  /// time it has been unchecked (NavFilter::widenBiasHistory).
-  struct BiasWidening {
-    double var = 0.0;
-    double span_s = 0.0;
-  };
-  /// The filter's verdict on the last proposal. Returns the widening to apply before offering
-  /// the same window once more, when the filter's bias looks overconfident.
-  std::optional<BiasWidening> record(double time_s, const UpdateResult& r, const NavFilter& filter);
+  /// A gyro sample (rad/s, sign applied). Returns a zero-rate proposal when a still window
+  /// ends (else nothing).
+  AidDecision<1> addGyro(double time_s, double yaw_rate_rad_s, const NavFilter& filter);
+  /// The filter's verdict on the last proposal. When the filter's bias looks overconfident
+  /// (still windows agree on a bias it is too sure is wrong): its bias history widened
+  /// (NavFilter::widenBiasHistory) and the same window offered once more; else nothing.
+  AidDecision<1> afterUpdate(double time_s, const UpdateResult& r, const NavFilter& filter);
   /// The car stands: the last window was still and the speed still reads zero.
   bool still(double time_s) const;
   /// The speed reads zero (for at least min_stopped_s or not).
@@ -71,6 +68,9 @@ class StandstillDetector {
   /// The clock jumped: everything starts afresh.
   void reset();
   const StandstillCounters& counters() const { return counters_; }
+  /// The zero-rate measurement's status record (aid_decision.hpp).
+  AidStatus& status() { return status_; }
+  const AidStatus& status() const { return status_; }
 
  private:
   void restartWindow(double time_s);
@@ -88,6 +88,8 @@ class StandstillDetector {
   std::optional<std::pair<double, double>> rejected_;  ///< mean and sd of a rejected window
   std::optional<double> last_fused_s_;                 ///< the last fused zero-rate window
   StandstillCounters counters_;
+  AidStatus status_;
+  Proposal<1> pending_;  ///< the last proposal (offered again after a widening)
 };
 
 }  // namespace nav::fusion
