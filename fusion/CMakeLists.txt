@@ -41,7 +41,10 @@ add_library(nav_fusion
   src/drive_session.cpp
   src/measurement_status.cpp
   src/aid_status.cpp
-  src/state_starts.cpp)
+  src/state_starts.cpp
+  src/gyro_clock.cpp
+  src/distance_source.cpp
+  src/frame_keeper.cpp)
 add_library(nav::fusion ALIAS nav_fusion)
 target_include_directories(nav_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nav_fusion PUBLIC nav::core nav::gps nav::mapmatch Eigen3::Eigen)

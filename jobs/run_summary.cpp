@@ -192,7 +192,8 @@ nlohmann::json aidJson(const fusion::AidStatus& a, double first_s) {
 
 nlohmann::json aidsJson(const fusion::AidStatuses& aids, double first_s) {
   nlohmann::json j = nlohmann::json::object();
-  aids.forEach([&](const char* name, const fusion::AidStatus& a) { j[name] = aidJson(a, first_s); });
+  aids.forEach(
+      [&](const char* name, const fusion::AidStatus& a) { j[name] = aidJson(a, first_s); });
   return j;
 }
 

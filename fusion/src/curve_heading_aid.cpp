@@ -37,8 +37,7 @@ Chord chordOf(const maps::RoadNetwork& net, EdgeIndex e, double from_m, double t
 
 }  // namespace
 
-AidDecision<1> CurveHeadingAid::propose(const MapEpoch& epoch,
-                                                    const NavFilter& filter) const {
+AidDecision<1> CurveHeadingAid::propose(const MapEpoch& epoch, const NavFilter& filter) const {
   const double d = epoch.epoch_distance_m;
   const mapmatch::OnlineMatch& m = epoch.match;
   if (!cfg_.enabled || epoch.reverse || !epoch.epoch_turn_known || d < cfg_.min_distance_m ||

@@ -8,39 +8,45 @@
 
 namespace nav::fusion {
 
+namespace {
+
+std::optional<LocalFrame> mapFrame(const maps::RoadNetwork* map) {
+  if (!map) return std::nullopt;
+  return map->frame();
+}
+
+}  // namespace
+
 Engine::Engine(const EngineConfig& cfg, const maps::RoadNetwork* map)
     : cfg_(cfg),
       filter_(cfg.process()),
+      clock_(cfg.time, cfg.gyro.max_step_s),
+      distance_(cfg.distance, cfg.time, cfg.limits),
+      frames_(cfg.frame, cfg.declination_deg, mapFrame(map)),
       compass_(cfg.compass, cfg.declination_deg),
       gps_(cfg.gps),
       alignment_(cfg.alignment),
       sign_check_(cfg.sign_check),
-      standstill_(cfg.standstill, cfg.gyro.noise_dps),
-      distance_check_(cfg.distance),
-      declination_deg_(cfg.declination_deg) {
-  if (map) {
-    frame_.emplace(map->frame());
-    map_frame_ = true;
-    map_aid_.emplace(*map, cfg.map);
-  }
+      standstill_(cfg.standstill, cfg.gyro.noise_dps) {
+  if (map) map_aid_.emplace(*map, cfg.map);
 }
 
 bool Engine::stale(double time_s, double max_age_s) {
-  if (!last_gyro_time_s_ || time_s >= *last_gyro_time_s_ - max_age_s) return false;
+  if (!clock_.stale(time_s, max_age_s)) return false;
   ++counters_.stale;
   return true;
 }
 
-void Engine::onTimeJump(double gap_s) {
+void Engine::onTimeJump(double gap_s, double was_at_s) {
   ++counters_.time_jumps;
   const TimeConfig& tc = cfg_.time;
-  const bool was_moving = standstill_.moving(*last_gyro_time_s_);
+  const bool was_moving = standstill_.moving(was_at_s);
   // Backwards the length is unknown: take the shortest gap that counts as a jump.
   const double gap = gap_s > 0.0 ? gap_s : tc.max_time_jump_s;
   double heading_sd_deg = 0.0;
   if (was_moving) {
     heading_sd_deg = std::min(tc.jump_turn_rate_dps * gap, tc.jump_max_heading_sd_deg);
-    filter_.widenPosition(std::pow(speed_mps_ * filter_.state()(kOdoScale) * gap, 2));
+    filter_.widenPosition(std::pow(distance_.speedMps() * filter_.state()(kOdoScale) * gap, 2));
   } else {
     // Standing: only the error of the bias estimate turns the heading over the gap.
     const double bias_sd_dps = radToDeg(std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
@@ -53,56 +59,36 @@ void Engine::onTimeJump(double gap_s) {
   gps_.forgetTimers();
   gps_.forgetConsensus();
   standstill_.reset();
-  distance_check_.reset();
+  distance_.onTimeJump();
   alignment_.reset();
   sign_check_.reset();
   history_.clear();
   if (map_aid_) map_aid_->resetClock();
   if (recorder_) recorder_->chainBreak();
-  pending_odometer_m_ = 0.0;
-  speed_time_s_.reset();  // the last speed belongs to the old time
-  last_odometer_time_s_.reset();
-}
-
-void Engine::ensureFrame(const LatLon& p) {
-  if (!frame_) frame_.emplace(p);  // once per drive (and at re-centring), not per sample
 }
 
 void Engine::setDeclinationDeg(double d) {
-  declination_deg_ = d;
-  compass_.setDeclinationDeg(d - radToDeg(grid_.convergence_rad));
+  frames_.setDeclinationDeg(d);
+  compass_.setDeclinationDeg(frames_.compassDeclinationDeg());
 }
 
 void Engine::updateGrid(bool force) {
-  if (!frame_ || !filter_.positionKnown()) return;
+  if (!filter_.positionKnown()) return;
   const EastNorth here{filter_.state()(kEast), filter_.state()(kNorth)};
-  if (!force && grid_known_ &&
-      std::hypot(here.east_m - grid_at_.east_m, here.north_m - grid_at_.north_m) <
-          cfg_.frame.grid_update_distance_m) {
-    return;
-  }
-  const GridDistortion now = frame_->distortionAt(here);
-  // grid heading = true heading - convergence: the same true heading under the new convergence.
-  // Before the first look-up the heading was a true one (convergence taken as zero).
-  filter_.turnHeading(grid_.convergence_rad - now.convergence_rad);
-  grid_ = now;
-  grid_at_ = here;
-  grid_known_ = true;
-  compass_.setDeclinationDeg(declination_deg_ - radToDeg(grid_.convergence_rad));
+  const std::optional<double> turn = frames_.updateGrid(here, force);
+  if (!turn) return;
+  filter_.turnHeading(*turn);
+  compass_.setDeclinationDeg(frames_.compassDeclinationDeg());
 }
 
 void Engine::maybeRecentre() {
-  if (map_frame_ || !frame_ || !filter_.positionKnown()) return;
+  if (!filter_.positionKnown()) return;
   const NavVector& x = filter_.state();
-  if (std::hypot(x(kEast), x(kNorth)) < cfg_.frame.recentre_distance_m) return;
-  // The new origin is the car: every position moves by minus the car's, and the heading turns
-  // by the old plane's convergence here (the new one's is zero at its origin).
-  const LatLon here = frame_->reverse({x(kEast), x(kNorth)});
-  const double de = -x(kEast), dn = -x(kNorth);
-  filter_.shiftPosition(de, dn);
-  history_.shift(de, dn);
-  dr_ += Eigen::Vector2d(de, dn);
-  frame_.emplace(here);
+  const std::optional<Eigen::Vector2d> shift = frames_.recentre({x(kEast), x(kNorth)});
+  if (!shift) return;
+  filter_.shiftPosition(shift->x(), shift->y());
+  history_.shift(shift->x(), shift->y());
+  travel_.dead_reckoned += *shift;
   updateGrid(true);
   alignment_.reset();
   sign_check_.reset();
@@ -111,45 +97,23 @@ void Engine::maybeRecentre() {
 }
 
 void Engine::setStart(const LatLon& p, std::optional<double> heading_deg) {
-  ensureFrame(p);
-  const EastNorth e = frame_->forward(p);
+  frames_.ensure(p);
+  const EastNorth e = frames_.frame()->forward(p);
   filter_.startPosition(e.east_m, e.north_m, cfg_.start.position_sd_m);
   source_ = PositionSource::kDeadReckoning;
   updateGrid(true);
   if (heading_deg) {
     filter_.startHeading(gridFromTrueRad(degToRad(*heading_deg)),
                          std::pow(degToRad(cfg_.start.heading_sd_deg), 2));
-    heading_source_ = HeadingSource::kExternal;
-    noteHeadingStart(last_gyro_time_s_.value_or(0.0), HeadingOrigin::kStart);
+    heading_.source = HeadingSource::kExternal;
+    noteHeadingStart(clock_.now().value_or(0.0), HeadingOrigin::kStart);
   }
 }
 
 void Engine::noteHeadingStart(double time_s, HeadingOrigin origin) {
-  if (heading_started_s_) return;
-  heading_started_s_ = time_s;
-  heading_origin_ = origin;
-}
-
-double Engine::sensorDistance(double time_s, double dt_s) {
-  if (have_odometer_) {
-    const double d = pending_odometer_m_;
-    pending_odometer_m_ = 0.0;
-    return d;
-  }
-  if (speed_time_s_ && time_s - *speed_time_s_ <= cfg_.time.speed_timeout_s) {
-    return speed_mps_ * dt_s * (reverse_ ? -1.0 : 1.0);
-  }
-  return 0.0;
-}
-
-double Engine::takeDistance(double time_s, double dt_s) {
-  const double d = sensorDistance(time_s, dt_s);
-  distance_check_.addSensorDistance(d);
-  if (!distance_check_.stuck()) return d;
-  // The sensor is stuck: the GPS speed gives the true distance (the filter scales the
-  // measured one by the odometer scale, so it is divided by it here).
-  return distance_check_.distanceFromGps(time_s, dt_s) * (reverse_ ? -1.0 : 1.0) /
-         filter_.state()(kOdoScale);
+  if (heading_.started_s) return;
+  heading_.started_s = time_s;
+  heading_.origin = origin;
 }
 
 void Engine::pushGyro(const GyroSample& s) {
@@ -157,50 +121,37 @@ void Engine::pushGyro(const GyroSample& s) {
     ++counters_.gyro_invalid;
     return;
   }
-  if (last_gyro_time_s_ && s.time_s < *last_gyro_time_s_ &&
-      s.time_s >= *last_gyro_time_s_ - cfg_.time.max_disorder_s) {
+  const ClockStep t = clock_.gyro(s.time_s);
+  if (t.kind == ClockStep::Kind::kOutOfOrder) {
     ++counters_.gyro_out_of_order;
     return;
   }
   ++counters_.gyro;
-  const double dt = last_gyro_time_s_ ? s.time_s - *last_gyro_time_s_ : 0.0;
-  if (dt > cfg_.time.max_time_jump_s || dt < 0.0) {
-    onTimeJump(dt);  // nothing is integrated over it
-    last_gyro_time_s_ = s.time_s;
+  if (t.kind == ClockStep::Kind::kJump) {
+    onTimeJump(t.dt_s, t.previous_s);  // nothing is integrated over it
     return;
   }
-  last_gyro_time_s_ = s.time_s;
-  bridging_gyro_gap_ = false;
-  if (dt > 0.0 && dt <= cfg_.gyro.max_step_s) {
-    gyro_interval_s_ = gyro_interval_s_ > 0.0 ? 0.9 * gyro_interval_s_ + 0.1 * dt : dt;
-  }
-  integrateGyro(s.time_s, dt, degToRad(cfg_.gyro_sign * s.yaw_rate_dps));
+  integrateGyro(s.time_s, t.dt_s, degToRad(cfg_.gyro_sign * s.yaw_rate_dps));
 }
 
 bool Engine::bridgeGyroGap(double time_s) {
-  if (!last_gyro_time_s_ || !std::isfinite(time_s)) return false;
-  const double dt = time_s - *last_gyro_time_s_;
-  if (dt <= 0.0) return bridging_gyro_gap_;
-  if (dt > cfg_.time.max_time_jump_s) {
-    // The clock jumped (during the gap too): nothing is integrated over it, as for the gyro.
-    if (!bridging_gyro_gap_) return false;
-    onTimeJump(dt);
-    last_gyro_time_s_ = time_s;
-    return true;
+  const ClockStep t = clock_.bridge(time_s);
+  switch (t.kind) {
+    case ClockStep::Kind::kJump:
+      onTimeJump(t.dt_s, t.previous_s);
+      return true;
+    case ClockStep::Kind::kStep:
+      ++counters_.gyro_bridged_steps;
+      predictTurnUnknown(time_s, t.dt_s);
+      afterMeasurements(time_s);
+      return true;
+    case ClockStep::Kind::kNone:
+      return clock_.bridging();
+    case ClockStep::Kind::kInvalid:
+    case ClockStep::Kind::kOutOfOrder:
+      break;
   }
-  if (!bridging_gyro_gap_) {
-    // A slower sensor between two gyro samples, or a gap the clock treats as a jump.
-    const double late_after_s =
-        gyro_interval_s_ > 0.0 ? 1.5 * gyro_interval_s_ : cfg_.gyro.max_step_s;
-    if (dt < late_after_s) return false;
-    bridging_gyro_gap_ = true;
-    ++counters_.gyro_gaps_bridged;
-  }
-  ++counters_.gyro_bridged_steps;
-  last_gyro_time_s_ = time_s;
-  predictTurnUnknown(time_s, dt);
-  afterMeasurements(time_s);
-  return true;
+  return false;
 }
 
 void Engine::predictTurnUnknown(double time_s, double dt) {
@@ -216,26 +167,23 @@ void Engine::predictTurnUnknown(double time_s, double dt) {
 }
 
 bool Engine::predictWithoutGyro(double time_s) {
-  if (!std::isfinite(time_s)) return false;
-  if (!last_gyro_time_s_) {
-    last_gyro_time_s_ = time_s;
-    ++counters_.steps_without_gyro;
-    return true;
-  }
-  const double dt = time_s - *last_gyro_time_s_;
-  if (dt < 0.0 && dt >= -cfg_.time.max_disorder_s) {
-    ++counters_.stale;
-    return false;
+  const ClockStep t = clock_.withoutGyro(time_s);
+  switch (t.kind) {
+    case ClockStep::Kind::kInvalid:
+      return false;
+    case ClockStep::Kind::kOutOfOrder:
+      ++counters_.stale;
+      return false;
+    case ClockStep::Kind::kNone:
+      break;
+    case ClockStep::Kind::kJump:
+      onTimeJump(t.dt_s, t.previous_s);  // nothing is integrated over it
+      break;
+    case ClockStep::Kind::kStep:
+      predictTurnUnknown(time_s, t.dt_s);
+      break;
   }
   ++counters_.steps_without_gyro;
-  if (dt == 0.0) return true;
-  if (dt > cfg_.time.max_time_jump_s || dt < 0.0) {
-    onTimeJump(dt);  // nothing is integrated over it
-    last_gyro_time_s_ = time_s;
-    return true;
-  }
-  last_gyro_time_s_ = time_s;
-  predictTurnUnknown(time_s, dt);
   return true;
 }
 
@@ -244,7 +192,7 @@ void Engine::afterSamplesWithoutGyro(double time_s) { afterMeasurements(time_s);
 void Engine::predictStep(double time_s, const MotionStep& step) {
   if (step.dt_s > 0.0) {
     MotionStep in_plane = step;
-    in_plane.plane_scale = grid_.scale;
+    in_plane.plane_scale = frames_.grid().scale;
     if (recorder_) recorder_->beforePredict(filter_);
     filter_.predict(in_plane);
     if (recorder_) recorder_->afterPredict(time_s, in_plane, filter_);
@@ -298,15 +246,15 @@ void Engine::integrateGyro(double time_s, double dt_s, double rate_rad_s) {
 void Engine::afterMotion(double time_s, const MotionStep& step) {
   const double turn = filter_.lastPropagation().turn_rad;
   const double true_distance = step.distance_m * filter_.state()(kOdoScale);
-  last_step_distance_m_ = true_distance;
-  distance_m_ += std::abs(true_distance);
+  travel_.last_step_m = true_distance;
+  travel_.distance_m += std::abs(true_distance);
   if (filter_.headingKnown()) {
     // The dead-reckoned path: the filter's heading, never a fix's position.
     const double theta = filter_.state()(kTheta);
-    dr_ += true_distance * grid_.scale * Eigen::Vector2d(std::sin(theta), std::cos(theta));
-    dr_travelled_m_ += std::abs(true_distance);
+    travel_.dead_reckoned +=
+        true_distance * frames_.grid().scale * Eigen::Vector2d(std::sin(theta), std::cos(theta));
   }
-  if (heading_source_ != HeadingSource::kExternal) {
+  if (heading_.source != HeadingSource::kExternal) {
     if (alignment_.expired(time_s)) alignment_.reset();
     alignment_.addMotion(time_s, turn, true_distance);
   }
@@ -329,10 +277,10 @@ void Engine::pushCompass(const CompassSample& s) {
   const bool had_heading = filter_.headingKnown();
   AidStatus& status = compass_.status();
   const AidDecision<2> d =
-      compass_.propose(s.time_s, z, filter_, heading_source_ == HeadingSource::kExternal,
+      compass_.propose(s.time_s, z, filter_, heading_.source == HeadingSource::kExternal,
                        standstill_.speedZero(s.time_s));
   if (!had_heading && filter_.headingKnown()) {
-    heading_source_ = HeadingSource::kCompass;
+    heading_.source = HeadingSource::kCompass;
     noteHeadingStart(s.time_s, HeadingOrigin::kCompass);
   }
   Applied a = apply(status, s.time_s, d);
@@ -351,21 +299,10 @@ void Engine::pushSpeed(const SpeedSample& s) {
   }
   if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
   ++counters_.speed;
-  speed_mps_ = s.speed_mps;
-  speed_time_s_ = s.time_s;
-  reverse_ = s.reverse;
-  if (!have_odometer_) standstill_.addSpeed(s.time_s, speedForStandstill(s.time_s, s.speed_mps));
-}
-
-bool Engine::implausibleOdometerStep(const OdometerSample& s) const {
-  const double step = s.odometer_m - last_odometer_m_;
-  if (step < 0.0) return true;
-  const double dt = last_odometer_time_s_ ? std::max(s.time_s - *last_odometer_time_s_, 0.0) : 0.0;
-  return step > cfg_.limits.max_speed_mps * dt + cfg_.distance.odometer_step_margin_m;
-}
-
-double Engine::speedForStandstill(double time_s, double sensor_speed_mps) const {
-  return distance_check_.gpsSpeedWhileStuck(time_s).value_or(sensor_speed_mps);
+  distance_.addSpeed(s);
+  if (!distance_.haveOdometer()) {
+    standstill_.addSpeed(s.time_s, distance_.speedForStandstill(s.time_s, s.speed_mps));
+  }
 }
 
 void Engine::pushOdometer(const OdometerSample& s) {
@@ -374,27 +311,15 @@ void Engine::pushOdometer(const OdometerSample& s) {
     return;
   }
   if (stale(s.time_s, cfg_.time.max_disorder_s)) return;
-  if (have_odometer_ && implausibleOdometerStep(s)) {
-    // Backwards (a reset counter) or further than the car can drive: not driven. The count
-    // starts again from this reading.
+  const DistanceSource::OdometerStep step = distance_.addOdometer(s);
+  if (step.refused) {
     ++counters_.odometer_invalid;
-    last_odometer_m_ = s.odometer_m;
-    last_odometer_time_s_ = s.time_s;
     return;
   }
   ++counters_.odometer;
-  if (have_odometer_) {
-    const double step = s.odometer_m - last_odometer_m_;
-    pending_odometer_m_ += step * (s.reverse ? -1.0 : 1.0);
-    if (last_odometer_time_s_ && s.time_s > *last_odometer_time_s_) {
-      const double speed = step / (s.time_s - *last_odometer_time_s_);
-      standstill_.addSpeed(s.time_s, speedForStandstill(s.time_s, speed));
-    }
+  if (step.speed_mps) {
+    standstill_.addSpeed(s.time_s, distance_.speedForStandstill(s.time_s, *step.speed_mps));
   }
-  last_odometer_m_ = s.odometer_m;
-  last_odometer_time_s_ = s.time_s;
-  have_odometer_ = true;
-  reverse_ = s.reverse;
 }
 
 }  // namespace nav::fusion

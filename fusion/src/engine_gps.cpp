@@ -20,25 +20,23 @@ void Engine::pushGps(const GpsFix& raw) {
   // Before the position's verdict: a stuck distance sensor makes the fixes look wrong. Found
   // stuck now, the dead reckoning since it stuck was wrong, not the fixes: the position starts
   // again at the next trusted fix (the receiver's error state would otherwise keep the gap).
-  const std::size_t stuck_before = distance_check_.episodes();
-  distance_check_.addGpsSpeed(f.time_s, f.speed_mps);
-  if (distance_check_.episodes() > stuck_before) restart_position_ = true;
-  ensureFrame({f.lat_deg, f.lon_deg});
+  if (distance_.addGpsSpeed(f.time_s, f.speed_mps)) restart_position_ = true;
+  frames_.ensure({f.lat_deg, f.lon_deg});
   const gps::FixSigma fix_sigma = gps::fixSigma(f, cfg_.gps.quality);
   const double sigma = fix_sigma.sigma_m;
   // A late fix: move it by what the car has done since its time.
   Eigen::Vector2d moved_since = Eigen::Vector2d::Zero();
   double turned_since = 0.0;
-  if (last_gyro_time_s_ && f.time_s < *last_gyro_time_s_ && filter_.positionKnown()) {
+  if (clock_.now() && f.time_s < *clock_.now() && filter_.positionKnown()) {
     if (const auto then = history_.at(f.time_s)) {
       const NavVector& x = filter_.state();
       moved_since = Eigen::Vector2d(x(kEast), x(kNorth)) - then->position;
       turned_since = wrapPi(x(kTheta) - then->heading_rad);
     }
   }
-  const EastNorth at_fix = frame_->forward({f.lat_deg, f.lon_deg});
+  const EastNorth at_fix = frames_.frame()->forward({f.lat_deg, f.lon_deg});
   const EastNorth fix{at_fix.east_m + moved_since.x(), at_fix.north_m + moved_since.y()};
-  const double t = last_gyro_time_s_.value_or(f.time_s);
+  const double t = clock_.now().value_or(f.time_s);
   const MeasurementStatus st = fusePosition(f, fix, fix_sigma);
   sample_status_.gps = st;
   updateGrid(false);
@@ -51,7 +49,7 @@ void Engine::pushGps(const GpsFix& raw) {
   // heading; its course and speed (the receiver's Doppler) still may be used.
   sign_check_.addFix(t, fix, sigma, std::sqrt(filter_.covariance()(kGyroBias, kGyroBias)));
   if (st != MeasurementStatus::kRejectedInconsistent &&
-      heading_source_ != HeadingSource::kExternal) {
+      heading_.source != HeadingSource::kExternal) {
     alignFromGps(t, fix, sigma);
   }
   fuseGpsMotionAndCourse(f, turned_since, st == MeasurementStatus::kRejectedGate);
@@ -79,8 +77,7 @@ MeasurementStatus Engine::fusePosition(const GpsFix& f, const EastNorth& fix,
   }
   const Applied a = apply(status, f.time_s, d);
   if (d.action != AidAction::kFuse) return a.status;
-  return apply(status, f.time_s, gps_.afterPositionUpdate(f.time_s, a.result, filter_), &a)
-      .status;
+  return apply(status, f.time_s, gps_.afterPositionUpdate(f.time_s, a.result, filter_), &a).status;
 }
 
 void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
@@ -92,7 +89,7 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
     const double course_deg = radToDeg(gridFromTrueRad(degToRad(f.course_deg)) + turned_since_rad);
     AidStatus& status = gps_.courseStatus();
     AidDecision<1> d =
-        gps_.proposeCourse(course_deg, f.speed_mps, reverse_, filter_, heading_source_);
+        gps_.proposeCourse(course_deg, f.speed_mps, distance_.reverse(), filter_, heading_.source);
     Applied a = apply(status, f.time_s, d);
     if (d.action == AidAction::kFuse) {
       d = gps_.afterCourseUpdate(a.result, filter_);
@@ -101,16 +98,14 @@ void Engine::fuseGpsMotionAndCourse(const GpsFix& f, double turned_since_rad,
     const MeasurementStatus st = a.status;
     if (d.action == AidAction::kStart && had_heading) compass_.onHeadingRestart(filter_);
     if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
-      heading_source_ = HeadingSource::kExternal;
+      heading_.source = HeadingSource::kExternal;
     }
     if (!had_heading && filter_.headingKnown()) {
-      noteHeadingStart(last_gyro_time_s_.value_or(f.time_s), HeadingOrigin::kGpsCourse);
+      noteHeadingStart(clock_.now().value_or(f.time_s), HeadingOrigin::kGpsCourse);
     }
   }
-  const bool speed_fresh =
-      speed_time_s_ && std::abs(f.time_s - *speed_time_s_) <= cfg_.time.speed_timeout_s;
-  if (speed_fresh && !have_odometer_) {
-    const AidDecision<1> d = gps_.proposeSpeed(f.speed_mps, speed_mps_, filter_);
+  if (distance_.speedFresh(f.time_s) && !distance_.haveOdometer()) {
+    const AidDecision<1> d = gps_.proposeSpeed(f.speed_mps, distance_.speedMps(), filter_);
     if (d.action == AidAction::kFuse) {
       gps_.afterSpeedUpdate(apply(gps_.speedStatus(), f.time_s, d).result);
     }
@@ -128,18 +123,18 @@ void Engine::alignFromGps(double time_s, const EastNorth& fix, double sigma_m) {
     if (y * y / s > cfg_.gps.course.gate_chi2) {
       startFromAlignment(*sol);
       compass_.onHeadingRestart(filter_);
-      ++heading_restarts_from_motion_;
+      ++heading_.restarts_from_motion;
     }
   } else {
     startFromAlignment(*sol);
     noteHeadingStart(time_s, HeadingOrigin::kGpsMotion);
   }
-  heading_source_ = HeadingSource::kExternal;
+  heading_.source = HeadingSource::kExternal;
   alignment_.reset();
 }
 
 void Engine::startFromAlignment(const AlignmentSolution& sol) {
-  apply(alignment_status_, last_gyro_time_s_.value_or(0.0),
+  apply(alignment_status_, clock_.now().value_or(0.0),
         AidDecision<1>::startStates(alignmentStart(filter_, sol)));
 }
 

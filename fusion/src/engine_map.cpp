@@ -10,10 +10,10 @@ void Engine::feedMap(double time_s) {
   if (!map_aid_ || !filter_.headingKnown() || !filter_.positionKnown()) return;
   const NavVector& x = filter_.state();
   const Propagation& p = filter_.lastPropagation();
-  map_aid_->addMotion(std::abs(last_step_distance_m_), p.turn_rad, x(kTheta),
-                      {x(kEast), x(kNorth)});
-  const auto epoch = map_aid_->step(time_s, speed_mps_ * x(kOdoScale), reverse_, filter_,
-                                    compass_.lastFusedS(), compass_.calibrated());
+  map_aid_->addMotion(std::abs(travel_.last_step_m), p.turn_rad, x(kTheta), {x(kEast), x(kNorth)});
+  const auto epoch =
+      map_aid_->step(time_s, distance_.speedMps() * x(kOdoScale), distance_.reverse(), filter_,
+                     compass_.lastFusedS(), compass_.calibrated());
   if (epoch) applyMapEpoch(*epoch);
 }
 

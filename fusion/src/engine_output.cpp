@@ -28,9 +28,10 @@ const char* headingOriginName(HeadingOrigin o) {
 Estimate Engine::estimate() const {
   const NavVector& x = filter_.state();
   Estimate e;
-  e.time_s = last_gyro_time_s_.value_or(0.0);
+  e.time_s = clock_.now().value_or(0.0);
   if (filter_.headingKnown()) {
-    e.heading_deg = wrap360Deg(radToDeg(x(kTheta) + grid_.convergence_rad));  // grid to true
+    e.heading_deg =
+        wrap360Deg(radToDeg(x(kTheta) + frames_.grid().convergence_rad));  // grid to true
     e.heading_sd_deg = radToDeg(filter_.headingSdRad());
   }
   e.gyro_bias_dps = radToDeg(x(kGyroBias));
@@ -40,9 +41,9 @@ Estimate Engine::estimate() const {
   e.mag_amp_x = x(kMagAmpX);
   e.mag_amp_y = x(kMagAmpY);
   e.odo_scale = x(kOdoScale);
-  e.speed_mps = speed_mps_ * x(kOdoScale);
-  if (filter_.positionKnown() && frame_) {
-    const LatLon p = frame_->reverse({x(kEast), x(kNorth)});
+  e.speed_mps = distance_.speedMps() * x(kOdoScale);
+  if (filter_.positionKnown() && frames_.frame()) {
+    const LatLon p = frames_.frame()->reverse({x(kEast), x(kNorth)});
     e.lat_deg = p.lat_deg;
     e.lon_deg = p.lon_deg;
     e.pos_sd_m = filter_.positionSdM();
@@ -80,15 +81,16 @@ MapDiagnostics mapDiagnostics(const MapAid& aid) {
 Diagnostics Engine::diagnostics() const {
   Diagnostics d;
   d.samples = counters_;
+  d.samples.gyro_gaps_bridged = clock_.gapsBridged();
   d.compass = compass_.counters();
   d.compass_state = compass_.calibration().state();
   d.compass_calibrated_at_s = compass_.calibration().calibratedAtS();
   d.gps = gps_.counters();
   d.gps_revised_fixes = gps_.consensus().revisedFixes();
   d.standstill = standstill_.counters();
-  d.heading_started_at_s = heading_started_s_;
-  d.heading_origin = heading_origin_;
-  d.heading_restarts_from_gps_motion = heading_restarts_from_motion_;
+  d.heading_started_at_s = heading_.started_s;
+  d.heading_origin = heading_.origin;
+  d.heading_restarts_from_gps_motion = heading_.restarts_from_motion;
   d.gyro_sign = sign_check_.gyro();
   d.gyro_sign_decided_at_s = sign_check_.gyroDecidedAtS();
   d.gyro_sign_decided_after_m = sign_check_.gyroDecidedAfterM();
@@ -96,10 +98,10 @@ Diagnostics Engine::diagnostics() const {
   d.compass_opposite_gyro = sign_check_.compassOppositeGyro();
   d.compass_axes_decided_at_s = sign_check_.compassDecidedAtS();
   if (map_aid_) d.map = mapDiagnostics(*map_aid_);
-  d.distance_m = distance_m_;
+  d.distance_m = travel_.distance_m;
   d.filter_recoveries = filter_.recoveries();
-  d.distance_sensor_stuck = distance_check_.episodes();
-  d.distance_from_gps_s = distance_check_.stuckSeconds();
+  d.distance_sensor_stuck = distance_.check().episodes();
+  d.distance_from_gps_s = distance_.check().stuckSeconds();
   d.aids.compass = compass_.status();
   d.aids.gps_position = gps_.positionStatus();
   d.aids.gps_course = gps_.courseStatus();
@@ -154,8 +156,8 @@ void Engine::restoreState(const EngineState& s) {
       StateStart::of<1>({kOdoScale}, Eigen::Matrix<double, 1, 1>(s.odo_scale),
                         Eigen::Matrix<double, 1, 1>(w.warm_odo_scale_sd * w.warm_odo_scale_sd)));
   if (s.has_position) {
-    ensureFrame({s.lat_deg, s.lon_deg});
-    const EastNorth p = frame_->forward({s.lat_deg, s.lon_deg});
+    frames_.ensure({s.lat_deg, s.lon_deg});
+    const EastNorth p = frames_.frame()->forward({s.lat_deg, s.lon_deg});
     filter_.startPosition(p.east_m, p.north_m, w.warm_position_sd_m);
     source_ = PositionSource::kDeadReckoning;
     updateGrid(true);
@@ -163,8 +165,8 @@ void Engine::restoreState(const EngineState& s) {
   if (s.has_heading) {
     filter_.startHeading(gridFromTrueRad(degToRad(s.heading_deg)),
                          std::pow(degToRad(w.warm_heading_sd_deg), 2));
-    heading_source_ = HeadingSource::kExternal;
-    noteHeadingStart(last_gyro_time_s_.value_or(0.0), HeadingOrigin::kWarm);
+    heading_.source = HeadingSource::kExternal;
+    noteHeadingStart(clock_.now().value_or(0.0), HeadingOrigin::kWarm);
   }
 }
 

@@ -31,8 +31,7 @@ std::optional<EdgeIndex> JunctionTurnAid::wayIn(const MapEpoch& epoch) const {
   return std::nullopt;
 }
 
-AidDecision<2> JunctionTurnAid::propose(const MapEpoch& epoch,
-                                                    const NavFilter& filter) const {
+AidDecision<2> JunctionTurnAid::propose(const MapEpoch& epoch, const NavFilter& filter) const {
   (void)filter;
   if (!active_ || !pending_.turn || !epoch.gps_quiet || epoch.reverse || epoch.history.count < 2) {
     return AidDecision<2>::none();

@@ -179,8 +179,8 @@ TEST(CompassAid, GivenACalibratedCompassWhenReadingsComeThenItProposesThemAndRef
   const AidDecision<2> d = aid.propose(0.0, readingAt(62.0), f, false);
   ASSERT_EQ(d.action, AidAction::kFuse);
   EXPECT_DOUBLE_EQ(d.proposal.gate_chi2, CompassConfig{}.gate_chi2);
-  const Eigen::Vector2d along = kField * degToRad(2.0) *
-                                Eigen::Vector2d(-std::sin(degToRad(61.0)), std::cos(degToRad(61.0)));
+  const Eigen::Vector2d along =
+      kField * degToRad(2.0) * Eigen::Vector2d(-std::sin(degToRad(61.0)), std::cos(degToRad(61.0)));
   EXPECT_NEAR(d.proposal.measurement.innovation(0), along.x(), 0.02);
   EXPECT_NEAR(d.proposal.measurement.innovation(1), along.y(), 0.02);
   // AND a reading suddenly twice as strong (a magnet passing) is refused before the filter sees

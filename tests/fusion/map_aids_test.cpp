@@ -130,8 +130,8 @@ TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBea
   EXPECT_NEAR(radToDeg(std::sqrt(p->measurement.R(0, 0))), 1.5, 1e-9);  // the map's sd
   // Backing up the road, its bearing turns round (the car points south)
   ep.reverse = true;
-  const auto back =
-      proposalOf(aid.propose(ep, filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 177.0)));
+  const auto back = proposalOf(
+      aid.propose(ep, filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 177.0)));
   ASSERT_TRUE(back.has_value());
   EXPECT_NEAR(radToDeg(back->measurement.innovation(0)), 3.0, 1e-3);
   ep.reverse = false;

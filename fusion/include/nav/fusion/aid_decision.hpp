@@ -46,7 +46,8 @@ struct StateStart {
 
   /// `K` states started at `values` with covariance `cov`.
   template <int K>
-  static StateStart of(const std::array<NavIndex, K>& idx, const Eigen::Matrix<double, K, 1>& values,
+  static StateStart of(const std::array<NavIndex, K>& idx,
+                       const Eigen::Matrix<double, K, 1>& values,
                        const Eigen::Matrix<double, K, K>& cov) {
     static_assert(K <= kMaxStates);
     StateStart s;

@@ -16,11 +16,11 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/compass_calibration.hpp"
 #include "nav/fusion/compass_disturbance.hpp"
 #include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/compass_learner.hpp"
-#include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
 

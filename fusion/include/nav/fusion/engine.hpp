@@ -38,8 +38,11 @@
 #include "nav/core/samples.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/diagnostics.hpp"
+#include "nav/fusion/distance_source.hpp"
 #include "nav/fusion/engine_config.hpp"
 #include "nav/fusion/engine_state.hpp"
+#include "nav/fusion/frame_keeper.hpp"
+#include "nav/fusion/gyro_clock.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/motion_history.hpp"
 #include "nav/fusion/step_recorder.hpp"
@@ -104,7 +107,7 @@ class Engine {
   /// The compass calibration's lifecycle state now.
   CompassCalibrationState compassState() const;
   /// The local frame, once a position is known.
-  const std::optional<LocalFrame>& frame() const { return frame_; }
+  const std::optional<LocalFrame>& frame() const { return frames_.frame(); }
   const EngineConfig& config() const { return cfg_; }
   /// The filter (read-only: for tests and the smoother).
   const NavFilter& filter() const { return filter_; }
@@ -126,27 +129,26 @@ class Engine {
   /// The position dead-reckoned from the gyro (or the GPS course) and the distance sensor
   /// along the filter's heading, never corrected by a fix (any origin; shifted with the
   /// frame), and the distance driven: what the GPS consensus compares the fixes with.
-  EastNorth deadReckoned() const { return {dr_.x(), dr_.y()}; }
+  EastNorth deadReckoned() const { return {travel_.dead_reckoned.x(), travel_.dead_reckoned.y()}; }
 
  private:
+  /// A sample older than the clock by more than `max_age_s`: counted stale.
   bool stale(double time_s, double max_age_s);
-  void onTimeJump(double gap_s);
-  void ensureFrame(const LatLon& p);
+  /// The clock jumped by `gap_s` from `was_at_s`: the uncertainty widened by what the car could
+  /// have done in the gap, every timer restarted.
+  void onTimeJump(double gap_s, double was_at_s);
+  /// Without a map, a frame re-centred on the car once it is far from the origin.
   void maybeRecentre();
   /// The frame's convergence and scale where the car is, looked up again once it has moved
   /// FrameConfig::grid_update_distance_m (or `force`); the heading turned with the convergence's
-  /// change.
+  /// change and the compass told the new declination in the grid.
   void updateGrid(bool force);
   /// A true direction (the GPS course, a start heading) as a grid heading here, radians.
-  double gridFromTrueRad(double true_rad) const { return true_rad - grid_.convergence_rad; }
-  /// The measured distance since the last gyro step (odometer increments or speed x dt).
-  double takeDistance(double time_s, double dt_s);
-  /// What the odometer or speedometer says the car moved since the last gyro step.
-  double sensorDistance(double time_s, double dt_s);
-  /// The speed the standstill detector is given: the sensor's, or GPS's while it is stuck.
-  double speedForStandstill(double time_s, double sensor_speed_mps) const;
-  /// An odometer reading behind the last one, or further ahead than the car can have driven.
-  bool implausibleOdometerStep(const OdometerSample& s) const;
+  double gridFromTrueRad(double true_rad) const { return frames_.gridFromTrueRad(true_rad); }
+  /// The distance of the step of `dt_s` ending at `time_s` (distance_source.hpp).
+  double takeDistance(double time_s, double dt_s) {
+    return distance_.take(time_s, dt_s, filter_.state()(kOdoScale));
+  }
   void integrateGyro(double time_s, double dt_s, double rate_rad_s);
   void afterMotion(double time_s, const MotionStep& step);
   /// One prediction over `step` (the smoother's recorder told), then afterMotion.
@@ -221,44 +223,35 @@ class Engine {
 
   EngineConfig cfg_;
   NavFilter filter_;
+  GyroClock clock_;
+  DistanceSource distance_;
+  FrameKeeper frames_;
   CompassAid compass_;
   GpsAid gps_;
   HeadingAlignment alignment_;
   AidStatus alignment_status_;  ///< the heading from the GPS motion (alignFromGps)
   SignCheck sign_check_;
   StandstillDetector standstill_;
-  DistanceCheck distance_check_;
-  std::optional<LocalFrame> frame_;
-  GridDistortion grid_;  ///< of frame_ at grid_at_ (identity until a position is known)
-  EastNorth grid_at_;    ///< where grid_ was looked up
-  bool grid_known_ = false;
-  double declination_deg_ = 0.0;  ///< true = magnetic + this (the compass is told less gamma)
-  SampleStatus sample_status_;
-  bool map_frame_ = false;
   std::optional<MapAid> map_aid_;
   MotionHistory history_;  ///< for GPS fixes that arrive late
+  SampleStatus sample_status_;
   EngineCounters counters_;
   StepRecorder* recorder_ = nullptr;
-  std::optional<double> last_gyro_time_s_;
-  bool bridging_gyro_gap_ = false;
-  double gyro_interval_s_ = 0.0;  ///< the gyro's usual sample interval (a running mean)
-  double speed_mps_ = 0.0;
-  std::optional<double> speed_time_s_;
-  bool reverse_ = false;
-  bool have_odometer_ = false;
-  double last_odometer_m_ = 0.0;
-  std::optional<double> last_odometer_time_s_;
-  double pending_odometer_m_ = 0.0;
-  double distance_m_ = 0.0;
-  double last_step_distance_m_ = 0.0;  ///< true distance of the last gyro step
   PositionSource source_ = PositionSource::kNone;
-  HeadingSource heading_source_ = HeadingSource::kNone;
-  HeadingOrigin heading_origin_ = HeadingOrigin::kNone;
-  std::optional<double> heading_started_s_;
-  std::size_t heading_restarts_from_motion_ = 0;
-  Eigen::Vector2d dr_ = Eigen::Vector2d::Zero();  ///< the dead-reckoned path (deadReckoned())
-  double dr_travelled_m_ = 0.0;
   bool restart_position_ = false;  ///< the next trusted fix starts the position again
+  /// Who steers the heading, and what first gave it when.
+  struct HeadingProvenance {
+    HeadingSource source = HeadingSource::kNone;
+    HeadingOrigin origin = HeadingOrigin::kNone;
+    std::optional<double> started_s;
+    std::size_t restarts_from_motion = 0;
+  } heading_;
+  /// The distance driven and the path dead-reckoned along the filter's heading.
+  struct Travel {
+    double distance_m = 0.0;                                  ///< by the scaled odometry
+    double last_step_m = 0.0;                                 ///< true distance of the last step
+    Eigen::Vector2d dead_reckoned = Eigen::Vector2d::Zero();  ///< deadReckoned(); any origin
+  } travel_;
 };
 
 }  // namespace nav::fusion

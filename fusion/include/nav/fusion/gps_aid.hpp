@@ -96,8 +96,7 @@ class GpsAid {
   /// The filter's verdict on the last position proposal: nothing more, or, after too many
   /// rejections in a row that are no receiver's jump (GpsJumpConfig), the position started
   /// again at that fix.
-  AidDecision<2> afterPositionUpdate(double time_s, const UpdateResult& r,
-                                     const NavFilter& filter);
+  AidDecision<2> afterPositionUpdate(double time_s, const UpdateResult& r, const NavFilter& filter);
 
   /// The course over ground (deg) at `speed_mps`; + 180 deg in reverse: nothing (too slow, not
   /// a number, off), the start of the heading (none yet, or a compass-only heading the course
@@ -173,7 +172,7 @@ class GpsAid {
   int course_rejections_ = 0;
   double pending_course_rad_ = 0.0;  ///< the course of the last proposal (for a restart)
   double pending_course_sd_rad_ = 0.0;
-  EastNorth pending_fix_;  ///< the fix of the last position proposal (for a restart)
+  EastNorth pending_fix_;          ///< the fix of the last position proposal (for a restart)
   double pending_offset_m_ = 0.0;  ///< its innovation's length
   AidStatus position_status_, course_status_, speed_status_;
   bool have_bias_level_ = false;

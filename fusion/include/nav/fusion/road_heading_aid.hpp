@@ -39,8 +39,7 @@ class RoadHeadingAid {
   /// The filter's verdict on the last proposal. When the filter looks overconfident: its
   /// heading widened by the disagreement and the same road heading offered once more; else
   /// nothing.
-  AidDecision<1> afterUpdate(const UpdateResult& r, const MapEpoch& epoch,
-                             const NavFilter& filter);
+  AidDecision<1> afterUpdate(const UpdateResult& r, const MapEpoch& epoch, const NavFilter& filter);
   void reset();
   /// The status record (aid_decision.hpp), kept by the engine as it applies the decisions.
   AidStatus& status() { return status_; }
