@@ -39,8 +39,10 @@ EdgeIndex edgeOf(const maps::RoadNetwork& net, std::int64_t way) {
 
 /// The car's estimate drives road 10 to its end and turns right onto 11 (or left: -90), 30 m
 /// after; the estimate is `behind_m` behind the truth along the first road (an odometer error).
-void drive(JunctionTurnAid& aid, double turn_deg, double behind_m) {
-  Eigen::Vector2d p(0.0, -behind_m);
+/// Positions in the network's frame (its origin is not the drawing's).
+void drive(const maps::RoadNetwork& net, JunctionTurnAid& aid, double turn_deg, double behind_m) {
+  const EastNorth start = maps::pointAlongEdge(net, edgeOf(net, 10), 0.0).snapped;
+  Eigen::Vector2d p(start.east_m, start.north_m - behind_m);
   double heading = 0.0;
   auto step = [&](double ds, double dtheta) {
     heading += dtheta;
@@ -71,7 +73,7 @@ TEST(JunctionTurnAid, GivenARightTurnWhenMatchedOntoTheRoadToTheRightThenTheCorn
   const NavFilter f;
   // GIVEN an estimate 20 m behind the truth as the car turns right at the junction
   JunctionTurnAid aid({}, 0.0, false);
-  drive(aid, 90.0, 20.0);
+  drive(net, aid, 90.0, 20.0);
   EXPECT_EQ(aid.turnsDetected(), 1u);
   // WHEN the match has turned right too
   aid.onEpoch();
@@ -94,14 +96,14 @@ TEST(JunctionTurnAid, GivenARightTurnWhenMatchedOntoTheRoadToTheRightThenTheCorn
 TEST(JunctionTurnAid, GivenARightTurnWhenTheMatchTurnedLeftThenNothingIsProposed) {
   const auto net = junction();
   JunctionTurnAid aid({}, 0.0, false);
-  drive(aid, 90.0, 0.0);
+  drive(net, aid, 90.0, 0.0);
   EXPECT_EQ(aid.propose(epochAfter(net, 12), NavFilter{}).action, AidAction::kNone);
 }
 
 TEST(JunctionTurnAid, GivenATurnWhenNoConfidentMatchComesInTimeThenItIsForgotten) {
   const auto net = junction();
   JunctionTurnAid aid({}, 0.0, false);
-  drive(aid, 90.0, 0.0);
+  drive(net, aid, 90.0, 0.0);
   for (int i = 0; i <= JunctionTurnConfig{}.wait_epochs; ++i) aid.onEpoch();
   EXPECT_EQ(aid.propose(epochAfter(net, 11), NavFilter{}).action, AidAction::kNone);
 }
@@ -110,19 +112,19 @@ TEST(JunctionTurnAid, GivenTheAcrossRoadAidOnWhenATurnIsMatchedThenItIsLeftToTha
   // The across-road aid observes the same along-track error on the road after the turn.
   const auto net = junction();
   JunctionTurnAid aid({}, 0.0, true);
-  drive(aid, 90.0, 20.0);
+  drive(net, aid, 90.0, 20.0);
   EXPECT_EQ(aid.propose(epochAfter(net, 11), NavFilter{}).action, AidAction::kNone);
   JunctionTurnConfig both;
   both.with_across_road = true;
   JunctionTurnAid with_both(both, 0.0, true);
-  drive(with_both, 90.0, 20.0);
+  drive(net, with_both, 90.0, 20.0);
   EXPECT_EQ(with_both.propose(epochAfter(net, 11), NavFilter{}).action, AidAction::kFuse);
 }
 
 TEST(JunctionTurnAid, GivenGpsWhenATurnIsMatchedThenNothingIsProposed) {
   const auto net = junction();
   JunctionTurnAid aid({}, 0.0, false);
-  drive(aid, 90.0, 20.0);
+  drive(net, aid, 90.0, 20.0);
   MapEpoch ep = epochAfter(net, 11);
   ep.gps_quiet = false;
   EXPECT_EQ(aid.propose(ep, NavFilter{}).action, AidAction::kNone);
