@@ -47,8 +47,9 @@ std::vector<mapmatch::Observation> observations(std::size_t every) {
 void BM_MatchOffline(benchmark::State& state) {
   const auto obs = observations(static_cast<std::size_t>(state.range(0)));
   mapmatch::MatchConfig cfg;
-  cfg.search_radius_m = static_cast<double>(state.range(1));
-  cfg.min_search_radius_m = cfg.search_radius_m;  // the radius itself, not 5 sigma
+  cfg.candidates.search_radius_m = static_cast<double>(state.range(1));
+  cfg.candidates.min_search_radius_m =
+      cfg.candidates.search_radius_m;  // the radius itself, not 5 sigma
   for (auto _ : state) benchmark::DoNotOptimize(mapmatch::matchTrace(kubicka(), obs, cfg));
   state.counters["points_per_s"] =
       benchmark::Counter(static_cast<double>(obs.size()) * static_cast<double>(state.iterations()),
@@ -85,7 +86,7 @@ BENCHMARK(BM_OnlineStepLatency)->Unit(benchmark::kMillisecond);
 
 /// The matcher fed raw GPS that jumps 500 m for 5 fixes every minute (issue 16): each jump
 /// is a search from every candidate over the whole distance bound, unless the epoch's work
-/// budget (MatchConfig::max_settled_per_s) ends it with a break and a restart.
+/// budget (MatchConfig::transition.max_settled_per_s) ends it with a break and a restart.
 void BM_OnlineStepLatencyGpsJumps(benchmark::State& state) {
   auto obs = observations(1);
   for (std::size_t i = 60; i < obs.size(); i += 60) {
@@ -96,7 +97,7 @@ void BM_OnlineStepLatencyGpsJumps(benchmark::State& state) {
   }
   mapmatch::deriveCourses(obs, {});
   mapmatch::MatchConfig cfg;
-  if (state.range(0) == 0) cfg.max_settled_per_s = 0.0;  // unbounded, as before
+  if (state.range(0) == 0) cfg.transition.max_settled_per_s = 0.0;  // unbounded, as before
   std::vector<double> ns;
   ns.reserve(obs.size() * 64);
   for (auto _ : state) {

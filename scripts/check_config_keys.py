@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Checks that every setting of fusion::EngineConfig has a configuration key.
 
-Walks the EngineConfig struct tree in the project's headers (members with a scalar type:
-double, int, bool, std::size_t, ...), builds each field's path ("compass.fit.grid_step_deg")
-and compares with the NAV_CONFIG_KEY entries of fusion/src/config_keys.cpp. Prints the
-fields without a key and the keys without a field; exit status 1 when there are any.
+Each settings struct declares its keys beside its fields (visitSettings with one
+NAV_SETTING(v, field) per field, core/settings.hpp). Walks the EngineConfig struct tree in the
+project's headers (members with a scalar type: double, int, bool, std::size_t, ...; and
+groups, members whose type is another such struct) and, struct by struct, compares the fields
+with the NAV_SETTING entries of its visitSettings. Prints the fields without a key and the keys
+without a field, and the number of keys (the leaf paths, e.g. "compass.fit.rounds"); exit
+status 1 when there are any.
 Usage: check_config_keys.py [PROJECT_DIR]
 """
 import pathlib
@@ -62,30 +65,54 @@ def members(body):
     return out
 
 
-def paths(bodies, name, prefix=""):
+def settings_of(body):
+    """The fields a struct body's visitSettings names, in order (None without one)."""
+    m = re.search(r"void\s+visitSettings\s*\(\s*V\s*&\s*v\s*\)\s*\{(.*?)\}", body, re.S)
+    if not m:
+        return None
+    return re.findall(r"NAV_SETTING\(\s*v\s*,\s*(\w+)\s*\)", m.group(1))
+
+
+def check(bodies, name, prefix, problems):
+    """Checks struct `name` and its groups; returns the number of leaf keys under it."""
+    fields, leaves = [], 0
     for typ, field in members(bodies[name]):
         t = typ.replace("const ", "").strip()
+        if prefix == "" and field in NOT_KEYS:
+            continue
         if t in SCALARS:
-            yield prefix + field
+            fields.append(field)
+            leaves += 1
             continue
         t = t.split("::")[-1]  # gps::FixQualityConfig -> FixQualityConfig
         if t in bodies:
-            yield from paths(bodies, t, prefix + field + ".")
+            fields.append(field)
+            leaves += check(bodies, t, prefix + field + ".", problems)
+    named = settings_of(bodies[name])
+    if named is None:
+        problems.append(f"{name} ({prefix or 'EngineConfig'}) has no visitSettings")
+        return leaves
+    for f in fields:
+        if f not in named:
+            problems.append(f"no configuration key for {name} field {prefix}{f}")
+    for k in named:
+        if k not in fields:
+            problems.append(f"configuration key {prefix}{k} names no {name} field")
+    for k in set(named):
+        if named.count(k) > 1:
+            problems.append(f"configuration key {prefix}{k} named twice in {name}")
+    return leaves
 
 
 def main():
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".").resolve()
     bodies = struct_bodies(root)
-    fields = {p for p in paths(bodies, "EngineConfig") if p not in NOT_KEYS}
-    keys_text = (root / "fusion/src/config_keys.cpp").read_text()
-    keys = set(re.findall(r"^\s*NAV_CONFIG_KEY\(([\w.]+)\)", keys_text, re.M))
-    missing, extra = sorted(fields - keys), sorted(keys - fields)
-    for f in missing:
-        print(f"no configuration key for EngineConfig field {f}")
-    for k in extra:
-        print(f"configuration key {k} names no EngineConfig field")
-    print(f"{len(fields)} fields, {len(keys)} keys")
-    return 1 if missing or extra else 0
+    problems = []
+    keys = check(bodies, "EngineConfig", "", problems)
+    for p in problems:
+        print(p)
+    print(f"{keys} keys, declared beside their fields; {len(problems)} problems")
+    return 1 if problems else 0
 
 
 if __name__ == "__main__":

@@ -44,7 +44,7 @@ nav_add_test(test_fusion
           fusion/fusion_units_test.cpp fusion/gps_checks_test.cpp fusion/map_aids_test.cpp fusion/car_park_test.cpp
           fusion/drive_session_test.cpp fusion/rts_smoother_test.cpp fusion/gps_aid_test.cpp
           fusion/aid_contract_test.cpp fusion/junction_turn_aid_test.cpp
-          fusion/map_aid_test.cpp
+          fusion/map_aid_test.cpp fusion/config_keys_test.cpp
   LIBS nav::fusion nav::sim)
 
 nav_add_test(test_maps

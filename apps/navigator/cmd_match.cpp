@@ -52,7 +52,7 @@ MatchOptions readOptions(const Args& args) {
   o.report_path = args.value("report");
   if (auto m = args.value("map-load")) o.map_load = parseMapLoad(*m);
   if (auto c = args.value("config")) o.cfg = readMatchConfig(*c);
-  if (auto r = args.number("radius")) o.cfg.search_radius_m = *r;
+  if (auto r = args.number("radius")) o.cfg.candidates.search_radius_m = *r;
   if (auto s = args.number("sigma")) o.quality.default_sigma_m = *s;
   return o;
 }

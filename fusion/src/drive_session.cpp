@@ -25,7 +25,7 @@ DriveSession::DriveSession(const EngineConfig& cfg, const maps::RoadNetwork* map
                            const DriveSessionSettings& settings)
     : settings_(settings),
       engine_(withDeclination(cfg, settings), map),
-      route_points_(cfg.map.match.offroad_break_min_epochs),
+      route_points_(cfg.map.match.off_road.break_min_epochs),
       with_gyro_(settings.inputs.gyro.value_or(false)),
       distance_sensor_(settings.inputs.distance_sensor.value_or(false)),
       declination_known_(settings.declination_deg.has_value()) {

@@ -24,13 +24,13 @@ HmmStepper::HmmStepper(const maps::RoadNetwork& net, const MatchConfig& cfg)
 }
 
 std::size_t HmmStepper::maxCandidates() const {
-  return 2 * cfg_.max_candidates + (cfg_.offroad_sigmas > 0.0 ? 1 : 0);
+  return 2 * cfg_.candidates.max_candidates + (cfg_.off_road.sigmas > 0.0 ? 1 : 0);
 }
 
 void HmmStepper::findCandidates(const Observation& o, double gap_s, std::vector<Candidate>& out) {
   out.clear();
-  const double radius =
-      std::min(cfg_.search_radius_m, std::max(5.0 * o.sigma_m, cfg_.min_search_radius_m));
+  const double radius = std::min(cfg_.candidates.search_radius_m,
+                                 std::max(5.0 * o.sigma_m, cfg_.candidates.min_search_radius_m));
   net_.nearestEdges(o.position, radius, found_);
   const auto emission = [&](const maps::EdgeProjection& p) {
     const maps::EdgeInfo& edge = net_.edge(p.edge);
@@ -40,10 +40,11 @@ void HmmStepper::findCandidates(const Observation& o, double gap_s, std::vector<
     return emission(a) > emission(b);
   };
   // Long gaps: the car may be on any of more roads near the fix (not a fixed k).
-  std::size_t k = cfg_.max_candidates;
-  if (cfg_.extra_candidate_every_s > 0.0 && std::isfinite(gap_s) && gap_s > 1.0) {
-    k += std::min(cfg_.max_candidates,
-                  static_cast<std::size_t>((gap_s - 1.0) / cfg_.extra_candidate_every_s));
+  std::size_t k = cfg_.candidates.max_candidates;
+  if (cfg_.candidates.extra_candidate_every_s > 0.0 && std::isfinite(gap_s) && gap_s > 1.0) {
+    k +=
+        std::min(cfg_.candidates.max_candidates,
+                 static_cast<std::size_t>((gap_s - 1.0) / cfg_.candidates.extra_candidate_every_s));
   }
   const std::size_t keep = std::min(found_.size(), k);
   std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(keep),
@@ -54,7 +55,7 @@ void HmmStepper::findCandidates(const Observation& o, double gap_s, std::vector<
     c.emission = emission(found_[i]);
     out.push_back(c);
   }
-  if (cfg_.offroad_sigmas > 0.0) {
+  if (cfg_.off_road.sigmas > 0.0) {
     Candidate off;
     off.offroad = true;
     off.proj.snapped = o.position;
@@ -77,10 +78,10 @@ double HmmStepper::routeBoundM(const Observation& a, const Observation& b, doubl
                                bool odometer) const {
   const double straight =
       std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
-  double bound = cfg_.route_factor * moved_m + cfg_.route_slack_m;
+  double bound = cfg_.transition.route_factor * moved_m + cfg_.transition.route_slack_m;
   if (std::isfinite(a.time_s) && std::isfinite(b.time_s) && b.time_s > a.time_s) {
-    const double by_time =
-        std::max(cfg_.max_speed_mps * (b.time_s - a.time_s), straight + cfg_.route_slack_m);
+    const double by_time = std::max(cfg_.transition.max_speed_mps * (b.time_s - a.time_s),
+                                    straight + cfg_.transition.route_slack_m);
     // The odometer's distance bounds the route; the straight line does not: over a long gap
     // the car may have driven round an interchange's loop far longer than twice it. Then the
     // time at the top speed bounds it (and the plausible speed per road class weighs it).
@@ -112,7 +113,7 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
           transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion) +
           implausibleSpeedLogLikelihood(dist_[j], net_.edge(prev[i].proj.edge).road_class,
                                         net_.edge(cur[j].proj.edge).road_class, motion.gap_s,
-                                        cfg_.plausible_speed_slack_m, motion.beta_m);
+                                        cfg_.transition.plausible_speed_slack_m, motion.beta_m);
       accumulate(prev[i], static_cast<int>(i), cur[j], t - extra_cost);
       any = true;
     }
@@ -135,7 +136,7 @@ bool HmmStepper::backtrackPass(const std::vector<Candidate>& prev, std::vector<C
       }
       const double t = transitionLogLikelihood(route_.distance_m, prev[i].proj, c.proj, back);
       accumulate(prev[i], static_cast<int>(i), c,
-                 t - cfg_.backtrack_penalty_per_m * route_.distance_m);
+                 t - cfg_.transition.backtrack_penalty_per_m * route_.distance_m);
       any = true;
     }
   }
@@ -150,10 +151,11 @@ Motion HmmStepper::motionBetween(const Observation& a, const Observation& b, dou
   motion.moved_m = moved_m;
   // The transition's scale, time-scaled: beta + beta_per_s x (gap - 1 s).
   const double beyond_s = timed ? std::max(0.0, motion.gap_s - 1.0) : 0.0;
-  motion.beta_m = odometer ? cfg_.odometer_beta_m + cfg_.odometer_beta_per_s * beyond_s
-                           : cfg_.beta_m + cfg_.beta_per_s * beyond_s;
+  motion.beta_m =
+      odometer ? cfg_.transition.odometer_beta_m + cfg_.transition.odometer_beta_per_s * beyond_s
+               : cfg_.transition.beta_m + cfg_.transition.beta_per_s * beyond_s;
   motion.turn_rad = turn_rad;
-  motion.turn_scale_rad = degToRad(cfg_.turn_scale_deg);
+  motion.turn_scale_rad = degToRad(cfg_.transition.turn_scale_deg);
   return motion;
 }
 
@@ -161,9 +163,10 @@ Link HmmStepper::roadLinks(const Observation& a, const Observation& b, bool odom
                            const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                            const Motion& motion) {
   const double bound = routeBoundM(a, b, motion.moved_m, odometer);
-  budgeted_ = cfg_.max_settled_per_s > 0.0;
+  budgeted_ = cfg_.transition.max_settled_per_s > 0.0;
   const double budget_s = std::isfinite(motion.gap_s) ? std::max(motion.gap_s, 1.0) : 1.0;
-  budget_left_ = budgeted_ ? static_cast<std::size_t>(cfg_.max_settled_per_s * budget_s) : 0;
+  budget_left_ =
+      budgeted_ ? static_cast<std::size_t>(cfg_.transition.max_settled_per_s * budget_s) : 0;
   over_budget_ = false;
   targets_.clear();
   for (const Candidate& c : cur) {
@@ -178,15 +181,15 @@ Link HmmStepper::roadLinks(const Observation& a, const Observation& b, bool odom
   // so when the car stood (its odometer moved less than standing_odometer_m; without one, the
   // fix moved less than its error) every candidate gets the backward link too and Viterbi
   // weighs it against those routes.
-  const double tolerance_m = std::max(cfg_.backtrack_tolerance_m, 2.0 * b.sigma_m);
-  const bool standing =
-      odometer ? motion.moved_m < cfg_.standing_odometer_m : motion.moved_m <= tolerance_m;
+  const double tolerance_m = std::max(cfg_.transition.backtrack_tolerance_m, 2.0 * b.sigma_m);
+  const bool standing = odometer ? motion.moved_m < cfg_.transition.standing_odometer_m
+                                 : motion.moved_m <= tolerance_m;
   const bool backward = backtrackPass(prev, cur, motion, tolerance_m, standing);
   if (forward) return Link::kForward;
   if (backward) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.
-  return forwardPass(prev, cur, motion, {bound, true}, cfg_.uturn_penalty) ? Link::kUTurn
-                                                                           : Link::kNone;
+  return forwardPass(prev, cur, motion, {bound, true}, cfg_.transition.uturn_penalty) ? Link::kUTurn
+                                                                                      : Link::kNone;
 }
 
 Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m, bool odometer,
@@ -215,7 +218,7 @@ bool HmmStepper::offroadPass(const Observation& a, const Observation& b,
   const double gap_s = std::isfinite(motion.gap_s) ? motion.gap_s : 1.0;  // untimed: 1 s
   // Across a long gap the straight line says too little: no off-road link at all there (it
   // would skip the route's length between the epochs).
-  if (cfg_.offroad_sigmas <= 0.0 || gap_s > cfg_.offroad_max_gap_s) return false;
+  if (cfg_.off_road.sigmas <= 0.0 || gap_s > cfg_.off_road.max_gap_s) return false;
   // Off the road the car's path is unknown: only a straight line longer than the distance it
   // moved (beyond the fixes' errors) counts against a link.
   const double tolerance_m = 2.0 * std::hypot(a.sigma_m, b.sigma_m);
@@ -234,7 +237,7 @@ bool HmmStepper::offroadPass(const Observation& a, const Observation& b,
       // half of it on the way off or back.
       const bool stay = prev[i].offroad == c.offroad;
       const double off_s = stay ? gap_s : 0.5 * gap_s;
-      const double cost = cfg_.offroad_per_s * off_s + (stay ? 0.0 : cfg_.offroad_switch_penalty);
+      const double cost = cfg_.off_road.per_s * off_s + (stay ? 0.0 : cfg_.off_road.switch_penalty);
       accumulate(prev[i], static_cast<int>(i), c, link_cost(from, to) - cost);
       any = true;
     }
@@ -270,7 +273,7 @@ namespace nav::mapmatch {
 double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
                              const MatchConfig& cfg, int lanes) {
   double e = 0.0;
-  if (lanes <= 1 || cfg.lane_width_m <= 0.0) {
+  if (lanes <= 1 || cfg.emission.lane_width_m <= 0.0) {
     const double z = p.distance_m / o.sigma_m;
     e = -0.5 * z * z;
   } else {
@@ -279,15 +282,15 @@ double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p
     const double cross = p.distance_m;  // the mixture is symmetric: the side does not matter
     double sum = 0.0;
     for (int k = 0; k < n; ++k) {
-      const double z = (cross - (k - 0.5 * (n - 1)) * cfg.lane_width_m) / o.sigma_m;
+      const double z = (cross - (k - 0.5 * (n - 1)) * cfg.emission.lane_width_m) / o.sigma_m;
       sum += std::exp(-0.5 * z * z);
     }
     e = std::log(std::max(sum / n, 1e-300));
   }
-  if (o.gps && tunnel) e -= cfg.tunnel_penalty;
+  if (o.gps && tunnel) e -= cfg.emission.tunnel_penalty;
   if (std::isfinite(o.heading_rad)) {
     const double sd =
-        std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.heading_sd_deg);
+        std::isfinite(o.heading_sd_rad) ? o.heading_sd_rad : degToRad(cfg.emission.heading_sd_deg);
     const double dh = wrapPi(o.heading_rad - p.bearing_rad) / sd;
     e += -0.5 * dh * dh;
   }
@@ -332,7 +335,8 @@ double implausibleSpeedLogLikelihood(double route_m, maps::RoadClass a, maps::Ro
 }
 
 double offroadEmissionLogLikelihood(const Observation& o, const MatchConfig& cfg) {
-  const double z = std::max(cfg.offroad_sigmas * o.sigma_m, cfg.offroad_min_distance_m) / o.sigma_m;
+  const double z =
+      std::max(cfg.off_road.sigmas * o.sigma_m, cfg.off_road.min_distance_m) / o.sigma_m;
   return -0.5 * z * z;
 }
 

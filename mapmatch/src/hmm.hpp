@@ -31,9 +31,9 @@ class HmmStepper {
  public:
   HmmStepper(const maps::RoadNetwork& net, const MatchConfig& cfg);
 
-  /// Candidates of `o` with their emissions, best first, at most cfg.max_candidates roads (more
-  /// at long gaps: `gap_s`, the time since the previous epoch), then the off-road state when
-  /// MatchConfig::offroad_sigmas > 0 (the only candidate of a fix far from every road).
+  /// Candidates of `o` with their emissions, best first, at most cfg.candidates.max_candidates
+  /// roads (more at long gaps: `gap_s`, the time since the previous epoch), then the off-road state
+  /// when MatchConfig::off_road.sigmas > 0 (the only candidate of a fix far from every road).
   /// Allocation-free once the buffers have grown to the largest candidate set seen.
   void findCandidates(const Observation& o, double gap_s, std::vector<Candidate>& out);
   /// The most candidates findCandidates() returns (for reserving).
@@ -51,7 +51,8 @@ class HmmStepper {
   static void normalise(std::vector<Candidate>& cur);
 
   maps::Router& router() { return router_; }
-  /// Whether the last link() ran out of its work budget (MatchConfig::max_settled_per_s).
+  /// Whether the last link() ran out of its work budget
+  /// (MatchConfig::transition.max_settled_per_s).
   bool lastLinkOverBudget() const { return over_budget_; }
 
  private:
@@ -74,7 +75,7 @@ class HmmStepper {
                    const Motion& motion, const maps::RouteOptions& options, double extra_cost);
   /// Links the off-road state: entering it from a road candidate, staying in it, leaving it
   /// for a road candidate (each at the straight-line distance against the distance moved);
-  /// none across a gap longer than MatchConfig::offroad_max_gap_s.
+  /// none across a gap longer than MatchConfig::off_road.max_gap_s.
   bool offroadPass(const Observation& a, const Observation& b, const std::vector<Candidate>& prev,
                    std::vector<Candidate>& cur, const Motion& motion);
   /// Links the unlinked candidates of `cur` (every candidate with `every_candidate`: a car

@@ -72,7 +72,7 @@ class OfflineDecoder {
   }
 
   MatchResult run() {
-    const std::vector<bool> spike = findSpikes(obs_, cfg_.spike_sigmas, cfg_.spike_max_gap_s);
+    const std::vector<bool> spike = findSpikes(obs_, cfg_.spikes.sigmas, cfg_.spikes.max_gap_s);
     std::optional<std::size_t> prev;
     for (std::size_t t = 0; t < obs_.size(); ++t) {
       if (spike[t]) {
@@ -144,16 +144,17 @@ class OfflineDecoder {
     decide(piece_epochs_.size() - 1, best);
     // The route: shortest paths between consecutive matched epochs; a stay off the road
     // breaks it (the car left the network there and came back).
-    RouteDecisions route(cfg_.offroad_break_min_epochs);
+    RouteDecisions route(cfg_.off_road.break_min_epochs);
     for (std::size_t t : piece_epochs_) {
       const MatchedEpoch& m = res_.epochs[t];
       if (m.offroad) route.offRoad();
       if (m.matched) route.onRoad({m.edge, m.offset_m, false, kUnknown, obs_[t].time_s});
     }
-    const double jitter =
-        std::max(cfg_.backtrack_tolerance_m, 2.0 * cfg_.min_search_radius_m / 5.0);
+    const double jitter = std::max(cfg_.transition.backtrack_tolerance_m,
+                                   2.0 * cfg_.candidates.min_search_radius_m / 5.0);
     for (RoutePiece& rp :
-         routeThrough(net_, route.points(), jitter, cfg_.route_factor * 1e4 + cfg_.route_slack_m)) {
+         routeThrough(net_, route.points(), jitter,
+                      cfg_.transition.route_factor * 1e4 + cfg_.transition.route_slack_m)) {
       res_.pieces.push_back(std::move(rp));
     }
     std::vector<Candidate>().swap(cand_[last]);  // the piece is done: its last epoch too

@@ -110,8 +110,8 @@ class OnlineState {
     for (std::size_t k = 0; k < s.cand.size(); ++k) {
       if (k != i) second = std::max(second, std::exp(s.cand[k].forward));
     }
-    m.ambiguous = m.confidence < cfg.ambiguous_below_confidence ||
-                  second > cfg.ambiguous_second_ratio * m.confidence;
+    m.ambiguous = m.confidence < cfg.ambiguity.below_confidence ||
+                  second > cfg.ambiguity.second_ratio * m.confidence;
   }
 };
 

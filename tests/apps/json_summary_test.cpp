@@ -51,12 +51,13 @@ TEST_F(JsonSummary, GivenAMatcherConfigWhenMatchedThenItsKeysApplyAndABadOneIsRe
                            dataPath("kubicka/00000000.nmea") + " --route-out " +
                            dir_.file("c.csv") + " --config ";
   // GIVEN a config that turns the off-road state off and one that narrows the search to 1 m
-  const JsonResult no_off = runJson(base + dir_.write("off.cfg", "map.match.offroad_sigmas = 0\n"));
+  const JsonResult no_off =
+      runJson(base + dir_.write("off.cfg", "map.match.off_road.sigmas = 0\n"));
   ASSERT_EQ(no_off.exit_code, 0) << no_off.errors;
   EXPECT_EQ(numberAt(no_off.json, "/off_road"), 0.0);
   EXPECT_EQ(numberAt(no_off.json, "/matched"), 1500.0);
   const JsonResult narrow =
-      runJson(base + dir_.write("narrow.cfg", "map.match.search_radius_m = 1\n"));
+      runJson(base + dir_.write("narrow.cfg", "map.match.candidates.search_radius_m = 1\n"));
   ASSERT_EQ(narrow.exit_code, 0) << narrow.errors;
   // THEN the narrow search leaves most fixes off every road (the fixes are metres off it)
   EXPECT_LT(numberAt(narrow.json, "/matched"), 1000.0);

@@ -37,14 +37,14 @@ TEST(HmmEmission, GivenAHeadingOneSdOffTheRoadsBearingThenHalfAUnitMore) {
   // Without its own sd, the config's.
   o.heading_sd_rad = kUnknown;
   MatchConfig cfg;
-  cfg.heading_sd_deg = 10.0;
+  cfg.emission.heading_sd_deg = 10.0;
   EXPECT_NEAR(emissionLogLikelihood(o, candidate(0.0, 10.0), false, cfg), -2.0, 1e-12);
 }
 
 TEST(HmmEmission, GivenAGpsFixOnATunnelEdgeThenTheTunnelPenaltyButNotForDeadReckoning) {
   Observation o;
   MatchConfig cfg;
-  cfg.tunnel_penalty = 6.0;
+  cfg.emission.tunnel_penalty = 6.0;
   EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(0.0, 0.0), true, cfg), -6.0);
   o.gps = false;
   EXPECT_DOUBLE_EQ(emissionLogLikelihood(o, candidate(0.0, 0.0), true, cfg), 0.0);

@@ -275,13 +275,13 @@ TEST(Matcher, GivenAGpsJumpWhenTheLinkRunsOutOfItsWorkBudgetThenItBreaksInsteadO
     obs.push_back(o);
   }
   MatchConfig tight;
-  tight.max_settled_per_s = 20.0;
+  tight.transition.max_settled_per_s = 20.0;
   const MatchResult cut = matchTrace(net, obs, tight);
   EXPECT_EQ(cut.over_budget, 1u);
   EXPECT_EQ(cut.breaks, 1u);
   EXPECT_EQ(cut.pieces.size(), 2u);
   MatchConfig unbounded;
-  unbounded.max_settled_per_s = 0.0;
+  unbounded.transition.max_settled_per_s = 0.0;
   const MatchResult searched = matchTrace(net, obs, unbounded);
   EXPECT_EQ(searched.over_budget, 0u);
   EXPECT_EQ(searched.breaks, 0u);

@@ -15,10 +15,13 @@ std::string script(const std::string& name) {
 }
 }  // namespace
 
-TEST(ProjectChecks, GivenTheEngineConfigWhenItsFieldsAreListedThenEachHasTheKeyOfItsPath) {
+TEST(ProjectChecks, GivenTheEngineConfigWhenItsStructsAreReadThenEachDeclaresAKeyForEveryField) {
+  // Each settings struct names its every field in its visitSettings (core/settings.hpp).
   const auto r = runCommand(script("check_config_keys.py"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(" fields, "), std::string::npos) << r.output;
+  const std::size_t at = r.output.find(" keys, declared beside their fields; 0 problems");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GE(std::stoi(r.output.substr(r.output.rfind('\n', at) + 1)), 200) << r.output;
 }
 
 TEST(ProjectChecks, GivenTheProductsCodeWhenMeasuredWithPmccabeThenWithinTheComplexityBudget) {

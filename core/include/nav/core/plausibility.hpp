@@ -4,6 +4,7 @@
 /// Implausible samples are counted and skipped by the engine and by `navigator inspect`.
 
 #include "nav/core/samples.hpp"
+#include "nav/core/settings.hpp"
 
 namespace nav {
 
@@ -11,6 +12,14 @@ namespace nav {
 struct PlausibilityLimits {
   double max_yaw_rate_dps = 300.0;  ///< a car does not spin faster
   double max_speed_mps = 100.0;     ///< 360 km/h
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, max_yaw_rate_dps);
+    NAV_SETTING(v, max_speed_mps);
+  }
 };
 
 /// Why a sample was judged implausible, or kOk.

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
@@ -27,6 +28,18 @@ struct AcrossRoadConfig {
   double max_heading_gap_deg = 15.0;
   double heading_gap_sigmas = 3.0;
   double gate_chi2 = 13.8;  ///< 1 dof; as a GPS fix's
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, sd_m);
+    NAV_SETTING(v, lane_offset_m);
+    NAV_SETTING(v, max_heading_gap_deg);
+    NAV_SETTING(v, heading_gap_sigmas);
+    NAV_SETTING(v, gate_chi2);
+  }
 };
 
 /// Where on `e`'s lane (not its centreline) the car drives at `offset_m`.

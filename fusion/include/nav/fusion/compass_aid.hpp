@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/compass_calibration.hpp"
 #include "nav/fusion/compass_disturbance.hpp"
@@ -41,6 +42,23 @@ struct CompassConfig {
   CompassCalibrationConfig calibration;  ///< the lifecycle
   CompassLearnerConfig learn;            ///< which readings learning keeps, how often it fits
   CompassFitConfig fit;                  ///< the learning fit
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, noise_frac);
+    NAV_SETTING(v, initial_offset_sd_frac);
+    NAV_SETTING(v, initial_amp_sd_frac);
+    NAV_SETTING(v, gate_chi2);
+    NAV_SETTING(v, magnitude_gate_frac);
+    NAV_SETTING(v, relearned_offset_sd_sigmas);
+    NAV_SETTING(v, drift);
+    NAV_SETTING(v, disturbance);
+    NAV_SETTING(v, calibration);
+    NAV_SETTING(v, learn);
+    NAV_SETTING(v, fit);
+  }
 };
 
 struct CompassCounters {

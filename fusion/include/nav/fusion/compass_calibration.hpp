@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -23,6 +24,17 @@ struct CompassCalibrationConfig {
   double recalibrate_after_s = 60.0;
   /// At most this fraction of the kept readings outliers of the learning fit (disturbed).
   double max_outlier_fraction = 0.25;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, sectors_required);
+    NAV_SETTING(v, calibrated_offset_sd_frac);
+    NAV_SETTING(v, relearn_min_interval_s);
+    NAV_SETTING(v, recalibrate_after_s);
+    NAV_SETTING(v, max_outlier_fraction);
+  }
 };
 
 enum class CompassCalibrationState : std::uint8_t { kUnseen, kLearning, kCalibrated };

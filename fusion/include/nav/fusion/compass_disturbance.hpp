@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "nav/core/fixed_ring.hpp"
+#include "nav/core/settings.hpp"
 #include "nav/fusion/nav_state.hpp"
 
 namespace nav::fusion {
@@ -36,6 +37,19 @@ struct CompassDisturbanceConfig {
   /// prediction's sigma (noise and the model's error over the rotation since) is within this
   /// many times a noise-only sigma. Past it (a turn with a poorly known calibration) it is held.
   double end_max_sigma_ratio = 4.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, window_s);
+    NAV_SETTING(v, onset_sigmas);
+    NAV_SETTING(v, end_sigmas);
+    NAV_SETTING(v, persist_s);
+    NAV_SETTING(v, shift_time_constant_s);
+    NAV_SETTING(v, steady_sigmas);
+    NAV_SETTING(v, end_max_sigma_ratio);
+  }
 };
 
 /// What the detector needs of the filter at a reading.

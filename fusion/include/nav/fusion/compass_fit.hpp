@@ -39,6 +39,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -54,6 +55,19 @@ struct CompassFitConfig {
   /// the block whose loss widens the heading most (one turn through a burst is no calibration
   /// until a second turn agrees).
   double block_s = 10.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, heading_step_deg);
+    NAV_SETTING(v, bias_steps);
+    NAV_SETTING(v, outlier_chi2);
+    NAV_SETTING(v, rounds);
+    NAV_SETTING(v, gauss_newton_iterations);
+    NAV_SETTING(v, cauchy_chi2);
+    NAV_SETTING(v, block_s);
+  }
 };
 
 /// The fit's parameters. The first seven are the NavIndex of the same state.

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/compass_fit.hpp"
 #include "nav/fusion/nav_filter.hpp"
 
@@ -47,6 +48,20 @@ struct CompassLearnerConfig {
   double watch_gate_chi2 = 20.5;
   /// ... and their headings differ beyond this (1 dof, 99.9 %) ...
   double watch_heading_chi2 = 10.8;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, keep_turn_deg);
+    NAV_SETTING(v, keep_interval_s);
+    NAV_SETTING(v, window_s);
+    NAV_SETTING(v, fit_interval_s);
+    NAV_SETTING(v, straight_fit_interval_s);
+    NAV_SETTING(v, fit_sd_inflation);
+    NAV_SETTING(v, watch_gate_chi2);
+    NAV_SETTING(v, watch_heading_chi2);
+  }
 };
 
 /// A reading kept while learning, with the gyro's clock at it.

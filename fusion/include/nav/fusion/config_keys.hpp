@@ -2,7 +2,9 @@
 /// @file config_keys.hpp
 /// Every engine setting a `--config` file can set, keyed by its field's path in
 /// EngineConfig (`gyro.noise_dps`, `map.road_heading.straight_window_m`, ...), and the
-/// keys of earlier versions, still accepted with a deprecation warning.
+/// keys of earlier versions, still accepted with a deprecation warning. Each settings struct
+/// declares its own keys beside its fields (visitSettings, core/settings.hpp); this file walks
+/// them and holds no list of its own.
 
 #include <cstddef>
 #include <string>
@@ -17,11 +19,12 @@ namespace nav::fusion {
 using ConfigField = std::variant<double*, bool*, int*, std::size_t*>;
 
 struct ConfigKey {
-  const char* key;  ///< the field's path, e.g. "gyro.noise_dps"
-  ConfigField (*field)(EngineConfig&);
+  std::string key;  ///< the field's path, e.g. "gyro.noise_dps"
+  /// The field in `cfg` (found by walking its settings).
+  ConfigField field(EngineConfig& cfg) const;
 };
 
-/// Every key, in the order of EngineConfig.
+/// Every key, in the order of EngineConfig's fields.
 const std::vector<ConfigKey>& configKeys();
 
 struct DeprecatedKey {

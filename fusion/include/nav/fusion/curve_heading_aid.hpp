@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
@@ -30,6 +31,20 @@ struct CurveHeadingConfig {
   /// heading and the calibrations, the position being a consider state of the update.
   bool moves_position = false;
   double gate_chi2 = 10.8;  ///< 1 dof, 99.9 %
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, min_distance_m);
+    NAV_SETTING(v, follow_max_deg);
+    NAV_SETTING(v, tangent_half_window_m);
+    NAV_SETTING(v, curvature_window_m);
+    NAV_SETTING(v, path_along_sd_m);
+    NAV_SETTING(v, moves_position);
+    NAV_SETTING(v, gate_chi2);
+  }
 };
 
 class CurveHeadingAid {

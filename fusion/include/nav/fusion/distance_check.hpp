@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <optional>
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -22,6 +23,18 @@ struct DistanceCheckConfig {
   /// An odometer step is refused when it is longer than the fastest plausible speed
   /// (PlausibilityLimits::max_speed_mps) over its interval plus this margin.
   double odometer_step_margin_m = 10.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, stuck_min_gps_speed_mps);
+    NAV_SETTING(v, stuck_max_sensor_speed_mps);
+    NAV_SETTING(v, stuck_confirm_s);
+    NAV_SETTING(v, recover_fraction);
+    NAV_SETTING(v, gps_speed_timeout_s);
+    NAV_SETTING(v, odometer_step_margin_m);
+  }
 };
 
 class DistanceCheck {

@@ -5,6 +5,7 @@
 /// here. `navigator run --config FILE` sets any of them by its path (docs/HEADING_FILTER.md).
 
 #include "nav/core/plausibility.hpp"
+#include "nav/core/settings.hpp"
 #include "nav/fusion/compass_aid.hpp"
 #include "nav/fusion/distance_check.hpp"
 #include "nav/fusion/gps_aid.hpp"
@@ -29,6 +30,18 @@ struct TimeConfig {
   double jump_turn_rate_dps = 10.0;  ///< heading widening per second of a jump while moving
   double jump_max_heading_sd_deg = 90.0;
   double standing_jump_position_sd_m = 1.0;  ///< position widening of a jump at a standstill
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, max_time_jump_s);
+    NAV_SETTING(v, max_disorder_s);
+    NAV_SETTING(v, speed_timeout_s);
+    NAV_SETTING(v, jump_turn_rate_dps);
+    NAV_SETTING(v, jump_max_heading_sd_deg);
+    NAV_SETTING(v, standing_jump_position_sd_m);
+  }
 };
 
 /// The uncertainty of the starts the engine is given.
@@ -43,6 +56,21 @@ struct StartConfig {
   double warm_odo_scale_sd = 0.005;
   double warm_compass_offset_sd_frac = 0.03;  ///< of the field amplitude
   double warm_compass_amp_sd_frac = 0.02;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, position_sd_m);
+    NAV_SETTING(v, heading_sd_deg);
+    NAV_SETTING(v, warm_position_sd_m);
+    NAV_SETTING(v, warm_heading_sd_deg);
+    NAV_SETTING(v, warm_gyro_bias_sd_dps);
+    NAV_SETTING(v, warm_gyro_scale_sd);
+    NAV_SETTING(v, warm_odo_scale_sd);
+    NAV_SETTING(v, warm_compass_offset_sd_frac);
+    NAV_SETTING(v, warm_compass_amp_sd_frac);
+  }
 };
 
 /// The local frame positions are kept in (without a map; with one, the map's frame).
@@ -53,6 +81,14 @@ struct FrameConfig {
   /// The plane's convergence and scale at the car are looked up again after this distance
   /// (they change by 0.002 deg and 1e-5 per 250 m even 500 km from the origin).
   double grid_update_distance_m = 250.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, recentre_distance_m);
+    NAV_SETTING(v, grid_update_distance_m);
+  }
 };
 
 struct EngineConfig {
@@ -75,6 +111,27 @@ struct EngineConfig {
 
   /// The filter's process model from the groups above.
   ProcessConfig process() const { return {gyro, odometer, vehicle, gps.error, compass.drift}; }
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, gyro);
+    NAV_SETTING(v, odometer);
+    NAV_SETTING(v, vehicle);
+    NAV_SETTING(v, compass);
+    NAV_SETTING(v, gps);
+    NAV_SETTING(v, alignment);
+    NAV_SETTING(v, standstill);
+    NAV_SETTING(v, sign_check);
+    NAV_SETTING(v, time);
+    NAV_SETTING(v, start);
+    NAV_SETTING(v, frame);
+    NAV_SETTING(v, limits);
+    NAV_SETTING(v, distance);
+    NAV_SETTING(v, map);
+    NAV_SETTING(v, gyro_sign);
+  }
 };
 
 }  // namespace nav::fusion

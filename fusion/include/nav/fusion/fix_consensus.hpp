@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -61,6 +62,20 @@ struct FixConsensusConfig {
   /// A level the receiver went to and stayed at (or came from), not an excursion it came back
   /// from, is refused only this many steps from the best one.
   double persist_factor = 2.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, window_s);
+    NAV_SETTING(v, step_quantile_factor);
+    NAV_SETTING(v, step_chi2);
+    NAV_SETTING(v, min_changes);
+    NAV_SETTING(v, split_fraction);
+    NAV_SETTING(v, switch_margin_s);
+    NAV_SETTING(v, persist_factor);
+  }
 };
 
 /// A span of fixes and the verdict the consensus gave it with its hindsight.

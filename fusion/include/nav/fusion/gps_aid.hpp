@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/fix_consensus.hpp"
 #include "nav/fusion/gps_motion_check.hpp"
@@ -29,12 +30,32 @@ struct GpsCourseConfig {
   /// This many courses in a row rejected: the heading (and the compass calibration that
   /// steered it) went wrong. The heading restarts from the course.
   int rejections_to_reset = 5;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, use);
+    NAV_SETTING(v, min_speed_mps);
+    NAV_SETTING(v, min_sd_deg);
+    NAV_SETTING(v, gate_chi2);
+    NAV_SETTING(v, rejections_to_reset);
+  }
 };
 
 struct GpsSpeedConfig {
   bool use = true;             ///< GPS speed calibrates the odometer scale (no odometer only)
   double min_speed_mps = 3.0;  ///< both speeds above this
   double gate_chi2 = 10.8;     ///< 1 dof, 99.9 %
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, use);
+    NAV_SETTING(v, min_speed_mps);
+    NAV_SETTING(v, gate_chi2);
+  }
 };
 
 /// A receiver that jumps (multipath, a bad almanac, a spoofer) and stays off for a while: the
@@ -46,6 +67,15 @@ struct GpsJumpConfig {
   double min_step_m = 50.0;  ///< the innovation grew by this much between two fixes...
   double max_gap_s = 3.0;    ///< ...no further apart than this
   double max_hold_s = 60.0;  ///< then a reset after all: dead reckoning alone is not trusted longer
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, min_step_m);
+    NAV_SETTING(v, max_gap_s);
+    NAV_SETTING(v, max_hold_s);
+  }
 };
 
 struct GpsConfig {
@@ -60,6 +90,21 @@ struct GpsConfig {
   GpsSpeedConfig speed;
   GpsJumpConfig jump;
   FixConsensusConfig consensus;  ///< which fixes agree with the dead reckoning and each other
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, quality);
+    NAV_SETTING(v, error);
+    NAV_SETTING(v, gate_chi2);
+    NAV_SETTING(v, reset_after_rejections);
+    NAV_SETTING(v, max_age_s);
+    NAV_SETTING(v, course);
+    NAV_SETTING(v, speed);
+    NAV_SETTING(v, jump);
+    NAV_SETTING(v, consensus);
+  }
 };
 
 struct GpsCounters {

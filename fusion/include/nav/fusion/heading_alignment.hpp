@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -30,6 +31,19 @@ struct AlignmentConfig {
   double sd_inflation = 2.0;
   double max_window_s = 180.0;               ///< a window that has not aligned by then starts again
   double min_scale = 0.8, max_scale = 1.25;  ///< |(c, s)| is the odometer scale: else no fit
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, min_distance_m);
+    NAV_SETTING(v, min_fixes);
+    NAV_SETTING(v, max_heading_sd_deg);
+    NAV_SETTING(v, sd_inflation);
+    NAV_SETTING(v, max_window_s);
+    NAV_SETTING(v, min_scale);
+    NAV_SETTING(v, max_scale);
+  }
 };
 
 /// The solution: the state at the time of the last fix, and its covariance over

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
@@ -33,6 +34,19 @@ struct JunctionTurnConfig {
   int wait_epochs = 3;            ///< a turn waits this many epochs for a confident match
   double gate_chi2 = 13.8;        ///< 2 dof, 99.9 %
   TurnDetectorConfig detector;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, with_across_road);
+    NAV_SETTING(v, point_sd_m);
+    NAV_SETTING(v, match_max_deg);
+    NAV_SETTING(v, wait_epochs);
+    NAV_SETTING(v, gate_chi2);
+    NAV_SETTING(v, detector);
+  }
 };
 
 class JunctionTurnAid {

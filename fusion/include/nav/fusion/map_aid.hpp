@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/across_road_aid.hpp"
 #include "nav/fusion/curve_heading_aid.hpp"
 #include "nav/fusion/junction_turn_aid.hpp"
@@ -40,6 +41,26 @@ struct MapAidConfig {
   AcrossRoadConfig across_road;
   JunctionTurnConfig junction_turn;
   mapmatch::MatchConfig match;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, epoch_interval_s);
+    NAV_SETTING(v, lag_epochs);
+    NAV_SETTING(v, min_confidence);
+    NAV_SETTING(v, min_speed_mps);
+    NAV_SETTING(v, min_match_sigma_m);
+    NAV_SETTING(v, heading_match_sd_deg);
+    NAV_SETTING(v, gps_quiet_s);
+    NAV_SETTING(v, compass_recent_s);
+    NAV_SETTING(v, car_straight_max_turn_deg);
+    NAV_SETTING(v, road_heading);
+    NAV_SETTING(v, curve_heading);
+    NAV_SETTING(v, across_road);
+    NAV_SETTING(v, junction_turn);
+    NAV_SETTING(v, match);
+  }
 };
 
 struct MapAidCounters {

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/nav_state.hpp"
 
 namespace nav::fusion {
@@ -36,6 +37,23 @@ struct GyroConfig {
   double initial_scale_sd = 0.02;
   double scale_walk_sqrt_s = 1e-5;
   double max_step_s = 0.5;  ///< a longer step between gyro samples is a gap: not integrated
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, noise_dps);
+    NAV_SETTING(v, heading_walk_dps_sqrt_hz);
+    NAV_SETTING(v, bias_walk_dps_sqrt_s);
+    NAV_SETTING(v, initial_bias_sd_dps);
+    NAV_SETTING(v, bias_rate_walk_dps2_sqrt_s);
+    NAV_SETTING(v, initial_bias_rate_sd_dps2);
+    NAV_SETTING(v, bias_rate_time_constant_s);
+    NAV_SETTING(v, estimate_scale);
+    NAV_SETTING(v, initial_scale_sd);
+    NAV_SETTING(v, scale_walk_sqrt_s);
+    NAV_SETTING(v, max_step_s);
+  }
 };
 
 /// The odometer or speedometer (process noise of the position and of its scale).
@@ -45,6 +63,16 @@ struct OdometerConfig {
   double position_walk_m_sqrt_s = 0.3;
   double initial_scale_sd = 0.03;  ///< odometer scale prior: 1 +- 3 %
   double scale_walk_sqrt_s = 1e-5;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, distance_noise_frac);
+    NAV_SETTING(v, position_walk_m_sqrt_s);
+    NAV_SETTING(v, initial_scale_sd);
+    NAV_SETTING(v, scale_walk_sqrt_s);
+  }
 };
 
 /// The car as a body that moves: where it goes against where it points.
@@ -52,6 +80,13 @@ struct VehicleConfig {
   /// sd of the course over ground minus the heading (slip, mounting): a heading known only
   /// from the motion is no better than this. The real RAV4 log's offset is 0.9 deg.
   double course_offset_sd_deg = 1.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, course_offset_sd_deg);
+  }
 };
 
 /// The GPS receiver's error: a white part and a time-correlated part (first-order Gauss-Markov
@@ -70,12 +105,33 @@ struct GpsErrorConfig {
   double bias_time_constant_s = 120.0;  ///< correlation time of the correlated part
   /// The correlated part's stationary level follows the fixes' sigma with this time constant.
   double bias_level_time_constant_s = 10.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, white_frac);
+    NAV_SETTING(v, white_correlation_s);
+    NAV_SETTING(v, bias_frac);
+    NAV_SETTING(v, dop_white_frac);
+    NAV_SETTING(v, dop_bias_frac);
+    NAV_SETTING(v, bias_time_constant_s);
+    NAV_SETTING(v, bias_level_time_constant_s);
+  }
 };
 
 /// Slow drift of the compass calibration while driving (never at a standstill).
 struct CompassDriftConfig {
   double offset_walk_frac_sqrt_s = 2e-4;  ///< body magnetization, fraction of the field
   double amp_walk_frac_sqrt_s = 2e-5;     ///< body effect: very slow
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, offset_walk_frac_sqrt_s);
+    NAV_SETTING(v, amp_walk_frac_sqrt_s);
+  }
 };
 
 /// What the car did over one gyro step.

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/map_epoch.hpp"
 #include "nav/fusion/measurement_status.hpp"
@@ -29,6 +30,20 @@ struct RoadHeadingConfig {
   int overconfidence_after = 3;          ///< rejections in a row on one side
   double overconfidence_max_deg = 60.0;  ///< a bigger disagreement is a wrong match
   double gate_chi2 = 10.8;               ///< 1 dof, 99.9 %
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, sd_deg);
+    NAV_SETTING(v, straight_window_m);
+    NAV_SETTING(v, straight_max_turn_deg);
+    NAV_SETTING(v, require_car_straight);
+    NAV_SETTING(v, overconfidence_after);
+    NAV_SETTING(v, overconfidence_max_deg);
+    NAV_SETTING(v, gate_chi2);
+  }
 };
 
 class RoadHeadingAid {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/heading_alignment.hpp"
 
 namespace nav::fusion {
@@ -31,6 +32,21 @@ struct SignCheckConfig {
   /// Compass: the raw compass heading turned the other way by at least this much while the
   /// gyro turned min_turn_deg.
   double compass_min_turn_deg = 45.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, enabled);
+    NAV_SETTING(v, min_turn_deg);
+    NAV_SETTING(v, min_distance_m);
+    NAV_SETTING(v, min_fixes);
+    NAV_SETTING(v, min_chi2_ratio);
+    NAV_SETTING(v, sustained_chi2_ratio);
+    NAV_SETTING(v, sustained_s);
+    NAV_SETTING(v, max_window_s);
+    NAV_SETTING(v, compass_min_turn_deg);
+  }
 };
 
 enum class SignVerdict : std::uint8_t { kUnknown, kConfirmed, kFlipped };

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "nav/core/settings.hpp"
 #include "nav/fusion/aid_decision.hpp"
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_filter.hpp"
@@ -35,6 +36,21 @@ struct StandstillConfig {
   double max_bias_jump_dps = 0.5;
   /// The longest time a bias is taken to have been wrong for when widened, s.
   double unchecked_span_s = 600.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, max_speed_mps);
+    NAV_SETTING(v, min_stopped_s);
+    NAV_SETTING(v, speed_timeout_s);
+    NAV_SETTING(v, window_s);
+    NAV_SETTING(v, min_window_samples);
+    NAV_SETTING(v, max_spread_sigmas);
+    NAV_SETTING(v, gate_chi2);
+    NAV_SETTING(v, max_bias_jump_dps);
+    NAV_SETTING(v, unchecked_span_s);
+  }
 };
 
 struct StandstillCounters {

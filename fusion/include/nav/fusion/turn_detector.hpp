@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "nav/core/fixed_ring.hpp"
+#include "nav/core/settings.hpp"
 
 namespace nav::fusion {
 
@@ -28,6 +29,19 @@ struct TurnDetectorConfig {
   double straight_after_max_turn_deg = 2.0;  ///< and after (the turn must be over)
   double arc_min_turn_deg_per_m = 0.3;       ///< the arc ends where the heading changes less
   double sample_spacing_m = 1.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, min_turn_deg);
+    NAV_SETTING(v, max_turn_length_m);
+    NAV_SETTING(v, straight_length_m);
+    NAV_SETTING(v, straight_max_turn_deg);
+    NAV_SETTING(v, straight_after_max_turn_deg);
+    NAV_SETTING(v, arc_min_turn_deg_per_m);
+    NAV_SETTING(v, sample_spacing_m);
+  }
 };
 
 /// A completed turn.

@@ -3,6 +3,7 @@
 /// From what a receiver reports about a fix to the uncertainty the filters use.
 
 #include "nav/core/samples.hpp"
+#include "nav/core/settings.hpp"
 
 namespace nav::gps {
 
@@ -16,6 +17,16 @@ struct FixQualityConfig {
   double min_sigma_m = 1.5;
   /// Speed noise for gps_speed_mps, 1-sigma. Default 0.3 m/s.
   double speed_sigma_mps = 0.3;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, uere_m);
+    NAV_SETTING(v, default_sigma_m);
+    NAV_SETTING(v, min_sigma_m);
+    NAV_SETTING(v, speed_sigma_mps);
+  }
 };
 
 /// Where a fix's sigma came from.

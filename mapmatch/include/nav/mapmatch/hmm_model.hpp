@@ -11,11 +11,11 @@ namespace nav::mapmatch {
 
 /// log p(observation | car on candidate `p`): Gaussian in the distance to the road in units of
 /// the fix's sigma, and in the observed heading against the road's bearing (sd: the
-/// observation's, else MatchConfig::heading_sd_deg); a GPS fix on a tunnel edge costs
-/// MatchConfig::tunnel_penalty (no satellites in a tunnel). A road of `lanes` lanes (the map's
-/// `lanes`, 0 or 1: one) is a mixture over them: the car is in any of its lanes, equally
-/// likely, MatchConfig::lane_width_m apart and centred on the road's line: a fix in the outer
-/// lane of a wide road is not taken for one far off its line.
+/// observation's, else MatchConfig::emission.heading_sd_deg); a GPS fix on a tunnel edge costs
+/// MatchConfig::emission.tunnel_penalty (no satellites in a tunnel). A road of `lanes` lanes (the
+/// map's `lanes`, 0 or 1: one) is a mixture over them: the car is in any of its lanes, equally
+/// likely, MatchConfig::emission.lane_width_m apart and centred on the road's line: a fix in the
+/// outer lane of a wide road is not taken for one far off its line.
 double emissionLogLikelihood(const Observation& o, const maps::EdgeProjection& p, bool tunnel,
                              const MatchConfig& cfg, int lanes = 1);
 
@@ -35,9 +35,9 @@ double offroadEmissionLogLikelihood(const Observation& o, const MatchConfig& cfg
 
 /// What the car did between two epochs, for the transition.
 struct Motion {
-  double moved_m = 0.0;          ///< distance driven (odometer) or the straight line
-  double beta_m = 5.0;           ///< the scale of |route - moved| (MatchConfig::beta_m...)
-  double turn_rad = kUnknown;    ///< the gyro's heading change, NaN without a gyro
+  double moved_m = 0.0;        ///< distance driven (odometer) or the straight line
+  double beta_m = 5.0;         ///< the scale of |route - moved| (MatchConfig::transition.beta_m...)
+  double turn_rad = kUnknown;  ///< the gyro's heading change, NaN without a gyro
   double turn_scale_rad = 0.26;  ///< the scale of the turn mismatch
   double gap_s = kUnknown;       ///< seconds between the epochs (NaN: untimed)
 };

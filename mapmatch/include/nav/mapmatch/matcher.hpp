@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "nav/core/local_frame.hpp"
+#include "nav/core/settings.hpp"
 #include "nav/maps/road_network.hpp"
 
 namespace nav::mapmatch {
@@ -30,13 +31,48 @@ struct Observation {
   double turn_since_prev_rad = kUnknown;    ///< gyro heading change since the previous epoch
 };
 
-struct MatchConfig {
+/// Where a fix's candidates are looked for (MatchConfig::candidates).
+struct CandidateSearchConfig {
   double search_radius_m = 50.0;  ///< candidates within min(this, max(5 sigma, the minimum))
   double min_search_radius_m = 30.0;
   std::size_t max_candidates = 8;
   /// At a gap of more than a second between epochs, one more candidate per this many seconds
   /// (at most max_candidates more): sparse fixes leave the car on any of more roads (0: none).
   double extra_candidate_every_s = 10.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, search_radius_m);
+    NAV_SETTING(v, min_search_radius_m);
+    NAV_SETTING(v, max_candidates);
+    NAV_SETTING(v, extra_candidate_every_s);
+  }
+};
+
+/// How likely a fix is on a candidate road (MatchConfig::emission; hmm_model.hpp).
+struct EmissionConfig {
+  double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
+  /// Width of a lane, for the roads whose lanes the map knows (0: every road is its line).
+  double lane_width_m = 3.5;
+  /// Log-probability cost of a tunnel candidate for a GPS fix (receivers see no satellites in
+  /// tunnels; a fix says the car is not in one).
+  double tunnel_penalty = 6.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, heading_sd_deg);
+    NAV_SETTING(v, lane_width_m);
+    NAV_SETTING(v, tunnel_penalty);
+  }
+};
+
+/// How likely the car drove from one candidate to the next (MatchConfig::transition), and how
+/// far routes are searched.
+struct TransitionConfig {
   double beta_m = 5.0;           ///< transition scale: exp(-|route - moved| / beta)
   double odometer_beta_m = 2.0;  ///< the same when the car's odometer gives the distance
   /// The scale grows with the time between the epochs beyond a second, by this much per
@@ -49,12 +85,6 @@ struct MatchConfig {
   /// do not jump onto a distant fast road, or round a long detour, at a speed the car cannot
   /// have driven.
   double plausible_speed_slack_m = 50.0;
-  double heading_sd_deg = 35.0;  ///< default sd of an observed heading against the road
-  /// Width of a lane, for the roads whose lanes the map knows (0: every road is its line).
-  double lane_width_m = 3.5;
-  /// Log-probability cost of a tunnel candidate for a GPS fix (receivers see no satellites in
-  /// tunnels; a fix says the car is not in one).
-  double tunnel_penalty = 6.0;
   double route_factor = 2.0;  ///< routes longer than factor * moved + slack are not searched
   double route_slack_m = 200.0;
   double max_speed_mps = 55.0;  ///< bounds routes across time gaps
@@ -77,35 +107,116 @@ struct MatchConfig {
   /// Transition scale of the difference between the road's change of bearing and the gyro's
   /// change of heading: exp(-|difference| / scale).
   double turn_scale_deg = 15.0;
-  /// The off-road state (car parks, fuel stations, yards): as likely as a road this many sigma
-  /// from the fix, or offroad_min_distance_m if further (0: no off-road state)...
-  double offroad_sigmas = 5.0;
-  double offroad_min_distance_m = 20.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, beta_m);
+    NAV_SETTING(v, odometer_beta_m);
+    NAV_SETTING(v, beta_per_s);
+    NAV_SETTING(v, odometer_beta_per_s);
+    NAV_SETTING(v, plausible_speed_slack_m);
+    NAV_SETTING(v, route_factor);
+    NAV_SETTING(v, route_slack_m);
+    NAV_SETTING(v, max_speed_mps);
+    NAV_SETTING(v, max_settled_per_s);
+    NAV_SETTING(v, backtrack_tolerance_m);
+    NAV_SETTING(v, backtrack_penalty_per_m);
+    NAV_SETTING(v, standing_odometer_m);
+    NAV_SETTING(v, uturn_penalty);
+    NAV_SETTING(v, turn_scale_deg);
+  }
+};
+
+/// The off-road state: car parks, fuel stations, yards (MatchConfig::off_road).
+struct OffRoadConfig {
+  /// As likely as a road this many sigma from the fix, or min_distance_m if further (0: no
+  /// off-road state)...
+  double sigmas = 5.0;
+  double min_distance_m = 20.0;
   /// ... and entered and left at this log-probability cost each (a brief excursion of the fixes
   /// stays on the road; a car that drives where no road is, at odds with the road's bearing,
   /// odometer and turns, leaves it).
-  double offroad_switch_penalty = 20.0;
-  /// The off-road state is entered, kept and left only between epochs at most this far apart:
-  /// across a longer gap a road route the fixes do not follow closely is a route, not a car
-  /// park, and a stay off the road would skip the route's length.
-  double offroad_max_gap_s = 10.0;
+  double switch_penalty = 20.0;
+  /// Entered, kept and left only between epochs at most this far apart: across a longer gap a
+  /// road route the fixes do not follow closely is a route, not a car park, and a stay off the
+  /// road would skip the route's length.
+  double max_gap_s = 10.0;
   /// Log-probability cost per second off the road (the time between two off-road epochs, half
   /// of it on the way off or back): a long stretch of the route cannot be skipped cheaply by
   /// leaving the road, and a car is seldom off it.
-  double offroad_per_s = 1.0;
+  double per_s = 1.0;
   /// A stay off the road of this many epochs breaks the route (a new piece after it); a
   /// shorter one is skipped like a fix far from every road.
-  std::size_t offroad_break_min_epochs = 3;
+  std::size_t break_min_epochs = 3;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, sigmas);
+    NAV_SETTING(v, min_distance_m);
+    NAV_SETTING(v, switch_penalty);
+    NAV_SETTING(v, max_gap_s);
+    NAV_SETTING(v, per_s);
+    NAV_SETTING(v, break_min_epochs);
+  }
+};
+
+/// Multipath spikes left unmatched by the offline matcher (MatchConfig::spikes).
+struct SpikeConfig {
   /// A fix further than this many sigma (plus half their spacing) from the midpoint of its two
-  /// neighbours is a multipath spike: left unmatched (offline matching).
-  double spike_sigmas = 4.0;
+  /// neighbours is a spike...
+  double sigmas = 4.0;
   /// ... judged only where both neighbours are at most this many seconds away (sparse fixes
   /// on a bending road are not spikes).
-  double spike_max_gap_s = 10.0;
-  /// An online match is ambiguous when its filtered posterior is below this, or when the
-  /// runner-up has more than `ambiguous_second_ratio` of it.
-  double ambiguous_below_confidence = 0.7;
-  double ambiguous_second_ratio = 0.5;
+  double max_gap_s = 10.0;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, sigmas);
+    NAV_SETTING(v, max_gap_s);
+  }
+};
+
+/// When an online match is ambiguous (MatchConfig::ambiguity): its filtered posterior below
+/// `below_confidence`, or a runner-up with more than `second_ratio` of it.
+struct AmbiguityConfig {
+  double below_confidence = 0.7;
+  double second_ratio = 0.5;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, below_confidence);
+    NAV_SETTING(v, second_ratio);
+  }
+};
+
+/// The map matcher's settings, grouped as Valhalla's meili groups them.
+struct MatchConfig {
+  CandidateSearchConfig candidates;
+  EmissionConfig emission;
+  TransitionConfig transition;
+  OffRoadConfig off_road;
+  SpikeConfig spikes;
+  AmbiguityConfig ambiguity;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, candidates);
+    NAV_SETTING(v, emission);
+    NAV_SETTING(v, transition);
+    NAV_SETTING(v, off_road);
+    NAV_SETTING(v, spikes);
+    NAV_SETTING(v, ambiguity);
+  }
 };
 
 /// The match of one epoch.
@@ -138,7 +249,7 @@ struct MatchResult {
   std::size_t breaks = 0;       ///< places where no route joined two epochs
   std::size_t backtracks = 0;   ///< epochs linked backwards (standstill jitter)
   std::size_t uturns = 0;       ///< epochs linked only by a U-turn at an intersection
-  std::size_t over_budget = 0;  ///< links cut short by MatchConfig::max_settled_per_s
+  std::size_t over_budget = 0;  ///< links cut short by MatchConfig::transition.max_settled_per_s
   /// The most epochs whose candidates were held at once: the decoder's window (its decisions
   /// are final, and their candidates freed, once every surviving path shares an epoch).
   std::size_t window_peak_epochs = 0;

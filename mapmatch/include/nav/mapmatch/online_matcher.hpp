@@ -49,7 +49,7 @@ class OnlineMatcher {
   /// Forgets the history (a new drive, a long outage).
   void reset();
   std::size_t breaks() const;
-  /// Links cut short by the work budget (MatchConfig::max_settled_per_s).
+  /// Links cut short by the work budget (MatchConfig::transition.max_settled_per_s).
   std::size_t overBudget() const;
 
  private:

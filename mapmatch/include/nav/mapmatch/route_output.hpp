@@ -37,7 +37,7 @@ struct RoutePoint {
 /// every road).
 class RouteDecisions {
  public:
-  explicit RouteDecisions(std::size_t min_off_road_epochs = MatchConfig{}.offroad_break_min_epochs)
+  explicit RouteDecisions(std::size_t min_off_road_epochs = MatchConfig{}.off_road.break_min_epochs)
       : min_off_road_epochs_(min_off_road_epochs) {}
   /// Adds a decision: a road match becomes a point; an off-road one marks a stay off the road;
   /// one with neither (no road near, none yet) adds nothing.
