@@ -29,19 +29,11 @@ maps::MemoryRoadNetwork junction() {
   return g.build();
 }
 
-EdgeIndex edgeOf(const maps::RoadNetwork& net, std::int64_t way) {
-  for (std::uint32_t i = 0; i < net.edgeCount(); ++i) {
-    const maps::EdgeInfo& e = net.edge(EdgeIndex(i));
-    if (e.way_id.value() == way && e.forward) return EdgeIndex(i);
-  }
-  return EdgeIndex(0);
-}
-
 /// The car's estimate drives road 10 to its end and turns right onto 11 (or left: -90), 30 m
 /// after; the estimate is `behind_m` behind the truth along the first road (an odometer error).
 /// Positions in the network's frame (its origin is not the drawing's).
 void drive(const maps::RoadNetwork& net, JunctionTurnAid& aid, double turn_deg, double behind_m) {
-  const EastNorth start = maps::pointAlongEdge(net, edgeOf(net, 10), 0.0).snapped;
+  const EastNorth start = maps::pointAlongEdge(net, test::forwardEdgeOf(net, 10), 0.0).snapped;
   Eigen::Vector2d p(start.east_m, start.north_m - behind_m);
   double heading = 0.0;
   auto step = [&](double ds, double dtheta) {
@@ -59,12 +51,12 @@ MapEpoch epochAfter(const maps::RoadNetwork& net, std::int64_t out) {
   MapEpoch ep;
   ep.net = &net;
   ep.match.matched = true;
-  ep.match.edge = edgeOf(net, out);
+  ep.match.edge = test::forwardEdgeOf(net, out);
   ep.match.offset_m = 30.0;
   ep.match.confidence = 0.99;
   ep.gps_quiet = true;
-  ep.history.note(edgeOf(net, 10));
-  ep.history.note(edgeOf(net, out));
+  ep.history.note(test::forwardEdgeOf(net, 10));
+  ep.history.note(test::forwardEdgeOf(net, out));
   return ep;
 }
 

@@ -40,13 +40,7 @@ struct Drive {
     filter.startHeading(0.0, std::pow(degToRad(2.0), 2));
     filter.startPosition(at.east_m, at.north_m, 3.0);
   }
-  EdgeIndex roadEdge(std::int64_t way) const {
-    for (std::uint32_t i = 0; i < net.edgeCount(); ++i) {
-      const maps::EdgeInfo& e = net.edge(EdgeIndex(i));
-      if (e.way_id.value() == way && e.forward) return EdgeIndex(i);
-    }
-    return EdgeIndex(0);
-  }
+  EdgeIndex roadEdge(std::int64_t way) const { return test::forwardEdgeOf(net, way); }
   /// `seconds` of driving at `speed_mps`; returns the last epoch context seen, and counts them.
   std::optional<MapEpoch> run(double seconds, double speed_mps, int* contexts = nullptr) {
     std::optional<MapEpoch> last;

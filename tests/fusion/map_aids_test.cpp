@@ -37,14 +37,6 @@ maps::MemoryRoadNetwork roadAndBend() {
   return g.build();
 }
 
-EdgeIndex edgeOf(const maps::RoadNetwork& net, std::int64_t way) {
-  for (std::uint32_t i = 0; i < net.edgeCount(); ++i) {
-    const maps::EdgeInfo& e = net.edge(EdgeIndex(i));
-    if (e.way_id.value() == way && e.forward) return EdgeIndex(i);
-  }
-  return EdgeIndex(0);
-}
-
 /// A confident epoch on `edge` at `offset_m`, GPS quiet.
 MapEpoch epochAt(const maps::RoadNetwork& net, EdgeIndex edge, double offset_m) {
   MapEpoch ep;
@@ -72,7 +64,7 @@ NavFilter filterAt(double east_m, double north_m, double heading_deg) {
 
 TEST(AcrossRoadAid, GivenACarThreeMetresRightOfItsLaneWhenProposedThenAnInnovationOfMinusThree) {
   const auto net = roadAndBend();
-  const EdgeIndex north = edgeOf(net, 10);
+  const EdgeIndex north = test::forwardEdgeOf(net, 10);
   const MapEpoch ep = epochAt(net, north, 200.0);
   // The lane is 1.75 m right (east) of the centreline; the car is at 4.75 m east.
   const EastNorth at = ep.match.snapped;
@@ -94,7 +86,7 @@ TEST(AcrossRoadAid, GivenACarThreeMetresRightOfItsLaneWhenProposedThenAnInnovati
 
 TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBendsCurvature) {
   const auto net = roadAndBend();
-  const EdgeIndex bend = edgeOf(net, 11);
+  const EdgeIndex bend = test::forwardEdgeOf(net, 11);
   MapEpoch ep = epochAt(net, bend, 80.0);
   ep.epoch_distance_m = 10.0;
   ep.epoch_turn_known = true;
@@ -118,7 +110,7 @@ TEST(CurveHeadingAid, GivenACarFollowingABendWhenProposedThenTheTangentWithTheBe
 TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBearingIsAHeading) {
   // GIVEN the road due north, 200 m along it, a car heading 3 deg that drove straight
   const auto net = roadAndBend();
-  MapEpoch ep = epochAt(net, edgeOf(net, 10), 200.0);
+  MapEpoch ep = epochAt(net, test::forwardEdgeOf(net, 10), 200.0);
   ep.car_straight = true;
   const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 3.0);
   RoadHeadingAid aid({});
@@ -139,8 +131,9 @@ TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBea
   MapEpoch turned = ep;
   turned.car_straight = false;
   EXPECT_FALSE(proposalOf(aid.propose(turned, f)).has_value());
-  EXPECT_FALSE(proposalOf(aid.propose(epochAt(net, edgeOf(net, 10), 10.0), f)).has_value());
-  MapEpoch bend = epochAt(net, edgeOf(net, 11), 80.0);
+  EXPECT_FALSE(
+      proposalOf(aid.propose(epochAt(net, test::forwardEdgeOf(net, 10), 10.0), f)).has_value());
+  MapEpoch bend = epochAt(net, test::forwardEdgeOf(net, 11), 80.0);
   bend.car_straight = true;
   EXPECT_FALSE(proposalOf(aid.propose(bend, f)).has_value());
 }
@@ -148,7 +141,7 @@ TEST(RoadHeadingAid, GivenAStraightRoadWhenTheCarDrivesItStraightThenTheRoadsBea
 TEST(RoadHeadingAid,
      GivenThreeRejectionsOnOneSideWhenRecordedThenTheHeadingIsWidenedUnlessVouchedFor) {
   const auto net = roadAndBend();
-  MapEpoch ep = epochAt(net, edgeOf(net, 10), 200.0);
+  MapEpoch ep = epochAt(net, test::forwardEdgeOf(net, 10), 200.0);
   ep.car_straight = true;
   const NavFilter f = filterAt(ep.match.snapped.east_m, ep.match.snapped.north_m, 10.0);
   UpdateResult gated;

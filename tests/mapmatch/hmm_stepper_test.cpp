@@ -27,12 +27,7 @@ maps::MemoryRoadNetwork parallelRoads() {
 
 /// A fix `east_m` right of road 10 at `north_m` along it (the network's frame), heading north.
 Observation fixBeside(const maps::RoadNetwork& net, double east_m, double north_m, double t) {
-  EdgeIndex e(0);
-  for (std::uint32_t i = 0; i < net.edgeCount(); ++i) {
-    if (net.edge(EdgeIndex(i)).way_id.value() == 10 && net.edge(EdgeIndex(i)).forward) {
-      e = EdgeIndex(i);
-    }
-  }
+  const EdgeIndex e = test::forwardEdgeOf(net, 10);
   const EastNorth on = maps::pointAlongEdge(net, e, north_m).snapped;
   Observation o;
   o.time_s = t;

@@ -67,4 +67,13 @@ inline std::optional<EdgeIndex> edgeOf(const maps::RoadNetwork& net, std::int64_
   return std::nullopt;
 }
 
+/// The edge of `net` that drives way `way` in its drawn direction (the first edge if none).
+inline EdgeIndex forwardEdgeOf(const maps::RoadNetwork& net, std::int64_t way) {
+  for (std::uint32_t e = 0; e < net.edgeCount(); ++e) {
+    const auto& info = net.edge(EdgeIndex(e));
+    if (info.way_id.value() == way && info.forward) return EdgeIndex(e);
+  }
+  return EdgeIndex(0);
+}
+
 }  // namespace nav::test
