@@ -19,6 +19,7 @@ std::vector<mapmatch::Observation> traceObservations(const gps::GpsTrace& trace,
     o.time_s = f.time_s;
     o.position = net.frame().forward({f.lat_deg, f.lon_deg});
     o.sigma_m = gps::horizontalSigmaM(f, opt.quality);
+    o.speed_mps = f.speed_mps;  // a stop's fixes are one observation (StopConfig)
     if (opt.use_heading && std::isfinite(f.course_deg) && f.speed_mps >= 3.0) {
       o.heading_rad = degToRad(f.course_deg);
     }

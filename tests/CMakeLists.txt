@@ -54,7 +54,7 @@ nav_add_test(test_maps
 
 nav_add_test(test_mapmatch
   SOURCES mapmatch/matcher_test.cpp mapmatch/online_matcher_test.cpp mapmatch/hmm_model_test.cpp
-          mapmatch/hmm_stepper_test.cpp
+          mapmatch/hmm_stepper_test.cpp mapmatch/stop_and_jump_test.cpp
           gps/trace_test.cpp
   LIBS nav::mapmatch nav::gps nav::maps)
 

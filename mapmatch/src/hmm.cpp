@@ -92,7 +92,7 @@ double HmmStepper::routeBoundM(const Observation& a, const Observation& b, doubl
 
 bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
                              const Motion& motion, const maps::RouteOptions& options,
-                             double extra_cost) {
+                             double extra_cost, double jitter_m) {
   bool any = false;
   for (std::size_t i = 0; i < prev.size(); ++i) {
     if (prev[i].score == kNegInf || prev[i].offroad) continue;
@@ -108,7 +108,20 @@ bool HmmStepper::forwardPass(const std::vector<Candidate>& prev, std::vector<Can
       over_budget_ = over_budget_ || router_.lastHitBudget();
     }
     for (std::size_t j = 0; j < targets_.size(); ++j) {
-      if (!std::isfinite(dist_[j])) continue;
+      if (!std::isfinite(dist_[j])) {
+        // No forward route, but the same edge a little behind: the fix of a standing car (or
+        // one that pulls away) jittered back. Linked as a backtrack on the edge, whatever
+        // other candidate links this one forward (else the car would have to come round
+        // again, or Viterbi take the detour another candidate offers).
+        const double back_m = prev[i].proj.offset_m - cur[j].proj.offset_m;
+        if (jitter_m > 0.0 && cur[j].proj.edge == prev[i].proj.edge && back_m <= jitter_m) {
+          accumulate(prev[i], static_cast<int>(i), cur[j],
+                     transitionLogLikelihood(back_m, prev[i].proj, cur[j].proj, motion) -
+                         cfg_.transition.backtrack_penalty_per_m * back_m - extra_cost);
+          any = true;
+        }
+        continue;
+      }
       const double t =
           transitionLogLikelihood(dist_[j], prev[i].proj, cur[j].proj, motion) +
           implausibleSpeedLogLikelihood(dist_[j], net_.edge(prev[i].proj.edge).road_class,
@@ -173,23 +186,40 @@ Link HmmStepper::roadLinks(const Observation& a, const Observation& b, bool odom
     if (!c.offroad) targets_.push_back({c.proj.edge, c.proj.offset_m});
   }
   dist_.assign(targets_.size(), 0.0);
-  const bool forward = forwardPass(prev, cur, motion, {bound, false}, 0.0);
   // Standstill jitter: a fix a few metres behind the last one has no forward route short
   // enough. Link it backwards rather than break, loop round the block, or take the jitter for
-  // a drive the other way: every candidate that got no forward link gets a backward one. On a
-  // two-way road a forward route always exists (the U-turn at a dead end, or round a block),
-  // so when the car stood (its odometer moved less than standing_odometer_m; without one, the
-  // fix moved less than its error) every candidate gets the backward link too and Viterbi
-  // weighs it against those routes.
+  // a drive the other way: on the same edge in the forward pass when the car stood, and every
+  // candidate that got no forward link gets a backward one. On a two-way road a forward route
+  // always exists (the U-turn at a dead end, or round a block), so when the car stood (its odometer
+  // moved less than standing_odometer_m; without one, the fix moved less than its error) every
+  // candidate gets the backward link too and Viterbi weighs it against those routes.
   const double tolerance_m = std::max(cfg_.transition.backtrack_tolerance_m, 2.0 * b.sigma_m);
   const bool standing = odometer ? motion.moved_m < cfg_.transition.standing_odometer_m
                                  : motion.moved_m <= tolerance_m;
+  // Same-edge jitter is linked in the forward pass where the car stood at either epoch (its
+  // receiver's speed says so) or moved too little to tell.
+  const auto stands = [&](const Observation& o) {
+    return std::isfinite(o.speed_mps) && o.speed_mps < cfg_.stop.max_speed_mps;
+  };
+  const bool stood = standing || stands(a) || stands(b);
+  const bool forward =
+      forwardPass(prev, cur, motion, {bound, false}, 0.0, stood ? tolerance_m : 0.0);
   const bool backward = backtrackPass(prev, cur, motion, tolerance_m, standing);
   if (forward) return Link::kForward;
   if (backward) return Link::kBacktrack;
   // A U-turn at an intersection, penalised, before giving up on the piece.
-  return forwardPass(prev, cur, motion, {bound, true}, cfg_.transition.uturn_penalty) ? Link::kUTurn
-                                                                                      : Link::kNone;
+  return forwardPass(prev, cur, motion, {bound, true}, cfg_.transition.uturn_penalty, 0.0)
+             ? Link::kUTurn
+             : Link::kNone;
+}
+
+bool HmmStepper::implausibleJump(const Observation& a, const Observation& b) const {
+  const double limit_mps = cfg_.transition.max_jump_speed_mps;
+  const double gap_s = b.time_s - a.time_s;
+  if (!(limit_mps > 0.0) || !(gap_s > 0.0)) return false;  // untimed, or a clock gone back
+  const double straight =
+      std::hypot(b.position.east_m - a.position.east_m, b.position.north_m - a.position.north_m);
+  return straight - 3.0 * std::hypot(a.sigma_m, b.sigma_m) > limit_mps * gap_s;
 }
 
 Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m, bool odometer,
@@ -200,6 +230,9 @@ Link HmmStepper::link(const Observation& a, const Observation& b, double moved_m
     c.forward = kNegInf;
     c.back = -1;
   }
+  // A jump the car cannot drive in the time given (OSRM's speed threshold) links nothing: the
+  // piece ends, and the next starts on the road under the later fix.
+  if (implausibleJump(a, b)) return Link::kNone;
   const Motion motion = motionBetween(a, b, moved_m, odometer, turn_rad);
   const Link road = roadLinks(a, b, odometer, prev, cur, motion);
   // The off-road state goes on beside the road links; where no road links, it carries the

@@ -45,6 +45,10 @@ class HmmStepper {
   Link link(const Observation& a, const Observation& b, double moved_m, bool odometer,
             double turn_rad, const std::vector<Candidate>& prev, std::vector<Candidate>& cur);
 
+  /// Epochs `a` to `b` need a faster speed than TransitionConfig::max_jump_speed_mps along
+  /// their straight line, beyond three sigma of the fixes: no car drove it.
+  bool implausibleJump(const Observation& a, const Observation& b) const;
+
   /// Starts a new piece at `cur`: scores from emissions alone.
   static void start(std::vector<Candidate>& cur);
   /// Subtracts the best score and normalises the forward probabilities.
@@ -70,9 +74,11 @@ class HmmStepper {
   /// How far a route between the two epochs may be searched.
   double routeBoundM(const Observation& a, const Observation& b, double moved_m,
                      bool odometer) const;
-  /// Links every candidate of `cur` reachable forward from `prev`; false if none is.
+  /// Links every candidate of `cur` reachable forward from `prev`, and those on the same edge
+  /// up to `jitter_m` behind (0: none) as backtracks; false if none is.
   bool forwardPass(const std::vector<Candidate>& prev, std::vector<Candidate>& cur,
-                   const Motion& motion, const maps::RouteOptions& options, double extra_cost);
+                   const Motion& motion, const maps::RouteOptions& options, double extra_cost,
+                   double jitter_m);
   /// Links the off-road state: entering it from a road candidate, staying in it, leaving it
   /// for a road candidate (each at the straight-line distance against the distance moved);
   /// none across a gap longer than MatchConfig::off_road.max_gap_s.

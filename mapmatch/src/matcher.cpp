@@ -58,6 +58,45 @@ std::vector<bool> findSpikes(const std::vector<Observation>& obs, double spike_s
   return spike;
 }
 
+/// Whether epoch `t` stands where the stop begun at `first` stands (StopConfig): the receiver's
+/// speed says so, or without one the fix stays near the stop's first.
+bool standsWith(const Observation& first, const Observation& t, const StopConfig& cfg) {
+  if (std::isfinite(t.speed_mps)) return t.speed_mps < cfg.max_speed_mps;
+  const double radius = std::max(cfg.min_radius_m, cfg.radius_sigmas * t.sigma_m);
+  return std::hypot(t.position.east_m - first.position.east_m,
+                    t.position.north_m - first.position.north_m) <= radius;
+}
+
+/// The weight of each epoch's emission: 1 / n for the n fixes of a stop (a receiver that
+/// stands still makes one error, not n), else 1. Spikes neither join nor break a stop.
+std::vector<double> stopWeights(const std::vector<Observation>& obs, const std::vector<bool>& spike,
+                                const StopConfig& cfg) {
+  std::vector<double> w(obs.size(), 1.0);
+  if (!cfg.merge) return w;
+  std::size_t t = 0;
+  while (t < obs.size()) {
+    if (spike[t] || (std::isfinite(obs[t].speed_mps) && !standsWith(obs[t], obs[t], cfg))) {
+      ++t;
+      continue;
+    }
+    // The stop begun at t: every fix after it that stands with it (spikes passed over).
+    std::size_t k = t + 1, members = 1;
+    for (; k < obs.size(); ++k) {
+      if (spike[k]) continue;
+      if (!standsWith(obs[t], obs[k], cfg)) break;
+      ++members;
+    }
+    const std::size_t needed = std::isfinite(obs[t].speed_mps) ? 2 : cfg.min_fixes;
+    if (members >= needed) {
+      for (std::size_t i = t; i < k; ++i) {
+        if (!spike[i]) w[i] = 1.0 / static_cast<double>(members);
+      }
+    }
+    t = members > 1 ? k : t + 1;
+  }
+  return w;
+}
+
 /// The Viterbi decoder over a whole trace, piece by piece (a piece ends where no route links
 /// two epochs). Windowed: every kSettleEvery epochs it looks back for the newest epoch that
 /// every surviving path passes through; the decisions up to there are final (the best path at
@@ -73,6 +112,7 @@ class OfflineDecoder {
 
   MatchResult run() {
     const std::vector<bool> spike = findSpikes(obs_, cfg_.spikes.sigmas, cfg_.spikes.max_gap_s);
+    const std::vector<double> weight = stopWeights(obs_, spike, cfg_.stop);
     std::optional<std::size_t> prev;
     for (std::size_t t = 0; t < obs_.size(); ++t) {
       if (spike[t]) {
@@ -81,6 +121,7 @@ class OfflineDecoder {
         continue;
       }
       hmm_.findCandidates(obs_[t], prev ? gapS(obs_[*prev], obs_[t]) : kUnknown, cand_[t]);
+      for (Candidate& c : cand_[t]) c.emission *= weight[t];
       if (!cand_[t].empty()) {
         ++held_;
         res_.window_peak_epochs = std::max(res_.window_peak_epochs, held_);

@@ -274,19 +274,27 @@ TEST(Matcher, GivenAGpsJumpWhenTheLinkRunsOutOfItsWorkBudgetThenItBreaksInsteadO
     o.position = {o0.east_m + e, o0.north_m + n};
     obs.push_back(o);
   }
+  // The budget on its own: without the speed rule that ends a piece at a jump no car can
+  // drive (TransitionConfig::max_jump_speed_mps, tests/mapmatch/stop_and_jump_test.cpp) the
+  // 600-m jump in a second is searched for.
   MatchConfig tight;
+  tight.transition.max_jump_speed_mps = 0.0;
   tight.transition.max_settled_per_s = 20.0;
   const MatchResult cut = matchTrace(net, obs, tight);
   EXPECT_EQ(cut.over_budget, 1u);
   EXPECT_EQ(cut.breaks, 1u);
   EXPECT_EQ(cut.pieces.size(), 2u);
   MatchConfig unbounded;
+  unbounded.transition.max_jump_speed_mps = 0.0;
   unbounded.transition.max_settled_per_s = 0.0;
   const MatchResult searched = matchTrace(net, obs, unbounded);
   EXPECT_EQ(searched.over_budget, 0u);
   EXPECT_EQ(searched.breaks, 0u);
-  // the default budget (4,000 a second) is far above what this grid needs
-  EXPECT_EQ(matchTrace(net, obs).over_budget, 0u);
+  // the default budget (4,000 a second) is far above what this grid needs; by default the jump
+  // ends the piece before any search
+  const MatchResult by_default = matchTrace(net, obs);
+  EXPECT_EQ(by_default.over_budget, 0u);
+  EXPECT_EQ(by_default.breaks, 1u);
 }
 
 namespace {

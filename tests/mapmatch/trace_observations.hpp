@@ -19,6 +19,7 @@ inline std::vector<mapmatch::Observation> observationsOf(const gps::GpsTrace& tr
     o.time_s = f.time_s;
     o.position = net.frame().forward({f.lat_deg, f.lon_deg});
     o.sigma_m = gps::horizontalSigmaM(f, {});
+    o.speed_mps = f.speed_mps;
     obs.push_back(o);
   }
   mapmatch::deriveCourses(obs, {});

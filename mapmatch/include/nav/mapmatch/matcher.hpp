@@ -29,6 +29,7 @@ struct Observation {
   double heading_sd_rad = kUnknown;  ///< its sd (default from MatchConfig)
   double distance_since_prev_m = kUnknown;  ///< odometer distance since the previous epoch
   double turn_since_prev_rad = kUnknown;    ///< gyro heading change since the previous epoch
+  double speed_mps = kUnknown;  ///< the receiver's speed over ground (a stop is one observation)
 };
 
 /// Where a fix's candidates are looked for (MatchConfig::candidates).
@@ -107,6 +108,10 @@ struct TransitionConfig {
   /// Transition scale of the difference between the road's change of bearing and the gyro's
   /// change of heading: exp(-|difference| / scale).
   double turn_scale_deg = 15.0;
+  /// Two epochs whose straight line needs a faster speed than this (beyond the fixes' errors)
+  /// are no drive: the piece ends and the next starts on the road under the later fix
+  /// (OSRM's speed threshold; 0: never).
+  double max_jump_speed_mps = 100.0;
 
   /// Its `--config` keys: each field by its name, a group's with its name and a dot first
   /// (fusion/config_keys.hpp).
@@ -126,6 +131,7 @@ struct TransitionConfig {
     NAV_SETTING(v, standing_odometer_m);
     NAV_SETTING(v, uturn_penalty);
     NAV_SETTING(v, turn_scale_deg);
+    NAV_SETTING(v, max_jump_speed_mps);
   }
 };
 
@@ -197,6 +203,29 @@ struct AmbiguityConfig {
   }
 };
 
+/// A car that stands makes one error, not one per fix: the fixes of a stop are weighted as one
+/// observation (MatchConfig::stop).
+struct StopConfig {
+  bool merge = true;
+  double max_speed_mps = 0.5;  ///< a fix with a receiver speed below this is standing
+  /// Without a speed: fixes that stay within this many of their sigma (and at least
+  /// min_radius_m) of the stop's first fix, at least min_fixes of them, are a stop.
+  double radius_sigmas = 1.0;
+  double min_radius_m = 3.0;
+  std::size_t min_fixes = 3;
+
+  /// Its `--config` keys: each field by its name, a group's with its name and a dot first
+  /// (fusion/config_keys.hpp).
+  template <class V>
+  void visitSettings(V& v) {
+    NAV_SETTING(v, merge);
+    NAV_SETTING(v, max_speed_mps);
+    NAV_SETTING(v, radius_sigmas);
+    NAV_SETTING(v, min_radius_m);
+    NAV_SETTING(v, min_fixes);
+  }
+};
+
 /// The map matcher's settings, grouped as Valhalla's meili groups them.
 struct MatchConfig {
   CandidateSearchConfig candidates;
@@ -205,6 +234,7 @@ struct MatchConfig {
   OffRoadConfig off_road;
   SpikeConfig spikes;
   AmbiguityConfig ambiguity;
+  StopConfig stop;
 
   /// Its `--config` keys: each field by its name, a group's with its name and a dot first
   /// (fusion/config_keys.hpp).
@@ -216,6 +246,7 @@ struct MatchConfig {
     NAV_SETTING(v, off_road);
     NAV_SETTING(v, spikes);
     NAV_SETTING(v, ambiguity);
+    NAV_SETTING(v, stop);
   }
 };
 
