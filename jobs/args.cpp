@@ -7,8 +7,9 @@
 namespace nav::cli {
 
 Args::Args(const std::string& command, std::vector<FlagSpec> specs,
-           const std::vector<std::string>& argv)
+           const std::vector<std::string>& argv, std::size_t max_positional)
     : command_(command), specs_(std::move(specs)) {
+  std::string stray, after_switch;
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -17,6 +18,10 @@ Args::Args(const std::string& command, std::vector<FlagSpec> specs,
     }
     if (a.rfind("--", 0) != 0 || a == "--") {
       positional_.push_back(a);
+      if (positional_.size() > max_positional && stray.empty()) {
+        stray = a;
+        if (i > 0 && argv[i - 1].rfind("--", 0) == 0) after_switch = argv[i - 1];
+      }
       continue;
     }
     std::string name = a.substr(2);
@@ -26,27 +31,37 @@ Args::Args(const std::string& command, std::vector<FlagSpec> specs,
       name.resize(eq);
     }
     const FlagSpec* spec = find(name);
-    if (!spec) {
-      throw UsageError("navigator " + command_ + ": unknown option --" + name + " (see navigator " +
-                       command_ + " --help)");
-    }
+    if (!spec) throw usage("unknown option --" + name);
     std::string v;
     if (spec->value_name.empty()) {
-      if (inline_value) throw UsageError("option --" + name + " takes no value");
+      if (inline_value) throw usage("option --" + name + " takes no value");
       v = "1";
     } else if (inline_value) {
       v = *inline_value;
     } else {
       if (i + 1 >= argv.size())
-        throw UsageError("option --" + name + " needs a value " + spec->value_name);
+        throw usage("option --" + name + " needs a value " + spec->value_name);
       v = argv[++i];
     }
     auto& slot = values_[name];
-    if (!slot.empty() && !spec->repeatable) {
-      throw UsageError("option --" + name + " given twice");
-    }
+    if (!slot.empty() && !spec->repeatable) throw usage("option --" + name + " given twice");
     slot.push_back(v);
   }
+  if (!stray.empty() && !help_) {
+    // Every argument a command does not know is an error: one ignored could be a typo'd
+    // option's value or a setting the user believes taken.
+    std::string why = max_positional == 0 ? "it takes options only" : "too many arguments";
+    if (!after_switch.empty() && find(after_switch.substr(2)) &&
+        find(after_switch.substr(2))->value_name.empty()) {
+      why = after_switch + " takes no value";
+    }
+    throw usage("unexpected argument '" + stray + "' (" + why + ")");
+  }
+}
+
+UsageError Args::usage(const std::string& problem) const {
+  return UsageError("navigator " + command_ + ": " + problem + " (see navigator " + command_ +
+                    " --help)");
 }
 
 const FlagSpec* Args::find(const std::string& name) const {
@@ -71,10 +86,7 @@ std::vector<std::string> Args::values(const std::string& name) const {
 
 std::string Args::required(const std::string& name) const {
   auto v = value(name);
-  if (!v) {
-    throw UsageError("navigator " + command_ + ": --" + name + " is required (see navigator " +
-                     command_ + " --help)");
-  }
+  if (!v) throw usage("--" + name + " is required");
   return *v;
 }
 

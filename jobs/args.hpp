@@ -26,9 +26,11 @@ struct FlagSpec {
 
 class Args {
  public:
-  /// Parses `argv` after the subcommand name. `--help` and `-h` set helpRequested().
+  /// Parses `argv` after the subcommand name. `--help` and `-h` set helpRequested(). More
+  /// than `max_positional` arguments that are no option (a stray word, a value given to a
+  /// switch) are a UsageError naming the first.
   Args(const std::string& command, std::vector<FlagSpec> specs,
-       const std::vector<std::string>& argv);
+       const std::vector<std::string>& argv, std::size_t max_positional = 0);
 
   bool helpRequested() const { return help_; }
   bool has(const std::string& name) const;
@@ -43,6 +45,8 @@ class Args {
 
  private:
   const FlagSpec* find(const std::string& name) const;
+  /// A UsageError "navigator COMMAND: problem (see navigator COMMAND --help)".
+  UsageError usage(const std::string& problem) const;
   std::string command_;
   std::vector<FlagSpec> specs_;
   std::map<std::string, std::vector<std::string>> values_;

@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "args.hpp"
+#include "nav/core/input_error.hpp"
 #include "nav/maps/geopackage.hpp"
+#include "nav/maps/road_network.hpp"
 
 namespace nav::cli {
 
@@ -42,6 +45,19 @@ std::shared_ptr<const maps::MemoryRoadNetwork> loadMapFor(const std::string& pat
   box = {std::max(box.min_lat - dlat, -90.0), std::max(box.min_lon - dlon, -180.0),
          std::min(box.max_lat + dlat, 90.0), std::min(box.max_lon + dlon, 180.0)};
   return std::make_shared<const maps::MemoryRoadNetwork>(maps::readGeoPackageArea(path, box));
+}
+
+void requireMapCovers(const std::string& path, const maps::RoadNetwork& map, const LatLon& start,
+                      const char* what) {
+  const double radius_m = maps::networkRadiusM(map);
+  const double away_m = geodesicDistanceM(start, map.frame().origin());
+  if (away_m <= radius_m + 20000.0) return;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "the %s starts at %.5f,%.5f, %.0f km from the map's centre; its roads lie "
+                "within %.0f km of it: this map does not cover the %s",
+                what, start.lat_deg, start.lon_deg, away_m / 1000.0, radius_m / 1000.0, what);
+  throw InputError(path, 0, buf);
 }
 
 }  // namespace nav::cli

@@ -28,6 +28,13 @@ inline constexpr double kAreaMarginM = 3000.0;
 std::shared_ptr<const maps::MemoryRoadNetwork> loadMapFor(const std::string& path, MapLoad mode,
                                                           const std::vector<LatLon>& positions);
 
+/// The one rule of `run` and `match` for a drive or trace the map does not cover: one that
+/// starts at `start` further than 20 km beyond the map's roads (from its centre) is the wrong
+/// map. Throws InputError naming `path` (exit status 2): "... this map does not cover the
+/// drive". `what` names the input ("drive", "trace").
+void requireMapCovers(const std::string& path, const maps::RoadNetwork& map, const LatLon& start,
+                      const char* what);
+
 /// Whether loadMapFor will read `path` by area (so the caller knows to collect positions).
 bool readsByArea(const std::string& path, MapLoad mode);
 

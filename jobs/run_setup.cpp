@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "map_area.hpp"
 #include "nav/core/drive_log.hpp"
 #include "nav/core/drive_log_samples.hpp"
 #include "nav/core/input_error.hpp"
@@ -55,16 +56,7 @@ std::optional<LatLon> startPoint(const RunOptions& opt, const RunSetup& s) {
 
 /// The engine works in the map's plane: a drive far outside it is the wrong map.
 void checkMapCovers(const RunOptions& opt, const RunSetup& s) {
-  if (!s.map || !s.where) return;
-  const double radius_m = maps::networkRadiusM(*s.map);
-  const double away_m = geodesicDistanceM(*s.where, s.map->frame().origin());
-  if (away_m <= radius_m + 20000.0) return;
-  char buf[256];
-  std::snprintf(buf, sizeof(buf),
-                "the drive starts at %.5f,%.5f, %.0f km from the map's centre; its roads lie "
-                "within %.0f km of it: this map does not cover the drive",
-                s.where->lat_deg, s.where->lon_deg, away_m / 1000.0, radius_m / 1000.0);
-  throw InputError(*opt.map_path, 0, buf);
+  if (s.map && s.where) requireMapCovers(*opt.map_path, *s.map, *s.where, "drive");
 }
 
 /// Declination: the flag, else the World Magnetic Model where the drive starts.

@@ -24,7 +24,7 @@ namespace nav::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "Usage: navigator inspect FILE [--gap-s S]\n"
+    "Usage: navigator inspect FILE [--gap-s S] [--json]\n"
     "\n"
     "A map (GeoPackage made by navigator import): road and edge counts, length by road class,\n"
     "extent, schema version and source.\n"
@@ -53,7 +53,7 @@ int runInspect(const Argv& argv) {
   Args args("inspect",
             {{"gap-s", "S", "report gaps longer than S seconds (default 1)"},
              {"json", "", "print the figures as one JSON object"}},
-            argv);
+            argv, 1);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
     return 0;

@@ -11,10 +11,12 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "map_area.hpp"
 #include "match_config.hpp"
 #include "match_job.hpp"
 #include "nav/core/angles.hpp"
 #include "nav/core/output_file.hpp"
+#include "nav/core/plausibility.hpp"
 #include "nav/gps/fix_quality.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/mapmatch/matcher.hpp"
@@ -74,11 +76,13 @@ void printSummary(const nlohmann::json& j) {
     std::printf("nmea: %zu sentences without a checksum (kept), %zu lines not NMEA (skipped)\n",
                 no_checksum, not_nmea);
   }
+  const auto pieces = j["pieces"].get<std::size_t>();
+  const auto breaks = j["breaks"].get<std::size_t>();
   std::printf(
-      "matched %zu of %zu fixes in %zu pieces (%zu breaks, %zu far from every road, %zu off the "
-      "road)\n",
-      j["matched"].get<std::size_t>(), t["kept"].get<std::size_t>(), j["pieces"].get<std::size_t>(),
-      j["breaks"].get<std::size_t>(), j["far_from_roads"].get<std::size_t>(),
+      "matched %zu of %zu fixes in %zu piece%s (%zu break%s, %zu far from every road, %zu "
+      "off the road)\n",
+      j["matched"].get<std::size_t>(), t["kept"].get<std::size_t>(), pieces, pieces == 1 ? "" : "s",
+      breaks, breaks == 1 ? "" : "s", j["far_from_roads"].get<std::size_t>(),
       j["off_road"].get<std::size_t>());
   std::printf("map load %.3f s (%zu roads), reading and matching %.3f s (%.0f fixes/s)\n",
               j["map_load_s"].get<double>(), j["map_roads"].get<std::size_t>(),
@@ -119,7 +123,13 @@ int runMatch(const Argv& argv) {
     if (readsByArea(opt.map_path, opt.map_load)) {
       for (const GpsFix& f : trace.fixes) where.push_back({f.lat_deg, f.lon_deg});
     }
-    return loadMapFor(opt.map_path, opt.map_load, where);
+    auto map = loadMapFor(opt.map_path, opt.map_load, where);
+    for (const GpsFix& f : trace.fixes) {
+      if (checkGpsFix(f) != SampleCheck::kOk) continue;
+      requireMapCovers(opt.map_path, *map, {f.lat_deg, f.lon_deg}, "trace");  // run's rule
+      break;
+    }
+    return map;
   });
   if (out.interrupted) return interruptedExitStatus();
   if (out.matched_any) summaryToStandardErrorIfStreamed(outputs);

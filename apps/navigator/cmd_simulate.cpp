@@ -21,14 +21,16 @@ struct Interrupted {};  ///< thrown out of the simulation loop by its progress c
 constexpr const char* kHelp =
     "Usage: navigator simulate --map MAP.gpkg --out DRIVE.csv --duration S --seed N\n"
     "                          [--scenario NAME] [--truth-route GT.csv] [--gps-outage A:B]\n"
+    "                          [--date YYYY-MM-DD] [--quiet]\n"
     "\n"
     "Drives a random route on the real road network with a realistic speed profile (limits by\n"
     "road class, slowing for turns, stops at some junctions), in its lane (right of a two-way\n"
     "road's centreline), on roads that lie a few metres off the map (a smooth map error), and\n"
     "writes what its sensors saw as a drive log with ground truth: gyro, compass, speed and\n"
-    "odometer at 10 Hz, GPS at 1 Hz. Scenarios: paper (bias sine, a magnet at 300 s,\n"
-    "disturbance bursts), body-effect, urban-canyon (GPS multipath), highway. The same seed gives\n"
-    "the same drive. Figures from these drives are simulated.\n"
+    "odometer at 10 Hz, GPS at 1 Hz. Scenarios: urban (the default), paper (bias sine, a magnet\n"
+    "at 300 s, disturbance bursts), body-effect, urban-canyon (GPS multipath), highway, ramps\n"
+    "(exits and slip roads), gyro-only (no compass). The same seed gives the same drive. Figures\n"
+    "from these drives are simulated.\n"
     "\n";
 
 /// The scenario's sensors, as --scenario, --duration, --seed and --gps-outage set them.

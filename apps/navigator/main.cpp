@@ -94,7 +94,9 @@ int main(int argc, char** argv) {
     std::cerr << "navigator: unknown command '" << cmd << "' (see navigator --help)\n";
     return 2;
   } catch (const UsageError& e) {
-    std::cerr << "navigator: " << e.what() << '\n';
+    // Usage errors name their command already ("navigator run: ...").
+    const std::string what = e.what();
+    std::cerr << (what.rfind("navigator", 0) == 0 ? "" : "navigator: ") << what << '\n';
     return 2;
   } catch (const nav::InputError& e) {
     std::cerr << "navigator: " << e.what() << '\n';

@@ -21,6 +21,21 @@ constexpr std::array<Pair, 3> kPairs = {Pair{DriveColumn::kMagX, DriveColumn::kM
                                         Pair{DriveColumn::kGpsLat, DriveColumn::kGpsLon},
                                         Pair{DriveColumn::kTrueLat, DriveColumn::kTrueLon}};
 
+/// What a first line that is no drive log header looks like, said so the user knows what to
+/// run instead; empty when it looks like a CSV header.
+std::string notADriveLog(std::string_view line) {
+  const std::string_view t = line.substr(0, 64);
+  if (t.find("<?xml") != std::string_view::npos || t.find("<gpx") != std::string_view::npos) {
+    return "this is a GPX (XML) trace, not a drive log: `navigator match --gps FILE` matches it, "
+           "`navigator inspect FILE` summarises it";
+  }
+  if (!t.empty() && t.front() == '$') {
+    return "this is an NMEA log, not a drive log: `navigator match --gps FILE` matches it, "
+           "`navigator live --nmea FILE` runs the engine on it";
+  }
+  return {};
+}
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -43,6 +58,7 @@ DriveLogReader::DriveLogReader(const std::string& path) : DriveLogReader(LineInp
 DriveLogReader::DriveLogReader(LineInput in) : path_(in.path()), in_(std::move(in)) {
   file_size_ = in_.fileSize();
   if (!readLine(line_)) fail("the file is empty: no header row with time_s");
+  if (const std::string other = notADriveLog(line_); !other.empty()) fail(other);
   if (auto err = splitCsvLine(line_, cells_)) fail(*err);
   header_cells_ = cells_.size();
   std::bitset<kDriveColumnCount> seen;
@@ -59,6 +75,15 @@ DriveLogReader::DriveLogReader(LineInput in) : path_(in.path()), in_(std::move(i
     header_.push_back(col);
   }
   if (!seen[static_cast<std::size_t>(DriveColumn::kTime)]) {
+    // A spreadsheet's export in a locale with a decimal comma separates with ';' (or tabs).
+    for (const char sep : {';', '\t'}) {
+      if (cells_.size() == 1 && line_.find(sep) != std::string::npos &&
+          line_.find("time_s") != std::string::npos) {
+        fail(std::string("the header has no time_s column: its cells are separated by '") +
+             (sep == ';' ? ";" : "\\t") +
+             "', a drive log's by ',' (and a decimal point, not a comma)");
+      }
+    }
     fail("the header has no time_s column");
   }
   for (const Pair& p : kPairs) {

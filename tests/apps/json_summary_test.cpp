@@ -41,7 +41,7 @@ TEST_F(JsonSummary, GivenAMatchWhenAskedForJsonThenItHoldsTheTextsCounts) {
   const CommandResult text = runCommand(base + dir_.file("b.csv"));
   EXPECT_EQ(numberAt(j.json, "/matched"), capturedNumber(text.output, "matched ([0-9]+) of"));
   EXPECT_EQ(numberAt(j.json, "/matched"), 1500.0);
-  EXPECT_EQ(numberAt(j.json, "/pieces"), capturedNumber(text.output, "fixes in ([0-9]+) pieces"));
+  EXPECT_EQ(numberAt(j.json, "/pieces"), capturedNumber(text.output, "fixes in ([0-9]+) pieces?"));
   EXPECT_EQ(j.json["trace"]["format"], "nmea");
   EXPECT_EQ(readFile(dir_.file("a.csv")), readFile(dir_.file("b.csv")));
 }
