@@ -272,6 +272,15 @@ std::string scoresTable(const nlohmann::json& s) {
        {std::pair{"heading_error_deg", "deg"}, {"position_error_m", "m"}}) {
     if (!s.contains(key)) continue;
     const auto& e = s[key];
+    if (e.is_null()) {
+      // a figure over no samples: said, not drawn as a perfect 0
+      const std::string why = s.contains("not_scored") && s["not_scored"].contains(key)
+                                  ? s["not_scored"][key].get<std::string>()
+                                  : "no samples";
+      t += std::string("<tr><td>") + key + " (" + unit + ")</td><td colspan=\"5\">not scored (" +
+           escape(why) + ")</td></tr>";
+      continue;
+    }
     std::snprintf(buf, sizeof(buf),
                   "<tr><td>%s (%s)</td><td>%lld</td><td>%.3f</td><td>%.3f</td><td>%.3f</td>"
                   "<td>%.3f</td></tr>",

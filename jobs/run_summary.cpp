@@ -149,17 +149,21 @@ void printMap(const RunReport& r) {
 void printTruth(const RunReport& r) {
   const TrackScorer& s = r.scores;
   const ErrorStats hs = s.heading(), ps = s.position();
-  if (hs.count == 0 && ps.count == 0) return;
+  const std::string h_why = s.headingNotScored(), p_why = s.positionNotScored();
+  // Without any truth column there is nothing to say; with one, an unscored figure says why.
+  const bool no_truth = hs.count == 0 && ps.count == 0 &&
+                        h_why == "the drive has no true_heading_deg" && s.positionTruths() == 0;
+  if (no_truth) return;
   std::printf("against truth:\n");
   if (hs.count > 0) {
     std::printf("  (heading from %.0f s on", r.options.score_after_s);
     if (r.options.min_speed_mps > 0.0)
       std::printf(", at %.1f m/s or more", r.options.min_speed_mps);
     std::printf(")\n");
-    printErrorStats("  ", "heading error", hs, "deg");
   }
+  printErrorStats("  ", "heading error", hs, "deg", h_why);
+  printErrorStats("  ", "position error", ps, "m", p_why);
   if (ps.count > 0) {
-    printErrorStats("  ", "position error", ps, "m");
     std::printf("  position on %zu of %zu truth rows\n", ps.count, s.positionTruths());
   }
   for (const OutageDrift& d : s.outages()) printOutageDrift("  ", d);

@@ -4,7 +4,13 @@
 
 namespace nav::cli {
 
-void printErrorStats(const char* indent, const char* what, const ErrorStats& s, const char* unit) {
+void printErrorStats(const char* indent, const char* what, const ErrorStats& s, const char* unit,
+                     const std::string& not_scored) {
+  if (s.count == 0) {
+    std::printf("%s%s: not scored (%s)\n", indent, what,
+                not_scored.empty() ? "no samples" : not_scored.c_str());
+    return;
+  }
   std::printf("%s%s: RMS %.3f, median %.3f, 95th pct %.3f, max %.3f %s (%zu samples)\n", indent,
               what, s.rms, s.median, s.p95, s.max, unit, s.count);
 }
@@ -24,7 +30,9 @@ void printConsistency(const char* indent, const char* what, const Consistency& c
 }
 
 namespace {
+/// The figures, or null over no samples (a figure over nothing is no figure).
 nlohmann::json statsJson(const ErrorStats& s) {
+  if (s.count == 0) return nullptr;
   return {{"rms", s.rms}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"count", s.count}};
 }
 
@@ -46,8 +54,12 @@ nlohmann::json trackScoresJson(const TrackScorer& s) {
                        {"drift_fraction", d.driftFraction()},
                        {"worst_error_m", d.worst_error_m}});
   }
+  nlohmann::json not_scored = nlohmann::json::object();
+  if (const std::string h = s.headingNotScored(); !h.empty()) not_scored["heading_error_deg"] = h;
+  if (const std::string p = s.positionNotScored(); !p.empty()) not_scored["position_error_m"] = p;
   return {{"heading_error_deg", statsJson(s.heading())},
           {"position_error_m", statsJson(s.position())},
+          {"not_scored", not_scored},
           {"position_truth_rows", s.positionTruths()},
           {"heading_consistency", consistencyJson(s.headingConsistency())},
           {"position_consistency", consistencyJson(s.positionConsistency())},

@@ -1,4 +1,5 @@
 #pragma once
+#include <string>
 // The score lines `run` and `eval` print (docs/INTERFACES.md, "Scores"), one wording for both.
 #include <nlohmann/json.hpp>
 
@@ -7,7 +8,9 @@
 namespace nav::cli {
 
 /// "<indent><what>: RMS .., median .., 95th pct .., max .. <unit> (n samples)".
-void printErrorStats(const char* indent, const char* what, const ErrorStats& s, const char* unit);
+/// One error figure's line; over no samples "WHAT: not scored (NOT_SCORED)" instead.
+void printErrorStats(const char* indent, const char* what, const ErrorStats& s, const char* unit,
+                     const std::string& not_scored = {});
 /// "<indent>gps outage A-B s: .. m driven, end error .. m (.. % of distance), worst .. m".
 void printOutageDrift(const char* indent, const OutageDrift& d);
 /// "<indent><what> within 1/2/3 sd: .. / .. / .. % (n samples)"; nothing without samples.

@@ -218,12 +218,13 @@ def score(nav, drive, cfg, log, ref_rows, track, fault, work):
     e = json.loads(run(cmd))
     cell = {
         "drive": drive, "fault": fault or "clean",
-        "heading_rms_deg": e["heading_error_deg"]["rms"] if e["heading_error_deg"]["count"] else None,
-        "heading_max_deg": e["heading_error_deg"]["max"] if e["heading_error_deg"]["count"] else None,
+        # a figure over no samples is null (its reason in "not_scored")
+        "heading_rms_deg": e["heading_error_deg"]["rms"] if e["heading_error_deg"] else None,
+        "heading_max_deg": e["heading_error_deg"]["max"] if e["heading_error_deg"] else None,
         "heading_within": [e["heading_consistency"][k] for k in ("within_1sd", "within_2sd",
                                                                "within_3sd")]
         if e["heading_consistency"]["count"] else None,
-        "position_rms_m": e["position_error_m"]["rms"] if e["position_error_m"]["count"] else None,
+        "position_rms_m": e["position_error_m"]["rms"] if e["position_error_m"] else None,
         "position_within": [e["position_consistency"][k] for k in ("within_1sd", "within_2sd",
                                                                  "within_3sd")]
         if e["position_consistency"]["count"] else None,

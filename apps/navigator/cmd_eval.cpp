@@ -12,6 +12,7 @@
 #include "nav/core/drive_log.hpp"
 #include "nav/core/input_error.hpp"
 #include "nav/core/route_score.hpp"
+#include "nav/core/samples.hpp"
 #include "nav/core/track_reader.hpp"
 #include "nav/core/track_score.hpp"
 #include "nav/mapmatch/route_eval.hpp"
@@ -51,28 +52,44 @@ ScoringOptions scoringOptions(const Args& args) {
   return o;
 }
 
-/// Feeds every truth instant of the drive, with the track row in force then, to `scorer`.
-/// Returns the number of truth instants scored.
-std::size_t scoreTrack(const Args& args, TrackScorer& scorer) {
+/// What scoreTrack saw: truth instants scored, and those outside the track's times.
+struct TruthOverlap {
+  std::size_t scored = 0, outside = 0;
+  double truth_first_s = kNaN, truth_last_s = kNaN, track_first_s = kNaN, track_last_s = kNaN;
+};
+
+/// A truth instant this long after the track's last row is past the track (not in force).
+constexpr double kTrackEndToleranceS = 1.0;
+
+/// Feeds every truth instant of the drive, with the track row in force at it, to `scorer`;
+/// truth before the track's first row or after its last is outside it (not scored).
+TruthOverlap scoreTrack(const Args& args, TrackScorer& scorer) {
   TrackCsvReader track(args.required("track"));
   DriveLogReader drive(args.required("drive"));
   TrackRow current, ahead;
   bool have_current = false, have_ahead = track.next(ahead);
+  TruthOverlap o;
+  if (have_ahead) o.track_first_s = ahead.time_s;
   DriveLogRow row;
-  std::size_t truth_rows = 0;
   while (drive.next(row)) {
     const double t = row.time_s();
     if (row.has(DriveColumn::kSpeed)) scorer.addSpeed(t, row.value(DriveColumn::kSpeed));
     const bool has_heading = row.has(DriveColumn::kTrueHeading);
     const bool has_position = row.has(DriveColumn::kTrueLat);
     if (!has_heading && !has_position) continue;
+    if (!std::isfinite(o.truth_first_s)) o.truth_first_s = t;
+    o.truth_last_s = t;
     while (have_ahead && ahead.time_s <= t + 1e-9) {
       current = ahead;
       have_current = true;
+      o.track_last_s = current.time_s;
       have_ahead = track.next(ahead);
     }
-    if (!have_current) continue;  // truth before the track starts
-    ++truth_rows;
+    if (!have_current || (!have_ahead && t > current.time_s + kTrackEndToleranceS)) {
+      ++o.outside;  // before the track starts, or after it ended
+      continue;
+    }
+    ++o.scored;
     if (has_heading) {
       scorer.addHeading(t, current.heading_deg, current.heading_sd_deg,
                         row.value(DriveColumn::kTrueHeading));
@@ -82,27 +99,65 @@ std::size_t scoreTrack(const Args& args, TrackScorer& scorer) {
                          {row.value(DriveColumn::kTrueLat), row.value(DriveColumn::kTrueLon)});
     }
   }
-  return truth_rows;
+  while (have_ahead) {  // the track's last time, for the message
+    o.track_last_s = ahead.time_s;
+    have_ahead = track.next(ahead);
+  }
+  return o;
+}
+
+/// A truth that is not the track's drive is an error; a partial overlap a warning.
+void checkOverlap(const Args& args, const TruthOverlap& o, const TrackScorer& scorer) {
+  char buf[320];
+  if (o.scored == 0 && o.outside > 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "the truth (times %.1f-%.1f s) does not overlap the track %s (times %.1f-%.1f "
+                  "s): is this the drive the track was made from?",
+                  o.truth_first_s, o.truth_last_s, args.required("track").c_str(), o.track_first_s,
+                  o.track_last_s);
+    throw InputError(args.required("drive"), 0, buf);
+  }
+  const ErrorStats p = scorer.position();
+  if (p.count > 0 && p.median > 50000.0) {
+    std::snprintf(buf, sizeof(buf),
+                  "the track %s and the truth are %.0f km apart (median): is this the drive the "
+                  "track was made from?",
+                  args.required("track").c_str(), p.median / 1000.0);
+    throw InputError(args.required("drive"), 0, buf);
+  }
+  const double total = static_cast<double>(o.scored + o.outside);
+  if (o.outside > 0 && static_cast<double>(o.scored) < 0.5 * total) {
+    std::fprintf(stderr,
+                 "navigator eval: warning: %zu of %zu truth instants scored (%.0f %%): the others "
+                 "lie outside the track's times (%.1f-%.1f s)\n",
+                 o.scored, o.scored + o.outside, 100.0 * static_cast<double>(o.scored) / total,
+                 o.track_first_s, o.track_last_s);
+  }
 }
 
 /// Track scores: the drive's truth instants against the track row in force at each.
 nlohmann::json evalTrack(const Args& args, bool json) {
   TrackScorer scorer(scoringOptions(args));
-  if (scoreTrack(args, scorer) == 0) {
+  const TruthOverlap overlap = scoreTrack(args, scorer);
+  if (overlap.scored + overlap.outside == 0) {
     throw InputError(args.required("drive"), 0,
                      "no truth columns (true_heading_deg, true_lat_deg/true_lon_deg) at the "
                      "track's times: nothing to score");
   }
+  checkOverlap(args, overlap, scorer);
   const ErrorStats h = scorer.heading(), p = scorer.position();
   if (!json) {
-    printErrorStats("", "heading error", h, "deg");
-    printErrorStats("", "position error", p, "m");
+    printErrorStats("", "heading error", h, "deg", scorer.headingNotScored());
+    printErrorStats("", "position error", p, "m", scorer.positionNotScored());
     for (const OutageDrift& d : scorer.outages()) printOutageDrift("", d);
     printConsistency("", "heading error", scorer.headingConsistency());
     printConsistency("", "position error", scorer.positionConsistency());
     return nlohmann::json::object();
   }
-  return trackScoresJson(scorer);
+  nlohmann::json j = trackScoresJson(scorer);
+  j["truth_instants_scored"] = overlap.scored;
+  j["truth_instants_outside_track"] = overlap.outside;
+  return j;
 }
 
 /// Route scores as text, or as JSON members.
@@ -111,6 +166,23 @@ nlohmann::json evalRoute(const Args& args, bool json) {
   const auto truth = readTruthRouteCsv(args.required("gt-route"));
   const maps::RoadNetworkData map = maps::readGeoPackage(args.required("map"));
   const RouteScore s = mapmatch::scoreRouteOnMap(map, truth, matched);
+  // A truth mostly off this map (another map's node ids) would score "perfect" over nothing.
+  const std::size_t total = s.truth_segments + s.unknown_segments;
+  char buf[320];
+  if (s.truth_m <= 0.0 || 2 * s.unknown_segments > total) {
+    std::snprintf(buf, sizeof(buf),
+                  "%zu of the %zu segments of the ground-truth route are not on the map %s "
+                  "(%.1f m of it is): is it a route of another map?",
+                  s.unknown_segments, total, args.required("map").c_str(), s.truth_m);
+    throw InputError(args.required("gt-route"), 0, buf);
+  }
+  if (s.unknown_segments > 0) {
+    std::fprintf(stderr,
+                 "navigator eval: warning: %zu of the %zu segments of the ground-truth route are "
+                 "not on the map: the route is scored on the other %.0f %%\n",
+                 s.unknown_segments, total,
+                 100.0 * static_cast<double>(s.truth_segments) / static_cast<double>(total));
+  }
   if (json) {
     return {{"route_accuracy", s.accuracy()},
             {"route_mismatch", s.mismatch()},

@@ -94,5 +94,69 @@ TEST(Mistakes, GivenTheUsageLinesWhenPrintedThenTheyListEveryOptionAndScenario) 
   EXPECT_TRUE(says(sim, "gyro-only")) << sim.output;
 }
 
+/// The RAV4 drive (60 s, truth columns) run to a track in `dir`.
+std::string rav4Track(const TempDir& dir) {
+  const std::string track = dir.file("rav4_track.csv");
+  const auto r = runCommand(navigator() + " run --quiet --date 2018-08-02 --drive " +
+                            dataPath("rav4_i280.csv") + " --out " + track);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return track;
+}
+
+TEST(NotScored, GivenADriveShorterThanScoreAfterWhenScoredThenNotScoredWithTheReasonNotAZero) {
+  TempDir dir;
+  const std::string track = rav4Track(dir);
+  const std::string base =
+      navigator() + " eval --track " + track + " --drive " + dataPath("rav4_i280.csv");
+  const auto text = runCommand(base);
+  EXPECT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_TRUE(says(text,
+                   "heading error: not scored (the drive's truth lasts 59.9 s, shorter "
+                   "than --score-after 120 s)"))
+      << text.output;
+  EXPECT_FALSE(says(text, "RMS 0.000")) << text.output;
+  const auto j = runJson(base + " --json");
+  ASSERT_EQ(j.exit_code, 0) << j.errors;
+  EXPECT_TRUE(j.json["heading_error_deg"].is_null());
+  EXPECT_NE(j.json["not_scored"]["heading_error_deg"].get<std::string>().find("--score-after"),
+            std::string::npos);
+  EXPECT_GT(j.json["position_error_m"]["count"].get<int>(), 1000);  // the position is scored
+  // run says the same where it used to leave the heading out
+  const auto run = runCommand(navigator() + " run --quiet --date 2018-08-02 --drive " +
+                              dataPath("rav4_i280.csv") + " --out " + dir.file("t2.csv"));
+  EXPECT_TRUE(says(run, "heading error: not scored (the drive's truth lasts")) << run.output;
+}
+
+TEST(NotScored, GivenTheWrongDriveForATrackWhenScoredThenExit2NamingWhatDoesNotMatch) {
+  TempDir dir;
+  const std::string track = rav4Track(dir);
+  // another drive's truth, 9,000 km away
+  const auto far = runCommand(navigator() + " eval --track " + track + " --drive " +
+                              dataPath("berlin/berlin_potsdamer_platz.csv"));
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_TRUE(says(far, "km apart (median): is this the drive the track was made from?"))
+      << far.output;
+  // a truth at times the track does not cover
+  const std::string later =
+      dir.write("later.csv",
+                "time_s,true_lat_deg,true_lon_deg,true_heading_deg\n1000,37.7,-122.4,10\n"
+                "1001,37.7,-122.4,10\n");
+  const auto apart = runCommand(navigator() + " eval --track " + track + " --drive " + later);
+  EXPECT_EQ(apart.exit_code, 2);
+  EXPECT_TRUE(says(apart, "does not overlap the track")) << apart.output;
+}
+
+TEST(NotScored, GivenAGroundTruthRouteOfAnotherMapWhenScoredThenExit2NotAPerfectZero) {
+  TempDir dir;
+  const std::string map = dir.file("m.gpkg"), sample = dir.file("s.csv");
+  ASSERT_TRUE(monacoMapAndSample(map, sample));
+  const std::string route = dir.write("route.csv", "osm_node_id,piece\n1,0\n2,0\n");
+  const auto r = runCommand(navigator() + " eval --route " + route + " --gt-route " +
+                            dataPath("kubicka/gt_route_nodes.csv") + " --map " + map);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(says(r, "is it a route of another map?")) << r.output;
+  EXPECT_FALSE(says(r, "route mismatch: 0.0000")) << r.output;
+}
+
 }  // namespace
 }  // namespace nav::test

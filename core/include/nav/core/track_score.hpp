@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "nav/core/error_stats.hpp"
@@ -68,6 +69,11 @@ class TrackScorer {
   const std::vector<OutageDrift>& outages() const { return drifts_; }
   /// Truth instants seen, and how many of them had a position estimate.
   std::size_t positionTruths() const { return position_truths_; }
+  /// Why heading() or position() scored nothing ("the drive has no true_heading_deg", "the
+  /// drive lasts 59.9 s, shorter than --score-after 120 s", ...); empty when it scored some.
+  /// A figure over no samples is printed as "not scored (why)", never as a perfect 0.
+  std::string headingNotScored() const;
+  std::string positionNotScored() const;
   const ScoringOptions& options() const { return options_; }
 
  private:
@@ -81,6 +87,10 @@ class TrackScorer {
   std::vector<OutageDrift> drifts_;
   std::optional<LatLon> last_truth_;
   std::size_t position_truths_ = 0;
+  /// Heading truths seen, and those left out: no estimate, too slow, before heading_after_s.
+  std::size_t heading_truths_ = 0, heading_no_estimate_ = 0, heading_too_slow_ = 0;
+  std::size_t position_no_estimate_ = 0;
+  double last_since_s_ = 0.0;  ///< the last truth instant, from the first
 };
 
 }  // namespace nav
