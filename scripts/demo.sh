@@ -5,9 +5,11 @@
 # the engine, and prints the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-bash scripts/build.sh
-nav=build/release/apps/navigator
+# Only what the demo runs: the packages to build the navigator program, and that program
+# (scripts/test.sh installs and builds the rest).
+bash scripts/setup.sh --demo
+bash scripts/build.sh demo
+nav=build/demo/apps/navigator
 mkdir -p out
 "$nav" inspect tests/data/rav4_i280.csv
 echo

@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package the navigator needs to build, test and benchmark.
+# Installs every Debian 12 package the navigator needs to build, test and benchmark; with
+# --demo only what building the navigator program and running scripts/demo.sh need.
 # Safe to run twice: apt-get skips what is already installed.
 set -euo pipefail
+
+DEMO_PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libgeographiclib-dev libsqlite3-dev libboost-dev
+  libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev
+  nlohmann-json3-dev gzip
+)
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
@@ -14,6 +22,8 @@ PACKAGES=(
   gpsd gpsd-clients
   python3-gdal libxml2-utils chromium
 )
+
+if [ "${1:-}" = "--demo" ]; then PACKAGES=("${DEMO_PACKAGES[@]}"); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -42,6 +42,7 @@ void Engine::pushGps(const GpsFix& raw) {
   updateGrid(false);
   if (st == MeasurementStatus::kFused || st == MeasurementStatus::kInitialized) {
     source_ = PositionSource::kGps;
+    corrected_at_s_ = clock_.now().value_or(f.time_s);
     if (map_aid_) map_aid_->noteGps(f.time_s);
   }
   // The sign check questions the dead reckoning itself, which the consensus trusts: it sees

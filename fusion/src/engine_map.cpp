@@ -49,7 +49,10 @@ void Engine::applyMapEpoch(const MapEpoch& epoch) {
   turn.afterUpdate(at_turn.result);
   const Applied across =
       applyMap(aid.acrossRoad().status(), t, aid.acrossRoad().propose(epoch, filter_));
-  if (at_turn.result.fused() || across.result.fused()) source_ = PositionSource::kMap;
+  if (at_turn.result.fused() || across.result.fused()) {
+    source_ = PositionSource::kMap;
+    corrected_at_s_ = t;
+  }
 }
 
 const mapmatch::OnlineMatch& Engine::lastMatch() const {

@@ -49,6 +49,11 @@ Estimate Engine::estimate() const {
     e.pos_sd_m = filter_.positionSdM();
   }
   e.source = source_;
+  // What really moved the position: a fix or a map correction lately, else dead reckoning.
+  const bool corrected = source_ == PositionSource::kGps || source_ == PositionSource::kMap;
+  if (corrected && e.time_s - corrected_at_s_ > cfg_.time.correction_fresh_s) {
+    e.source = PositionSource::kDeadReckoning;
+  }
   if (map_aid_ && map_aid_->lastMatch().matched) {
     e.way_id = map_aid_->lastMatch().way_id.value();
     e.match_conf = map_aid_->lastMatch().confidence;

@@ -158,5 +158,24 @@ TEST(NotScored, GivenAGroundTruthRouteOfAnotherMapWhenScoredThenExit2NotAPerfect
   EXPECT_FALSE(says(r, "route mismatch: 0.0000")) << r.output;
 }
 
+TEST(TrackSource, GivenAGpsOutageWithoutAMapWhenReplayedThenItsRowsSayDeadReckoning) {
+  // GIVEN the RAV4 drive with GPS withheld from 20 s to 50 s
+  TempDir dir;
+  const std::string track = dir.file("t.csv");
+  ASSERT_EQ(runCommand(navigator() + " run --quiet --date 2018-08-02 --gps-outage 20:50 --drive " +
+                       dataPath("rav4_i280.csv") + " --out " + track)
+                .exit_code,
+            0);
+  // THEN the rows from 2.5 s into the outage to its end say dr, those after the fixes return gps
+  const auto in_outage = runCommand("awk -F, 'NR > 1 && $1 >= 22.6 && $1 < 50 { print $14 }' " +
+                                    track + " | sort | uniq -c");
+  EXPECT_TRUE(says(in_outage, " dr\n")) << in_outage.output;
+  EXPECT_FALSE(says(in_outage, "gps")) << in_outage.output;
+  const auto after =
+      runCommand("awk -F, 'NR > 1 && $1 >= 51 { print $14 }' " + track + " | sort | uniq -c");
+  EXPECT_TRUE(says(after, " gps\n")) << after.output;
+  EXPECT_FALSE(says(after, " dr\n")) << after.output;
+}
+
 }  // namespace
 }  // namespace nav::test

@@ -238,6 +238,7 @@ class Engine {
   EngineCounters counters_;
   StepRecorder* recorder_ = nullptr;
   PositionSource source_ = PositionSource::kNone;
+  double corrected_at_s_ = 0.0;  ///< when GPS or the map last moved the position
   bool restart_position_ = false;  ///< the next trusted fix starts the position again
   /// Who steers the heading, and what first gave it when.
   struct HeadingProvenance {

@@ -30,6 +30,9 @@ struct TimeConfig {
   double jump_turn_rate_dps = 10.0;  ///< heading widening per second of a jump while moving
   double jump_max_heading_sd_deg = 90.0;
   double standing_jump_position_sd_m = 1.0;  ///< position widening of a jump at a standstill
+  /// TRACK.csv's `source` says `gps` (or `map`) only this long after a fix (or a map
+  /// correction) moved the position; later rows are dead reckoning (`dr`).
+  double correction_fresh_s = 2.5;
 
   /// Its `--config` keys: each field by its name, a group's with its name and a dot first
   /// (fusion/config_keys.hpp).
@@ -41,6 +44,7 @@ struct TimeConfig {
     NAV_SETTING(v, jump_turn_rate_dps);
     NAV_SETTING(v, jump_max_heading_sd_deg);
     NAV_SETTING(v, standing_jump_position_sd_m);
+    NAV_SETTING(v, correction_fresh_s);
   }
 };
 
