@@ -9,54 +9,57 @@ namespace nav::cli {
 Args::Args(const std::string& command, std::vector<FlagSpec> specs,
            const std::vector<std::string>& argv, std::size_t max_positional)
     : command_(command), specs_(std::move(specs)) {
-  std::string stray, after_switch;
+  std::optional<std::size_t> stray;  // index in argv of the first argument too many
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a == "--help" || a == "-h") {
       help_ = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0 || a == "--") {
+    } else if (a.rfind("--", 0) != 0 || a == "--") {
       positional_.push_back(a);
-      if (positional_.size() > max_positional && stray.empty()) {
-        stray = a;
-        if (i > 0 && argv[i - 1].rfind("--", 0) == 0) after_switch = argv[i - 1];
-      }
-      continue;
-    }
-    std::string name = a.substr(2);
-    std::optional<std::string> inline_value;
-    if (const auto eq = name.find('='); eq != std::string::npos) {
-      inline_value = name.substr(eq + 1);
-      name.resize(eq);
-    }
-    const FlagSpec* spec = find(name);
-    if (!spec) throw usage("unknown option --" + name);
-    std::string v;
-    if (spec->value_name.empty()) {
-      if (inline_value) throw usage("option --" + name + " takes no value");
-      v = "1";
-    } else if (inline_value) {
-      v = *inline_value;
+      if (positional_.size() > max_positional && !stray) stray = i;
     } else {
-      if (i + 1 >= argv.size())
-        throw usage("option --" + name + " needs a value " + spec->value_name);
-      v = argv[++i];
+      i = takeFlag(argv, i);
     }
-    auto& slot = values_[name];
-    if (!slot.empty() && !spec->repeatable) throw usage("option --" + name + " given twice");
-    slot.push_back(v);
   }
-  if (!stray.empty() && !help_) {
-    // Every argument a command does not know is an error: one ignored could be a typo'd
-    // option's value or a setting the user believes taken.
-    std::string why = max_positional == 0 ? "it takes options only" : "too many arguments";
-    if (!after_switch.empty() && find(after_switch.substr(2)) &&
-        find(after_switch.substr(2))->value_name.empty()) {
-      why = after_switch + " takes no value";
-    }
-    throw usage("unexpected argument '" + stray + "' (" + why + ")");
+  if (stray && !help_) refuseStray(argv, *stray, max_positional);
+}
+
+std::size_t Args::takeFlag(const std::vector<std::string>& argv, std::size_t i) {
+  std::string name = argv[i].substr(2);
+  std::optional<std::string> inline_value;
+  if (const auto eq = name.find('='); eq != std::string::npos) {
+    inline_value = name.substr(eq + 1);
+    name.resize(eq);
   }
+  const FlagSpec* spec = find(name);
+  if (!spec) throw usage("unknown option --" + name);
+  std::string v;
+  if (spec->value_name.empty()) {
+    if (inline_value) throw usage("option --" + name + " takes no value");
+    v = "1";
+  } else if (inline_value) {
+    v = *inline_value;
+  } else {
+    if (i + 1 >= argv.size())
+      throw usage("option --" + name + " needs a value " + spec->value_name);
+    v = argv[++i];
+  }
+  auto& slot = values_[name];
+  if (!slot.empty() && !spec->repeatable) throw usage("option --" + name + " given twice");
+  slot.push_back(v);
+  return i;
+}
+
+void Args::refuseStray(const std::vector<std::string>& argv, std::size_t at,
+                       std::size_t max_positional) const {
+  // Every argument a command does not know is an error: one ignored could be a typo'd
+  // option's value or a setting the user believes taken.
+  std::string why = max_positional == 0 ? "it takes options only" : "too many arguments";
+  if (at > 0 && argv[at - 1].rfind("--", 0) == 0) {
+    const FlagSpec* before = find(argv[at - 1].substr(2));
+    if (before && before->value_name.empty()) why = argv[at - 1] + " takes no value";
+  }
+  throw usage("unexpected argument '" + argv[at] + "' (" + why + ")");
 }
 
 UsageError Args::usage(const std::string& problem) const {

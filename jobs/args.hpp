@@ -45,6 +45,11 @@ class Args {
 
  private:
   const FlagSpec* find(const std::string& name) const;
+  /// Takes the option at argv[i] (and its value); returns the index of the last word taken.
+  std::size_t takeFlag(const std::vector<std::string>& argv, std::size_t i);
+  /// Throws the UsageError for argv[at], an argument too many.
+  [[noreturn]] void refuseStray(const std::vector<std::string>& argv, std::size_t at,
+                                std::size_t max_positional) const;
   /// A UsageError "navigator COMMAND: problem (see navigator COMMAND --help)".
   UsageError usage(const std::string& problem) const;
   std::string command_;

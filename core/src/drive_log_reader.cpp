@@ -36,6 +36,18 @@ std::string notADriveLog(std::string_view line) {
   return {};
 }
 
+/// Why a header with one cell naming time_s has no time_s column: a spreadsheet's export in a
+/// locale with a decimal comma separates with ';' (or tabs). Empty otherwise.
+std::string separatorHint(const std::string& header, std::size_t cells) {
+  if (cells != 1 || header.find("time_s") == std::string::npos) return {};
+  for (const char sep : {';', '\t'}) {
+    if (header.find(sep) == std::string::npos) continue;
+    return std::string(": its cells are separated by '") + (sep == ';' ? ";" : "\\t") +
+           "', a drive log's by ',' (and a decimal point, not a comma)";
+  }
+  return {};
+}
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -75,16 +87,7 @@ DriveLogReader::DriveLogReader(LineInput in) : path_(in.path()), in_(std::move(i
     header_.push_back(col);
   }
   if (!seen[static_cast<std::size_t>(DriveColumn::kTime)]) {
-    // A spreadsheet's export in a locale with a decimal comma separates with ';' (or tabs).
-    for (const char sep : {';', '\t'}) {
-      if (cells_.size() == 1 && line_.find(sep) != std::string::npos &&
-          line_.find("time_s") != std::string::npos) {
-        fail(std::string("the header has no time_s column: its cells are separated by '") +
-             (sep == ';' ? ";" : "\\t") +
-             "', a drive log's by ',' (and a decimal point, not a comma)");
-      }
-    }
-    fail("the header has no time_s column");
+    fail("the header has no time_s column" + separatorHint(line_, cells_.size()));
   }
   for (const Pair& p : kPairs) {
     if (seen[static_cast<std::size_t>(p.a)] != seen[static_cast<std::size_t>(p.b)]) {

@@ -90,7 +90,7 @@ TEST_F(Hardening, GivenASecondOutputThatCannotBeWrittenWhenRunThenTheFirstIsNotW
   EXPECT_EQ(listing(work_.path()), "t.csv\n");  // no temporary file left
 }
 
-TEST_F(Hardening, GivenATraceFarFromTheMapWhenMatchedThenExit1AndNoOutput) {
+TEST_F(Hardening, GivenATraceFarFromTheMapWhenMatchedThenExit2AsRunAndNoOutput) {
   const std::string trace =
       work_.write("far.gpx",
                   "<?xml version=\"1.0\"?><gpx version=\"1.1\" creator=\"t\" "
@@ -101,7 +101,9 @@ TEST_F(Hardening, GivenATraceFarFromTheMapWhenMatchedThenExit1AndNoOutput) {
   const auto r =
       runCommand(navigator() + " match --quiet --map " + map() + " --gps " + trace +
                  " --route-out " + work_.file("r.csv") + " --out " + work_.file("p.csv"));
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  // run's rule for a map that does not cover the input (issue 25): exit 2, said so
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("this map does not cover the trace"), std::string::npos) << r.output;
   EXPECT_EQ(listing(work_.path()), "far.gpx\n");
 }
 
