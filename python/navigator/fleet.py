@@ -69,8 +69,21 @@ def _arguments(argv):
     return a
 
 
+def _need_distributed():
+    """Dask's `distributed`, or exit 2 saying which interpreter lacks it and how to get it."""
+    try:
+        import distributed  # noqa: F401  (imported here: --help needs no Dask)
+    except ImportError:
+        print("navigator.fleet: this Python (%s, %d.%d) has no module 'distributed' (Dask): "
+              "install python3-distributed (Debian; for /usr/bin/python3) or run `%s -m pip "
+              "install distributed`, or run the fleet with /usr/bin/python3"
+              % (sys.executable, sys.version_info[0], sys.version_info[1], sys.executable),
+              file=sys.stderr)
+        sys.exit(2)
+
+
 def _client(args):
-    from distributed import Client, LocalCluster  # imported here: --help needs no Dask
+    from distributed import Client, LocalCluster
     if args.scheduler == "local":
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                                host="127.0.0.1", dashboard_address=None)
@@ -88,6 +101,7 @@ def main(argv=None):
     if not os.path.isfile(args.map):
         print("navigator.fleet: %s: no such map" % args.map, file=sys.stderr)
         return 2
+    _need_distributed()
     os.makedirs(args.out, exist_ok=True)
     # The tasks by reference to this module as workers import it (run as __main__, its
     # functions would be pickled by value, with their lock).

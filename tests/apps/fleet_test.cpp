@@ -81,5 +81,27 @@ TEST(Fleet, GivenBadUsageWhenRunThenExit2) {
   EXPECT_EQ(flags.exit_code, 2) << flags.output;
 }
 
+TEST(Fleet, GivenAPythonWithoutDistributedWhenRunThenExit2NamingTheInterpreterAndPackage) {
+  // A Python whose site packages (python3-distributed) are out of reach: -S, as a pyenv first
+  // on PATH would be.
+  TempDir dir;
+  const std::string map = dir.file("m.gpkg"), drives = dir.file("drives");
+  ASSERT_TRUE(monacoMapAndSample(map, dir.file("sample.csv")));
+  ASSERT_EQ(runCommand("mkdir -p " + drives + " && cp " + dir.file("sample.csv") + " " + drives)
+                .exit_code,
+            0);
+  const std::string bare =
+      NAV_PYTHON_ENV "NAVIGATOR_LIBRARY=" NAV_LIBNAVIGATOR " PYTHONPATH=" NAV_PYTHON_DIR
+                     " /usr/bin/python3 -S -m navigator.fleet";
+  const CommandResult r = runCommand(bare + " --scheduler local --map " + map + " --drives " +
+                                     drives + " --out " + dir.file("o"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("has no module 'distributed' (Dask): install python3-distributed"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("/usr/bin/python3"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace nav::test

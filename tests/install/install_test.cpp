@@ -16,6 +16,8 @@ TEST(Install, GivenAnInstallIntoAMovedPrefixWhenProgramsAreBuiltAgainstItThenThe
   EXPECT_NE(r.output.find("pkg-config: 0.1.0, libnavigator 0.1.0 (ABI 1)"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("after 60 s: 48.100000,11.508"), std::string::npos) << r.output;
+  // the README's pkg-config recipe, copied literally, builds a program that starts (issue 25)
+  EXPECT_NE(r.output.find("README recipe: builds and runs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("python: libnavigator 0.1.0 from"), std::string::npos) << r.output;
 }
 

@@ -41,6 +41,17 @@ cc -std=c99 -Wall -Werror "$src/tests/install/consumer/consumer.c" -o "$work/con
    $(pkg-config --cflags --libs navigator) -Wl,-rpath,"$libdir"
 echo "pkg-config: $(pkg-config --modversion navigator), $("$work/consumer_pc")"
 
+# 2b. The README's pkg-config recipe, copied literally (its prefix and file names replaced): the
+# program it builds starts with no LD_LIBRARY_PATH
+recipe=$(sed -n 's/^# pkg-config: //p' "$src/README.md")
+[ -n "$recipe" ] || { echo "FAIL: no pkg-config recipe in the README"; exit 1; }
+recipe=${recipe//\/opt\/navigator/$p}
+recipe=${recipe/app.c/$src/tests/install/consumer/consumer.c -o $work/consumer_readme}
+(unset PKG_CONFIG_PATH; eval "$recipe")
+env -u LD_LIBRARY_PATH "$work/consumer_readme" >/dev/null || {
+  echo "FAIL: the README's pkg-config recipe builds a program that does not start"; exit 1; }
+echo "README recipe: builds and runs"
+
 # 3. The installed program finds its models in the moved prefix
 "$p/bin/navigator" run --drive "$src/tests/data/rav4_i280.csv" --out "$work/t.csv" --quiet \
   | grep "declination: .*wmm2025"
