@@ -1,7 +1,9 @@
 // One `navigator run`: setup, replay, outputs, summary (run_job.hpp).
 #include "run_job.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
@@ -13,6 +15,17 @@
 
 namespace nav::cli {
 namespace {
+
+/// --date, else today's date (UTC), as YYYY-MM-DD.
+std::string driveDay(const std::optional<std::string>& date) {
+  if (date) return *date;
+  const auto today = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
+  const std::chrono::year_month_day ymd{today};
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "%04d-%02u-%02u", static_cast<int>(ymd.year()),
+                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()));
+  return buf;
+}
 
 /// ROUTE.csv and the route's lines for the exports.
 void writeRoute(const RunOptions& opt, const maps::MemoryRoadNetwork& map,
@@ -36,8 +49,9 @@ void writeOutputs(const RunOptions& opt, const RunSetup& setup, const fusion::Dr
   if (setup.map && (opt.route_out || opt.geojson_path)) {
     writeRoute(opt, *setup.map, session, exported, outputs);
   }
-  // The drive's day, for the export's times when the log's clock is not UTC.
-  const double day_s = opt.date ? gps::parseIsoTime(*opt.date + "T00:00:00Z") : 0.0;
+  // The drive's day, for the export's times when the log's clock is not UTC: --date, else
+  // today, the magnetic model's default too (one default: docs/INTERFACES.md).
+  const double day_s = gps::parseIsoTime(driveDay(opt.date) + "T00:00:00Z");
   const double day_utc_s = std::isfinite(day_s) ? day_s : 0.0;
   if (opt.geojson_path) {
     writeGeoJsonTrack(outputs.add(*opt.geojson_path).stream(), exported, day_utc_s);

@@ -68,7 +68,9 @@ std::vector<FlagSpec> runFlagSpecs() {
       {"start", "LAT,LON[,HEADING]", "initial position (and heading) before any GPS fix"},
       {"declination-deg", "D",
        "magnetic declination, east positive (default: World Magnetic Model)"},
-      {"date", "YYYY-MM-DD", "date of the drive for the magnetic model (default today)"},
+      {"date", "YYYY-MM-DD",
+       "date of the drive (UTC, default today): for the magnetic model, and the day of the "
+       "GPX/GeoJSON times when the log's clock is not UTC"},
       {"gyro-sign", "1|-1", "-1 flips a gyro that reads positive turning left"},
       {"compass-axes", "SPEC", "file axes onto forward,left (default x,y; e.g. x,-y)"},
       {"no-gyro-scale", "", "do not estimate the gyro scale error (the paper's six states)"},

@@ -135,8 +135,8 @@ void Engine::alignFromGps(double time_s, const EastNorth& fix, double sigma_m) {
 }
 
 void Engine::startFromAlignment(const AlignmentSolution& sol) {
-  apply(alignment_status_, clock_.now().value_or(0.0),
-        AidDecision<1>::startStates(alignmentStart(filter_, sol)));
+  const StateStart start = alignmentStart(filter_, sol);
+  apply(alignment_status_, clock_.now().value_or(0.0), AidDecision<1>::startStates(start));
 }
 
 }  // namespace nav::fusion

@@ -39,7 +39,8 @@ AidDecision<2> GpsAid::proposePosition(double time_s, const EastNorth& fix,
   if (!filter.positionKnown() || !filter.headingKnown()) {
     // Without a heading the dead reckoning has no direction: the fix is the position.
     if (filter.positionKnown()) ++counters_.passed_through;
-    return AidDecision<2>::startStates(positionFromFix(fix, last_white_var_m2_, gps_bias_var_m2));
+    start_ = positionFromFix(fix, last_white_var_m2_, gps_bias_var_m2);
+    return AidDecision<2>::startStates(start_);
   }
   Proposal<2> p;
   p.measurement =
@@ -75,8 +76,8 @@ AidDecision<2> GpsAid::afterPositionUpdate(double time_s, const UpdateResult& r,
   ++counters_.resets;
   consecutive_rejections_ = 0;
   last_fused_s_.reset();
-  return AidDecision<2>::startStates(
-      positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance()));
+  start_ = positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance());
+  return AidDecision<2>::startStates(start_);
 }
 
 FixConsensus::Verdict GpsAid::judge(double time_s, const EastNorth& fix,
@@ -124,8 +125,8 @@ AidDecision<2> GpsAid::restartPosition(const NavFilter& filter) {
   ++counters_.repositioned;
   consecutive_rejections_ = 0;
   last_fused_s_.reset();
-  return AidDecision<2>::startStates(
-      positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance()));
+  start_ = positionFromFix(pending_fix_, last_white_var_m2_, filter.gpsBiasVariance());
+  return AidDecision<2>::startStates(start_);
 }
 
 double GpsAid::courseSdRad(double speed_mps) const {
@@ -144,7 +145,8 @@ AidDecision<1> GpsAid::proposeCourse(double course_deg, double speed_mps, bool r
   const double var = pending_course_sd_rad_ * pending_course_sd_rad_;
   if (!filter.headingKnown()) {
     ++counters_.heading_resets;
-    return AidDecision<1>::startStates(headingFromCourse(filter, pending_course_rad_, var));
+    start_ = headingFromCourse(filter, pending_course_rad_, var);
+    return AidDecision<1>::startStates(start_);
   }
   Proposal<1> p;
   p.measurement =
@@ -155,7 +157,8 @@ AidDecision<1> GpsAid::proposeCourse(double course_deg, double speed_mps, bool r
     // The heading so far rests on the compass alone and the course contradicts it: the compass
     // calibration was wrong. Restart the heading from the course.
     ++counters_.heading_resets;
-    return AidDecision<1>::startStates(headingFromCourse(filter, pending_course_rad_, var));
+    start_ = headingFromCourse(filter, pending_course_rad_, var);
+    return AidDecision<1>::startStates(start_);
   }
   return AidDecision<1>::fuse(p);
 }
@@ -174,8 +177,9 @@ AidDecision<1> GpsAid::afterCourseUpdate(const UpdateResult& r, const NavFilter&
   // The course, independent of magnetics, disagrees again and again: trust it.
   ++counters_.heading_resets;
   course_rejections_ = 0;
-  return AidDecision<1>::startStates(headingFromCourse(
-      filter, pending_course_rad_, pending_course_sd_rad_ * pending_course_sd_rad_));
+  start_ = headingFromCourse(filter, pending_course_rad_,
+                             pending_course_sd_rad_ * pending_course_sd_rad_);
+  return AidDecision<1>::startStates(start_);
 }
 
 AidDecision<1> GpsAid::proposeSpeed(double gps_speed_mps, double measured_speed_mps,

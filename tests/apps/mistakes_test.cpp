@@ -177,5 +177,21 @@ TEST(TrackSource, GivenAGpsOutageWithoutAMapWhenReplayedThenItsRowsSayDeadReckon
   EXPECT_FALSE(says(after, " dr\n")) << after.output;
 }
 
+TEST(OneDefault, GivenNoDateWhenADriveWithRelativeTimesIsExportedThenItsDayIsTodayAsTheModels) {
+  // The magnetic model's default is today; the exports' times used 1970-01-01.
+  TempDir dir;
+  const std::string gpx = dir.file("t.gpx");
+  ASSERT_EQ(runCommand(navigator() + " run --quiet --drive " + dataPath("rav4_i280.csv") +
+                       " --out " + dir.file("t.csv") + " --gpx " + gpx)
+                .exit_code,
+            0);
+  std::string today = runCommand("date -u +%Y-%m-%d").output;
+  today.resize(10);
+  const std::string text = readFile(gpx);
+  EXPECT_NE(text.find("<time>" + today + "T"), std::string::npos) << today;
+  EXPECT_EQ(text.find("1970-01-01"), std::string::npos);
+  EXPECT_TRUE(says(runCommand(navigator() + " run --help"), "GPX/GeoJSON times"));
+}
+
 }  // namespace
 }  // namespace nav::test

@@ -178,11 +178,11 @@ TEST(CompassAid, GivenACalibratedCompassWhenReadingsComeThenItProposesThemAndRef
   // WHEN a reading at 62 deg comes THEN a 2-dof proposal, innovation along the circle
   const AidDecision<2> d = aid.propose(0.0, readingAt(62.0), f, false);
   ASSERT_EQ(d.action, AidAction::kFuse);
-  EXPECT_DOUBLE_EQ(d.proposal.gate_chi2, CompassConfig{}.gate_chi2);
+  EXPECT_DOUBLE_EQ(d.proposal->gate_chi2, CompassConfig{}.gate_chi2);
   const Eigen::Vector2d along =
       kField * degToRad(2.0) * Eigen::Vector2d(-std::sin(degToRad(61.0)), std::cos(degToRad(61.0)));
-  EXPECT_NEAR(d.proposal.measurement.innovation(0), along.x(), 0.02);
-  EXPECT_NEAR(d.proposal.measurement.innovation(1), along.y(), 0.02);
+  EXPECT_NEAR(d.proposal->measurement.innovation(0), along.x(), 0.02);
+  EXPECT_NEAR(d.proposal->measurement.innovation(1), along.y(), 0.02);
   // AND a reading suddenly twice as strong (a magnet passing) is refused before the filter sees
   // it: the disturbance detector sees the step first
   const AidDecision<2> strong = aid.propose(0.1, 2.0 * readingAt(62.0), f, false);
@@ -197,7 +197,7 @@ TEST(CompassAid, GivenAFusedProposalWhenTheVerdictIsToldThenTheAidCountsItAndKno
   aid.restore(f, Eigen::Vector4d(0.0, 0.0, kField, kField), 0.2, 0.2);
   const AidDecision<2> d = aid.propose(5.0, readingAt(60.5), f, false);
   ASSERT_EQ(d.action, AidAction::kFuse);
-  const UpdateResult r = f.apply(d.proposal.measurement, d.proposal.gate_chi2);
+  const UpdateResult r = f.apply(d.proposal->measurement, d.proposal->gate_chi2);
   ASSERT_TRUE(r.fused());
   const AidDecision<2> after = aid.afterUpdate(5.0, r, f);
   EXPECT_EQ(after.action, AidAction::kNone);

@@ -74,10 +74,10 @@ TEST(JunctionTurnAid, GivenARightTurnWhenMatchedOntoTheRoadToTheRightThenTheCorn
   // and the corner's own offset from the arc's middle (r (1 - cos 45) each way)
   ASSERT_EQ(d.action, AidAction::kFuse);
   const double in_corner = kCornerRadiusM * (1.0 - std::cos(kPi / 4.0));
-  EXPECT_NEAR(d.proposal.measurement.innovation(0), -in_corner, 1.0);
-  EXPECT_NEAR(d.proposal.measurement.innovation(1), 20.0 + in_corner, 1.0);
-  EXPECT_DOUBLE_EQ(d.proposal.gate_chi2, JunctionTurnConfig{}.gate_chi2);
-  EXPECT_NEAR(d.proposal.measurement.R(0, 0), std::pow(JunctionTurnConfig{}.point_sd_m, 2), 1e-12);
+  EXPECT_NEAR(d.proposal->measurement.innovation(0), -in_corner, 1.0);
+  EXPECT_NEAR(d.proposal->measurement.innovation(1), 20.0 + in_corner, 1.0);
+  EXPECT_DOUBLE_EQ(d.proposal->gate_chi2, JunctionTurnConfig{}.gate_chi2);
+  EXPECT_NEAR(d.proposal->measurement.R(0, 0), std::pow(JunctionTurnConfig{}.point_sd_m, 2), 1e-12);
   // AND once fused the turn is done with
   UpdateResult fused;
   fused.outcome = UpdateOutcome::kFused;

@@ -18,7 +18,7 @@ namespace {
 template <int M>
 std::optional<Proposal<M>> proposalOf(const AidDecision<M>& d) {
   if (d.action != AidAction::kFuse) return std::nullopt;
-  return d.proposal;
+  return d.proposal;  // set for a decision to fuse
 }
 
 /// A two-way road due north, 500 m, and a quarter circle of radius 100 m turning east after it.
@@ -159,7 +159,7 @@ TEST(RoadHeadingAid,
   EXPECT_EQ(widen.widening.kind, Widening::Kind::kState);
   EXPECT_EQ(widen.widening.state, kTheta);
   EXPECT_NEAR(widen.widening.var, std::pow(degToRad(10.0), 2), 1e-5);
-  EXPECT_EQ(widen.proposal.measurement.innovation(0), offered.proposal.measurement.innovation(0));
+  EXPECT_EQ(widen.proposal->measurement.innovation(0), offered.proposal->measurement.innovation(0));
   // A heading another reference vouches for is not widened: the road is the suspect then
   RoadHeadingAid vouched({});
   ep.heading_vouched = true;

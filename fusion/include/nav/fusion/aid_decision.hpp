@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "nav/fusion/measurement_status.hpp"
 #include "nav/fusion/nav_state.hpp"
@@ -36,8 +37,10 @@ struct StateStart {
   std::array<NavIndex, kMaxStates> index{};
   int started = 0;
   int count = 0;
-  Vector value = Vector::Zero();
-  Matrix covariance = Matrix::Zero();
+  /// Only the first `count` entries (and count x count block) are read; the rest is left
+  /// unset (a decision is built every step: no cost for what it does not use).
+  Vector value;
+  Matrix covariance;
   /// States that are live once started (ActiveStates): a start may also stop the compass
   /// calibration states (their covariance dropped).
   bool activates_heading = false;
@@ -101,9 +104,11 @@ struct AidDecision {
   /// The measurement's fate as TRACK.csv tells it: the reason of a refusal, kInitialized for a
   /// start, kFused for a proposal (the filter's verdict replaces it).
   MeasurementStatus status = MeasurementStatus::kRejectedInvalid;
-  Proposal<M> proposal;
-  StateStart start;
-  Widening widening;
+  std::optional<Proposal<M>> proposal;  ///< kFuse, kWiden
+  /// kStart: the states to start, kept by the aid that decided (it outlives the decision,
+  /// which the engine applies at once): a decision is built every step and stays small.
+  const StateStart* start = nullptr;
+  Widening widening;  ///< kWiden
 
   /// Nothing for the filter, nothing to record.
   static AidDecision none() {
@@ -131,11 +136,12 @@ struct AidDecision {
     d.proposal = p;
     return d;
   }
+  /// `s` must outlive the decision (an aid's member).
   static AidDecision startStates(const StateStart& s) {
     AidDecision d;
     d.action = AidAction::kStart;
     d.status = MeasurementStatus::kInitialized;
-    d.start = s;
+    d.start = &s;
     return d;
   }
   static AidDecision widen(const Widening& w, const Proposal<M>& again) {

@@ -189,7 +189,7 @@ class Engine {
         status.noteDecided(time_s, d.status);
         return a;
       case AidAction::kStart:
-        filter_.start(d.start);
+        filter_.start(*d.start);
         if (verdict) {
           status.relabel(MeasurementStatus::kInitialized);
         } else {
@@ -204,9 +204,10 @@ class Engine {
       case AidAction::kFuse:
         break;
     }
-    a.result = filter_.apply(d.proposal.measurement, d.proposal.gate_chi2, d.proposal.movable);
+    const Proposal<M>& p = *d.proposal;
+    a.result = filter_.apply(p.measurement, p.gate_chi2, p.movable);
     a.status = statusOf(a.result);
-    status.noteUpdate(time_s, d.proposal, a.result);
+    status.noteUpdate(time_s, p, a.result);
     return a;
   }
   /// apply() for a map aid: a fused correction is told to the map (MapAid::noteCorrection).
@@ -238,7 +239,7 @@ class Engine {
   EngineCounters counters_;
   StepRecorder* recorder_ = nullptr;
   PositionSource source_ = PositionSource::kNone;
-  double corrected_at_s_ = 0.0;  ///< when GPS or the map last moved the position
+  double corrected_at_s_ = 0.0;    ///< when GPS or the map last moved the position
   bool restart_position_ = false;  ///< the next trusted fix starts the position again
   /// Who steers the heading, and what first gave it when.
   struct HeadingProvenance {

@@ -220,6 +220,7 @@ class GpsAid {
   EastNorth pending_fix_;          ///< the fix of the last position proposal (for a restart)
   double pending_offset_m_ = 0.0;  ///< its innovation's length
   AidStatus position_status_, course_status_, speed_status_;
+  StateStart start_;  ///< what the last decision to start states starts (it points here)
   bool have_bias_level_ = false;
   FixConsensus consensus_;
   GpsMotionCheck motion_check_;
