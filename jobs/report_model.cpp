@@ -73,7 +73,8 @@ void statusAt(const TrackRow& r, ReportModel& m) {
   if (r.gps_status == "withheld") m.gps_withheld_t.push_back(r.time_s);
 }
 
-/// The compass ellipse estimated at the first row that knows it, and at the last row.
+/// The compass ellipse estimated at the first row that knows it, and at the last row when the
+/// compass was calibrated by then (an ellipse it never learned is no estimate to draw).
 void ellipses(const std::vector<TrackRow>& rows, ReportModel& m) {
   const auto add = [&m](const TrackRow& e) {
     if (!(e.get(TrackColumn::kMagAmpX) > 0.0)) return;
@@ -85,7 +86,9 @@ void ellipses(const std::vector<TrackRow>& rows, ReportModel& m) {
   });
   if (first == rows.end()) return;
   add(*first);
-  add(rows.back());
+  if (rows.back().compass_state.empty() || rows.back().compass_state == "calibrated") {
+    add(rows.back());
+  }
 }
 
 /// The estimated track, split where its source changes or its position is lost; a point each

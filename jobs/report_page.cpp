@@ -167,6 +167,12 @@ std::string mapSvg(const ReportModel& m) {
   s += roadsPath(proj, m.roads);
   s += "</g><g id=\"outages\">";
   for (const auto& o : m.outage_track) s += polyline(proj, o, "outage");
+  // The track under the thinner lines it is judged by: the routes, the fixes and the dashed
+  // truth are drawn over it (at the default zoom they hid under it).
+  s += "</g><g id=\"track\">";
+  for (const auto& p : m.track) {
+    s += polyline(proj, p.points, "track " + (p.source.empty() ? std::string("none") : p.source));
+  }
   s += "</g><g id=\"gt-route\">";
   for (const auto& r : m.gt_route) s += polyline(proj, r.points, "gt-route");
   s += "</g><g id=\"route\">";
@@ -175,10 +181,7 @@ std::string mapSvg(const ReportModel& m) {
   }
   s += "</g><g id=\"fixes\">";
   s += dots(proj, m.fixes, "fix") + dots(proj, m.withheld_fixes, "fix withheld");
-  s += "</g><g id=\"truth\">" + polyline(proj, m.truth, "truth") + "</g><g id=\"track\">";
-  for (const auto& p : m.track) {
-    s += polyline(proj, p.points, "track " + (p.source.empty() ? std::string("none") : p.source));
-  }
+  s += "</g><g id=\"truth\">" + polyline(proj, m.truth, "truth");
   return s + "</g></svg>";
 }
 
@@ -216,10 +219,11 @@ std::string compassSvg(const ReportModel& m) {
 
 /// Ticks at the instants a measurement was refused, one row per kind, against time.
 std::string statusStrip(const ReportModel& m) {
-  const double w = 960, left = 140, right = 12, t0 = m.first_s;
-  const double span = m.last_s > t0 ? m.last_s - t0 : 1.0;
+  // The same time axis as the plots above and below it (TimePlot's margins), each row's label
+  // above it, the seconds under the last.
+  const double w = 960, t0 = m.first_s, t1 = m.last_s;
   std::string s =
-      "<svg class=\"plot\" id=\"status-strip\" viewBox=\"0 0 960 90\" role=\"img\">"
+      "<svg class=\"plot\" id=\"status-strip\" viewBox=\"0 0 960 120\" role=\"img\">"
       "<title>refused measurements</title>";
   const std::pair<const char*, const std::vector<double>*> rows[] = {
       {"compass refused", &m.compass_rejected_t},
@@ -227,22 +231,32 @@ std::string statusStrip(const ReportModel& m) {
       {"GPS withheld", &m.gps_withheld_t}};
   char buf[160];
   for (std::size_t i = 0; i < 3; ++i) {
-    const double y = 10 + 26.0 * static_cast<double>(i);
-    std::snprintf(buf, sizeof(buf), "<text class=\"tick\" x=\"4\" y=\"%.0f\">%s (%zu)</text>",
-                  y + 12, rows[i].first, rows[i].second->size());
+    const double y = 14 + 32.0 * static_cast<double>(i);
+    std::snprintf(buf, sizeof(buf), "<text class=\"tick\" x=\"%.0f\" y=\"%.0f\">%s (%zu)</text>",
+                  timeX(t0, t0, t1, w), y, rows[i].first, rows[i].second->size());
     s += buf;
     std::string d;
     for (double t : *rows[i].second) {
-      std::snprintf(buf, sizeof(buf), "M%.1f %.0fv18", left + (t - t0) / span * (w - left - right),
-                    y);
+      std::snprintf(buf, sizeof(buf), "M%.1f %.0fv14", timeX(t, t0, t1, w), y + 4);
       d += buf;
     }
     if (!d.empty()) s += "<path class=\"strip-" + std::to_string(i) + "\" d=\"" + d + "\"/>";
   }
+  s += timeTicks(t0, t1, w, 114);
   return s + "</svg>";
 }
 
-/// Rows of `j` flattened: "a.b.c" -> value (numbers and strings; arrays of numbers joined).
+/// A number as a reader wants it: whole metres and seconds in full (15432.7, not 1.543e+04),
+/// small ones to four significant digits.
+std::string readableNumber(double x) {
+  char buf[40];
+  const double a = std::abs(x);
+  std::snprintf(buf, sizeof(buf), a >= 1e4 && a < 1e12 ? "%.1f" : "%.4g", x);
+  return buf;
+}
+
+/// Rows of `j` flattened: "a.b.c" -> value (numbers and strings); an array of objects (the
+/// outages) a row per member of each ("truth.outages[0].end_error_m").
 void flatten(const nlohmann::json& j, const std::string& prefix, std::string& rows) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -250,11 +264,15 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::string& ro
     }
     return;
   }
+  if (j.is_array() && !j.empty() && j.front().is_object()) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      flatten(j[i], prefix + "[" + std::to_string(i) + "]", rows);
+    }
+    return;
+  }
   std::string v;
   if (j.is_number_float()) {
-    char buf[40];
-    std::snprintf(buf, sizeof(buf), "%.4g", j.get<double>());
-    v = buf;
+    v = readableNumber(j.get<double>());
   } else {
     v = j.is_string() ? j.get<std::string>() : j.dump();
   }
@@ -348,8 +366,8 @@ void writeReportHtml(std::ostream& o, const ReportModel& m, const ReportOptions&
     << "\n";
   o << "<h2>Refused measurements</h2>" << statusStrip(m) << "\n";
   o << "<h2>Compass</h2>" << compassSvg(m)
-    << "<p class=\"note\">Readings (blue); the estimated ellipse at the start (orange) and the "
-       "end (green).</p>\n";
+    << "<p class=\"note\">Readings (blue); the estimated ellipse at the start (orange) and, "
+       "when the compass was calibrated by then, at the end (green).</p>\n";
   o << "<h2>Calibration</h2>";
   const auto cal = [&](const char* id, const char* title, const char* unit,
                        std::vector<const std::vector<TimeValue>*> series) {

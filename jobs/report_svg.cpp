@@ -158,4 +158,20 @@ std::pair<double, double> robustRange(const std::vector<std::vector<TimeValue>*>
   return {lo - pad, hi + pad};
 }
 
+double timeX(double t, double t0, double t1, double width) {
+  const double span = t1 > t0 ? t1 - t0 : 1.0;
+  return kLeft + (t - t0) / span * (width - kLeft - kRight);
+}
+
+std::string timeTicks(double t0, double t1, double width, double y) {
+  std::string s;
+  const double span = t1 > t0 ? t1 - t0 : 1.0;
+  const double ts = niceStep(span, 8);
+  for (double r = 0.0; r <= span + 1e-9; r += ts) {
+    s += "<text class=\"tick\" x=\"" + num(timeX(t0 + r, t0, t1, width)) + "\" y=\"" + num(y) +
+         "\" text-anchor=\"middle\">" + label(r, ts) + "</text>";
+  }
+  return s;
+}
+
 }  // namespace nav::cli

@@ -35,6 +35,11 @@ class TimePlot {
   double t0_, t1_, w_, h_, y0_ = -1.0, y1_ = 1.0;
 };
 
+/// Where time `t` lies on the x axis of a TimePlot of `width` over [t0, t1] (the same margins).
+double timeX(double t, double t0, double t1, double width);
+/// A TimePlot's time labels (seconds from t0) at height `y`, for a strip drawn beside plots.
+std::string timeTicks(double t0, double t1, double width, double y);
+
 /// A range that holds most of the values: [min, max] of the finite values with their 1st and
 /// 99th percentiles, widened 10 %; (-1, 1) without values.
 std::pair<double, double> robustRange(const std::vector<std::vector<TimeValue>*>& series);

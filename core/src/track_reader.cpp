@@ -31,6 +31,7 @@ TrackCsvReader::TrackCsvReader(const std::string& path) : path_(path), in_(path)
                                                 {"pos_sd_m", &pos_sd_col_},
                                                 {"source", &source_col_},
                                                 {"compass_status", &compass_status_col_},
+                                                {"compass_state", &compass_state_col_},
                                                 {"gps_status", &gps_status_col_},
                                                 {"way_id", &way_col_}};
   for (std::size_t i = 0; i < cells_.size(); ++i) {
@@ -88,6 +89,7 @@ bool TrackCsvReader::next(TrackRow& row) {
   };
   row.source = text(source_col_);
   row.compass_status = text(compass_status_col_);
+  row.compass_state = text(compass_state_col_);
   row.gps_status = text(gps_status_col_);
   row.way_id = 0;
   if (way_col_ >= 0 && !cells_[static_cast<std::size_t>(way_col_)].empty()) {

@@ -120,6 +120,36 @@ TEST(Report, GivenTheRav4LogWithoutAMapWhenRenderedByChromiumThenTheTracksAndPlo
   EXPECT_EQ(count(r.dom, "class=\"truth\""), 1u);
   EXPECT_GT(dataCount(r.dom, "reading"), 500);                       // the real compass's readings
   EXPECT_EQ(r.dom.find("id=\"summary-table\""), std::string::npos);  // no --summary given
+  // (issue 25) the compass was never calibrated: its start ellipse only, no "estimate" at the end
+  EXPECT_EQ(count(r.dom, "<ellipse class=\"ellipse"), 1u);
+  // the outage's rows are dead reckoning, drawn as such
+  EXPECT_GE(count(r.dom, "class=\"track dr\""), 1u);
+  // the dashed truth is drawn over the track, not under it
+  EXPECT_LT(r.dom.find("id=\"track\""), r.dom.find("id=\"truth\""));
+  // the refused-measurements strip has the plots' time axis
+  const std::size_t strip = r.dom.find("id=\"status-strip\"");
+  ASSERT_NE(strip, std::string::npos);
+  EXPECT_NE(r.dom.find("class=\"tick\"", r.dom.find("GPS withheld", strip)), std::string::npos);
+}
+
+TEST(Report, GivenARunSummaryWithAnOutageWhenRenderedThenItsRowsAreReadableNotRawJson) {
+  TempDir dir;
+  const std::string html = dir.file("r.html"), track = dir.file("t.csv"),
+                    summary = dir.file("s.json");
+  // (In a subshell: runCommand sends the whole command's stderr to its output.)
+  ASSERT_EQ(runCommand("(" + navigator() + " run --quiet --json --date 2018-08-02 --drive " +
+                       dataPath("rav4_i280.csv") + " --gps-outage 20:50 --out " + track + " > " +
+                       summary + " 2> /dev/null)")
+                .exit_code,
+            0);
+  const CommandResult rep =
+      runCommand(navigator() + " report --drive " + dataPath("rav4_i280.csv") + " --track " +
+                 track + " --summary " + summary + " --out " + html);
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  const std::string page = readFile(html);
+  EXPECT_NE(page.find("truth.outages[0].end_error_m"), std::string::npos);
+  EXPECT_EQ(page.find("[{&quot;"), std::string::npos);  // no raw JSON array in a cell
+  EXPECT_EQ(page.find("e+0"), std::string::npos);       // distance_m is 1007.0, not 1.007e+03
 }
 
 TEST(Report, GivenABrokenTrackWhenReportedThenExit2NamesTheFileAndNoPageIsWritten) {

@@ -36,7 +36,8 @@ struct TrackRow {
   double extra[static_cast<std::size_t>(TrackColumn::kCount)] = {};
   std::string source;                      ///< `gps`, `map`, `dr` or empty
   std::string compass_status, gps_status;  ///< the status columns (empty when absent)
-  std::int64_t way_id = 0;                 ///< 0 when unmatched or the column is absent
+  std::string compass_state;  ///< `unseen`, `learning`, `calibrated` (empty when absent)
+  std::int64_t way_id = 0;    ///< 0 when unmatched or the column is absent
   std::size_t line = 0;
   double get(TrackColumn c) const { return extra[static_cast<std::size_t>(c)]; }
 };
@@ -60,6 +61,7 @@ class TrackCsvReader {
   int heading_sd_col_ = -1, pos_sd_col_ = -1;  ///< optional
   int extra_col_[static_cast<std::size_t>(TrackColumn::kCount)];
   int source_col_ = -1, way_col_ = -1, compass_status_col_ = -1, gps_status_col_ = -1;
+  int compass_state_col_ = -1;
   std::optional<double> last_time_s_;  ///< of the last row read
 };
 
