@@ -19,7 +19,9 @@ add_library(nav_jobs STATIC
   trace_observations.cpp
   report_model.cpp
   report_svg.cpp
-  report_page.cpp)
+  report_page.cpp
+  report_parts.cpp
+  match_report_page.cpp)
 target_include_directories(nav_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nav_jobs PUBLIC nav::core nav::gps nav::maps nav::mapmatch nav::fusion
   nlohmann_json::nlohmann_json)

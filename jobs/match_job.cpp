@@ -8,12 +8,13 @@
 #include <vector>
 
 #include "interrupt.hpp"
+#include "match_report_page.hpp"
 #include "nav/core/angles.hpp"
 #include "nav/core/output_file.hpp"
+#include "nav/core/route_score.hpp"
 #include "nav/gps/trace.hpp"
 #include "nav/mapmatch/route_output.hpp"
 #include "report_model.hpp"
-#include "report_page.hpp"
 #include "trace_observations.hpp"
 
 namespace nav::cli {
@@ -86,6 +87,10 @@ MatchedTrace matchedTrace(const MatchOptions& opt, const gps::GpsTrace& trace,
     t.fixes.push_back({f.lat_deg, f.lon_deg});
     t.times.push_back({f.time_s, m.matched ? m.confidence : kNaN});
     t.snapped.push_back(m.matched ? net.frame().reverse(m.snapped) : LatLon{kNaN, kNaN});
+    t.distance_m.push_back(m.matched ? m.distance_m : kNaN);
+    t.candidates.push_back(static_cast<double>(m.candidates));
+    t.off_road.push_back(!m.matched);
+    t.piece.push_back(m.piece);
     if (m.matched) t.way_confidence.emplace_back(net.edge(m.edge).way_id.value(), m.confidence);
   }
   const auto nodes = mapmatch::routeNodes(net, res.pieces);
@@ -94,6 +99,7 @@ MatchedTrace matchedTrace(const MatchOptions& opt, const gps::GpsTrace& trace,
       t.route.emplace_back(nodes[i - 1].node.value(), nodes[i].node.value());
     }
   }
+  if (opt.gt_route_path) t.truth = readTruthRouteCsv(*opt.gt_route_path);
   return t;
 }
 
@@ -125,9 +131,10 @@ MatchOutcome executeMatch(const MatchOptions& opt, const MapForTrace& map_for) {
     if (opt.points_path)
       writePoints(files.add(*opt.points_path).stream(), trace, net, res, fix_index);
     if (opt.report_path) {
-      writeReportHtml(files.add(*opt.report_path).stream(),
-                      traceReport(matchedTrace(opt, trace, net, res, fix_index), net),
-                      ReportOptions{opt.gps_path, opt.gps_path, {}, {}, {}, {}, {}, {}, {}});
+      writeMatchReportHtml(files.add(*opt.report_path).stream(),
+                           traceReport(matchedTrace(opt, trace, net, res, fix_index), net),
+                           summaryJson(opt, trace, res, net.roadCount(), obs.size(), load_s,
+                                       std::chrono::duration<double>(t2 - t1).count()));
     }
     files.commitAll();
   }

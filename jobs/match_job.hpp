@@ -25,6 +25,8 @@ struct MatchOptions {
   bool use_heading = true;
   bool json = false;  ///< --json: the summary as one JSON object
   std::optional<std::string> report_path;
+  /// --gt-route: the ground-truth route the report's missed and extra stretches are drawn from.
+  std::optional<std::string> gt_route_path;
   MapLoad map_load = MapLoad::kAuto;  ///< --map-load
   mapmatch::MatchConfig cfg;
   gps::FixQualityConfig quality;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <unordered_map>
 
 #include "nav/core/angles.hpp"
@@ -270,6 +271,56 @@ nlohmann::json readSummary(const ReportOptions& o) {
   return j;
 }
 
+/// Lengths of route lines, metres.
+std::vector<double> lineLengths(const std::vector<ReportModel::RouteLine>& lines) {
+  std::vector<double> out;
+  for (const auto& l : lines) {
+    double m = 0.0;
+    for (std::size_t i = 1; i < l.points.size(); ++i) {
+      m += geodesicDistanceM(l.points[i - 1], l.points[i]);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+/// With a ground-truth route: its missed and extra stretches against the matched route.
+void truthStretches(const MatchedTrace& t, const SegmentLines& lines, ReportModel& m) {
+  // Missed: truth segments the match does not drive; extra: matched ones the truth does not.
+  const std::set<Segment> matched(t.route.begin(), t.route.end());
+  const std::set<Segment> truth(t.truth.begin(), t.truth.end());
+  std::vector<Segment> missed, extra;
+  for (const Segment& s : t.truth) {
+    if (!matched.count(s)) missed.push_back(s);
+  }
+  for (const Segment& s : t.route) {
+    if (!truth.count(s)) extra.push_back(s);
+  }
+  m.missed = routeLines(missed, lines, {});
+  m.extra = routeLines(extra, lines, {});
+  m.missed_m = lineLengths(m.missed);
+  m.extra_m = lineLengths(m.extra);
+  m.gt_route = routeLines(t.truth, lines, {});
+}
+
+/// The match report's layers and series (ReportModel's match members) from `t`.
+void matchLayers(const MatchedTrace& t, const SegmentLines& lines, ReportModel& m) {
+  int last_piece = -1;
+  for (std::size_t i = 0; i < t.fixes.size(); ++i) {
+    const double time_s = i < t.times.size() ? t.times[i].t : kNaN;
+    if (std::isfinite(t.snapped[i].lat_deg)) m.snapped.push_back(t.snapped[i]);
+    if (i < t.off_road.size() && t.off_road[i]) m.offroad_fixes.push_back(t.fixes[i]);
+    if (i < t.piece.size() && t.piece[i] >= 0) {
+      if (last_piece >= 0 && t.piece[i] != last_piece) m.breaks.push_back(t.fixes[i]);
+      last_piece = t.piece[i];
+    }
+    if (i < t.distance_m.size()) m.fix_distance_m.push_back({time_s, t.distance_m[i]});
+    if (i < t.times.size()) m.fix_confidence.push_back({time_s, t.times[i].v});
+    if (i < t.candidates.size()) m.fix_candidates.push_back({time_s, t.candidates[i]});
+  }
+  if (!t.truth.empty()) truthStretches(t, lines, m);
+}
+
 }  // namespace
 
 ReportModel traceReport(const MatchedTrace& t, const maps::RoadNetwork& net) {
@@ -299,6 +350,7 @@ ReportModel traceReport(const MatchedTrace& t, const maps::RoadNetwork& net) {
     ++n;
   }
   m.route = routeLines(t.route, lines, conf_by_way);
+  matchLayers(t, lines, m);
   decimate(m.fixes, ReportModel::kMaxPlotPoints);
   return m;
 }

@@ -49,6 +49,13 @@ struct ReportModel {
   };
   std::vector<RouteLine> route, gt_route;
   std::vector<std::vector<LatLon>> outage_track;  ///< the estimated track inside each outage
+  // The match report's layers (navigator match --report): each matched fix's point on the road,
+  // the fixes off the road or far from every road, the first fix of each piece after a break,
+  // and with --gt-route the stretches of the truth not matched (missed) and matched not in it.
+  std::vector<LatLon> snapped, offroad_fixes, breaks;
+  std::vector<RouteLine> missed, extra;
+  std::vector<double> missed_m, extra_m;                                  ///< each stretch's length
+  std::vector<TimeValue> fix_distance_m, fix_confidence, fix_candidates;  ///< per fix
   double min_lat = 90, max_lat = -90, min_lon = 180, max_lon = -180;
   // Time plots.
   std::vector<TimeValue> heading_error, heading_sd;    ///< deg
@@ -79,6 +86,12 @@ struct MatchedTrace {
   std::string title;
   std::vector<TimeValue> times;        ///< per fix: its time and the match's confidence (NaN: none)
   std::vector<LatLon> fixes, snapped;  ///< snapped: NaN where the fix was not matched
+  std::vector<double> distance_m;      ///< per fix: to its road (NaN: not matched)
+  std::vector<double> candidates;      ///< per fix: the candidates it had
+  std::vector<bool> off_road;          ///< per fix: off the road, or far from every road
+  std::vector<int> piece;              ///< per fix: its piece (-1: none)
+  /// The ground-truth route (match --gt-route), as directed OSM node pairs; empty without.
+  std::vector<std::pair<std::int64_t, std::int64_t>> truth;
   std::vector<std::pair<std::int64_t, std::int64_t>> route;
   std::vector<std::pair<std::int64_t, double>> way_confidence;  ///< per matched fix: way, conf
 };

@@ -52,6 +52,12 @@ MatchOptions readOptions(const Args& args) {
   o.use_heading = !args.has("no-heading");
   o.json = args.has("json");
   o.report_path = args.value("report");
+  o.gt_route_path = args.value("gt-route");
+  if (o.gt_route_path && !o.report_path) {
+    throw UsageError(
+        "navigator match: --gt-route draws on the report: give --report too (see "
+        "navigator match --help)");
+  }
   if (auto m = args.value("map-load")) o.map_load = parseMapLoad(*m);
   if (auto c = args.value("config")) o.cfg = readMatchConfig(*c);
   if (auto r = args.number("radius")) o.cfg.candidates.search_radius_m = *r;
@@ -107,7 +113,12 @@ int runMatch(const Argv& argv) {
              {"no-heading", "", "do not compare the course with the road's bearing"},
              {"quiet", "", "no progress"},
              {"json", "", "print the summary as one JSON object"},
-             {"report", "R.html", "also write an HTML page of the trace and its matched route"}},
+             {"report", "R.html",
+              "also write an HTML page of the match for evaluators: fixes, snapped points, route "
+              "by confidence, breaks, off-road fixes, distance and confidence over time"},
+             {"gt-route", "GT.csv",
+              "with --report: the ground-truth route (from_node_id,to_node_id); its missed and "
+              "extra stretches are drawn and listed with their lengths"}},
             argv);
   if (args.helpRequested()) {
     std::cout << kHelp << args.optionsHelp();
@@ -117,7 +128,9 @@ int runMatch(const Argv& argv) {
   std::vector<std::string> outputs{opt.route_path};
   if (opt.points_path) outputs.push_back(*opt.points_path);
   if (opt.report_path) outputs.push_back(*opt.report_path);
-  refuseOutputOverInput({opt.map_path, opt.gps_path}, outputs);
+  std::vector<std::string> inputs{opt.map_path, opt.gps_path};
+  if (opt.gt_route_path) inputs.push_back(*opt.gt_route_path);
+  refuseOutputOverInput(inputs, outputs);
   const MatchOutcome out = executeMatch(opt, [&](const gps::GpsTrace& trace) {
     std::vector<LatLon> where;
     if (readsByArea(opt.map_path, opt.map_load)) {

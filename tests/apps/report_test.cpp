@@ -4,6 +4,8 @@
 // screenshot that is not blank.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "run_command.hpp"
@@ -168,23 +170,74 @@ TEST(Report, GivenABrokenTrackWhenReportedThenExit2NamesTheFileAndNoPageIsWritte
 namespace nav::test {
 namespace {
 
-TEST(Report, GivenAMatchedTraceWhenMatchWritesAReportThenItDrawsTheRoadsTheFixesAndTheRoute) {
+/// The match report's own sections, and none of the drive report's (issue 25).
+void expectMatchPage(const Rendered& r) {
+  EXPECT_EQ(r.console.find("CONSOLE"), std::string::npos) << r.console;
+  EXPECT_EQ(r.page.find("http:"), std::string::npos) << "no link to the network";
+  EXPECT_NE(r.dom.find("id=\"map-svg\""), std::string::npos);
+  for (const char* id : {"distance-plot", "confidence-plot", "candidates-plot", "summary-table"}) {
+    EXPECT_NE(r.dom.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  }
+  // no empty section of the drive report: no heading, compass, calibration or refused strip
+  for (const char* id : {"heading-plot", "compass-plot", "status-strip", "bias-plot"}) {
+    EXPECT_EQ(r.dom.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  }
+  EXPECT_EQ(r.page.find("No truth in the input"), std::string::npos);
+  EXPECT_EQ(r.page.find("9.46685e+08"), std::string::npos);  // times as ISO, not raw seconds
+  EXPECT_NE(r.page.find(", from 20"), std::string::npos);    // the plots' first fix, ISO
+  EXPECT_GT(r.colours, 20) << "the screenshot looks blank";
+}
+
+TEST(Report, GivenAMatchedTraceWhenMatchWritesAReportThenItIsTheMatchersOwnPage) {
   TempDir dir;
   const std::string map = dir.file("k.gpkg"), html = dir.file("m.html");
   ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
                        dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
                 .exit_code,
             0);
-  const CommandResult r = runCommand(navigator() + " match --map " + map + " --gps " +
-                                     dataPath("kubicka/00000000.gpx") + " --route-out " +
-                                     dir.file("r.csv") + " --report " + html);
+  const std::string base = navigator() + " match --quiet --map " + map + " --gps " +
+                           dataPath("kubicka/00000000.gpx") + " --route-out " + dir.file("r.csv");
+  // GIVEN a GPX without truth
+  const CommandResult r = runCommand(base + " --report " + html);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string page = readFile(html);
-  EXPECT_GT(dataCount(page, "road"), 500);
-  EXPECT_EQ(dataCount(page, "fix"), 1500);
-  EXPECT_GE(count(page, "class=\"route\""), 1u);
-  EXPECT_EQ(count(page, "class=\"track map\""), 1u);  // the matched points, in one piece
-  EXPECT_NE(page.find("No truth in the input"), std::string::npos);
+  const Rendered plain = render(dir, html);
+  expectMatchPage(plain);
+  EXPECT_GT(dataCount(plain.page, "road"), 500);
+  EXPECT_EQ(dataCount(plain.page, "fix"), 1500);
+  EXPECT_GT(dataCount(plain.page, "snapped"), 1400);
+  EXPECT_GE(count(plain.page, "class=\"route\""), 1u);
+  EXPECT_EQ(plain.page.find("Missed and extra"), std::string::npos);  // no truth: no section
+  // GIVEN the true route with its first 20 segments turned round (driven the other way): 20
+  // segments missed, the 20 matched ones extra
+  std::ifstream in(dataPath("kubicka/gt_route_nodes.csv"));
+  std::ostringstream gt;
+  std::string line;
+  std::getline(in, line);
+  gt << line << "\n";
+  for (int i = 0; std::getline(in, line); ++i) {
+    if (i < 20) {
+      std::stringstream ss(line);
+      std::string seq, arc, from, to;
+      std::getline(ss, seq, ',');
+      std::getline(ss, arc, ',');
+      std::getline(ss, from, ',');
+      std::getline(ss, to, ',');
+      line = seq + "," + arc + "," + to + "," + from;
+    }
+    gt << line << "\n";
+  }
+  const std::string truth = dir.write("gt.csv", gt.str()), html2 = dir.file("m2.html");
+  const CommandResult t = runCommand(base + " --report " + html2 + " --gt-route " + truth);
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const Rendered judged = render(dir, html2);
+  expectMatchPage(judged);
+  EXPECT_NE(judged.page.find("Missed and extra stretches"), std::string::npos);
+  EXPECT_NE(judged.dom.find("id=\"stretches-table\""), std::string::npos);
+  EXPECT_GE(count(judged.page, "class=\"missed\""), 1u);
+  EXPECT_GE(count(judged.page, "class=\"extra\""), 1u);
+  EXPECT_NE(judged.page.find("<td>missed 1</td>"), std::string::npos);
+  // --gt-route draws on the report: without one it is a usage error
+  EXPECT_EQ(runCommand(base + " --gt-route " + truth).exit_code, 2);
 }
 
 }  // namespace
