@@ -29,7 +29,7 @@ nav_add_test(test_core
 nav_add_test(test_gps SOURCES gps/fix_quality_test.cpp gps/nmea_stream_test.cpp LIBS nav::gps)
 
 nav_add_test(test_cli SOURCES apps/cli_test.cpp apps/inspect_test.cpp apps/run_test.cpp apps/simulate_test.cpp apps/engine_acceptance_test.cpp
-          apps/real_drive_test.cpp apps/hardening_test.cpp apps/fault_test.cpp apps/streams_test.cpp apps/live_test.cpp apps/export_test.cpp apps/json_summary_test.cpp apps/report_test.cpp apps/eval_every_test.cpp apps/wide_map_test.cpp apps/batch_test.cpp apps/fleet_test.cpp apps/map_area_test.cpp apps/ramps_test.cpp apps/independent_heading_test.cpp apps/fault_matrix_test.cpp apps/perturb_test.cpp apps/gps_faults_test.cpp apps/hardening2_test.cpp apps/mistakes_test.cpp
+          apps/real_drive_test.cpp apps/hardening_test.cpp apps/fault_test.cpp apps/streams_test.cpp apps/live_test.cpp apps/export_test.cpp apps/json_summary_test.cpp apps/report_test.cpp apps/eval_every_test.cpp apps/wide_map_test.cpp apps/batch_test.cpp apps/fleet_test.cpp apps/map_area_test.cpp apps/ramps_test.cpp apps/independent_heading_test.cpp apps/fault_matrix_test.cpp apps/perturb_test.cpp apps/gps_faults_test.cpp apps/hardening2_test.cpp apps/mistakes_test.cpp apps/readme_figures_test.cpp
   LIBS nav::core nav::sim nav::maps)
 add_dependencies(test_cli navigator embed_example navigator_shared)
 target_compile_definitions(test_cli PRIVATE NAV_EMBED_EXAMPLE_EXE="$<TARGET_FILE:embed_example>")
