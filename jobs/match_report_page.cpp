@@ -48,9 +48,10 @@ std::string firstTime(const ReportModel& m) {
   return m.first_s > 0.0 ? isoTime(m.first_s, 0.0) : std::string();
 }
 
-/// One plot of a per-fix series; "" when it has no finite value.
+/// One plot of a per-fix series (all are positive: the axis starts at 0); "" when it has no
+/// finite value.
 std::string fixPlot(const ReportModel& m, const char* id, const char* title, const char* unit,
-                    const std::vector<TimeValue>& series, bool from_zero) {
+                    const std::vector<TimeValue>& series) {
   if (std::none_of(series.begin(), series.end(),
                    [](const TimeValue& p) { return std::isfinite(p.v); })) {
     return {};
@@ -60,7 +61,7 @@ std::string fixPlot(const ReportModel& m, const char* id, const char* title, con
       when.empty() ? std::string(title) : std::string(title) + ", from " + when;
   TimePlot p(id, full, unit, m.first_s, m.last_s, 960, 200);
   auto r = robustRange({const_cast<std::vector<TimeValue>*>(&series)});
-  p.setRange(from_zero ? 0.0 : r.first, std::max(r.second, from_zero ? 1.0 : r.second));
+  p.setRange(0.0, std::max(r.second, 1.0));
   p.line(series, "err");
   return p.svg();
 }
@@ -91,13 +92,13 @@ void writeMatchReportHtml(std::ostream& o, const ReportModel& m, const nlohmann:
     o << "\n";
   }
   const std::string distance =
-      fixPlot(m, "distance-plot", "each fix's distance to its road", "m", m.fix_distance_m, true);
+      fixPlot(m, "distance-plot", "each fix's distance to its road", "m", m.fix_distance_m);
   if (!distance.empty()) o << "<h2>Distance to the road</h2>" << distance << "\n";
   const std::string confidence =
-      fixPlot(m, "confidence-plot", "the match's confidence", "posterior", m.fix_confidence, true);
+      fixPlot(m, "confidence-plot", "the match's confidence", "posterior", m.fix_confidence);
   if (!confidence.empty()) o << "<h2>Confidence</h2>" << confidence << "\n";
   const std::string candidates = fixPlot(m, "candidates-plot", "candidates of each fix",
-                                         "roads and the off-road state", m.fix_candidates, true);
+                                         "roads and the off-road state", m.fix_candidates);
   if (!candidates.empty()) o << "<h2>Candidates</h2>" << candidates << "\n";
   if (summary.is_object()) {
     std::string rows;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -13,10 +14,7 @@ namespace {
 TEST(EvalEvery, GivenTheKubickaDriveWhenSubsampledFromEveryOffsetThenTheRouteHoldsAt30And60S) {
   TempDir dir;
   const std::string map = dir.file("k.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
-                .exit_code,
-            0);
+  ASSERT_TRUE(kubickaMap(map));
   const JsonResult r = runJson(navigator() + " eval --json --map " + map + " --gps " +
                                dataPath("kubicka/00000000.gpx") + " --gt-route " +
                                dataPath("kubicka/gt_route_nodes.csv") + " --every 1,10,30,60,120");

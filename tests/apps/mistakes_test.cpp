@@ -76,10 +76,7 @@ TEST(Mistakes, GivenATraceTheMapDoesNotCoverWhenMatchedThenExit2AsRunSays) {
 TEST(Mistakes, GivenOneMatchedPieceWhenSummarisedThenOnePieceNotOnePieces) {
   TempDir dir;
   const std::string map = dir.file("k.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
-                .exit_code,
-            0);
+  ASSERT_TRUE(kubickaMap(map));
   const auto r = runCommand(navigator() + " match --quiet --map " + map + " --gps " +
                             dataPath("kubicka/00000000.gpx") + " --route-out " + dir.file("r.csv"));
   EXPECT_EQ(r.exit_code, 0) << r.output;

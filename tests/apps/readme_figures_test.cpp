@@ -8,6 +8,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "test_inputs.hpp"
 
 namespace nav::test {
 namespace {
@@ -72,10 +73,7 @@ TEST(ReadmeFigures, GivenTheRealKubickaTraceWhenEvaluatedEveryNthFixThenTheReadm
   ASSERT_FALSE(row.empty());
   TempDir dir;
   const std::string map = dir.file("k.gpkg");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
-                .exit_code,
-            0);
+  ASSERT_TRUE(kubickaMap(map));
   const auto r =
       runCommand(navigator() + " eval --map " + map + " --gps " + dataPath("kubicka/00000000.gpx") +
                  " --gt-route " + dataPath("kubicka/gt_route_nodes.csv") + " --every 10,30,60,120");

@@ -191,10 +191,7 @@ void expectMatchPage(const Rendered& r) {
 TEST(Report, GivenAMatchedTraceWhenMatchWritesAReportThenItIsTheMatchersOwnPage) {
   TempDir dir;
   const std::string map = dir.file("k.gpkg"), html = dir.file("m.html");
-  ASSERT_EQ(runCommand(navigator() + " import --quiet --osm " +
-                       dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map)
-                .exit_code,
-            0);
+  ASSERT_TRUE(kubickaMap(map));
   const std::string base = navigator() + " match --quiet --map " + map + " --gps " +
                            dataPath("kubicka/00000000.gpx") + " --route-out " + dir.file("r.csv");
   // GIVEN a GPX without truth

@@ -29,4 +29,14 @@ inline bool monacoMapAndSample(const std::string& map, const std::string& drive)
   return imported.exit_code == 0 && unpacked.exit_code == 0;
 }
 
+/// Imports the Kubicka extract (the map of the real Kubicka trace) to `map`; false (and the test
+/// fails) if it fails.
+inline bool kubickaMap(const std::string& map) {
+  const CommandResult imported =
+      runCommand(navigator() + " import --quiet --osm " +
+                 dataPath("kubicka/derived_00000000.osm.pbf") + " --out " + map);
+  EXPECT_EQ(imported.exit_code, 0) << imported.output;
+  return imported.exit_code == 0;
+}
+
 }  // namespace nav::test
